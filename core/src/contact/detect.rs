@@ -1,0 +1,263 @@
+//! Neighbour search: a cell grid in O(N) with a Verlet skin, and deterministic contact
+//! creation and deletion.
+//!
+//! Every pair closer than `R_a + R_b + skin` is a contact record (most are inactive until
+//! they touch). The search runs again when some particle has moved more than half the
+//! skin since the last one, so no touching pair can be missed in between. Particles are
+//! binned by a counting sort (cell size `2 R_max + skin`); candidate pairs `(i, j > i)` are
+//! visited in particle order and, within a particle, sorted by `j`, so the contact list is
+//! always sorted by `(a, b)`: its order does not depend on the grid or on threads.
+//! The new list is a merge of the old one (history kept) with the candidates; intact bonds
+//! are kept even when stretched beyond the skin. New contacts between particles on the
+//! same side are linear; across the profile they are smooth joints oriented by the nearest
+//! profile segment. Pairs inside one rigid frame are never created (they cannot move
+//! relative to each other).
+
+use super::{smooth_joint::JointState, Contact, Model};
+use crate::error::Error;
+use crate::geometry::JointProfile;
+use crate::world::{separation, Constants, Role, Slices, WorldState};
+use heapless::Vec;
+
+/// Most neighbour candidates one particle may have (discs of size ratio <= 1.46 in 2D
+/// touch at most ~8; the skin adds a few).
+pub const MAX_CANDIDATES: usize = 48;
+
+fn rigid_pair(a: Role, b: Role) -> bool {
+    a == b && a != Role::Free
+}
+
+/// Rebuilds the contact list and the per-particle adjacency.
+pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: Option<&JointProfile>) -> Result<(), Error> {
+    let n = st.particles as usize;
+    if n > s.cell_items.len() || n + 1 > s.adjacency_start.len() {
+        return Err(Error::CapacityExceeded {
+            what: "particle index buffers",
+            capacity: s.cell_items.len().min(s.adjacency_start.len().saturating_sub(1)),
+            needed: n,
+        });
+    }
+    if let Some(bx) = k.periodic {
+        // Keep centres inside the periodic box so the grid can bin them.
+        for p in s.particles[..n].iter_mut() {
+            p.pos = [p.pos[0].rem_euclid(bx[0]), p.pos[1].rem_euclid(bx[1])];
+        }
+    }
+    let particles = &s.particles[..n];
+    let cell = 2 * k.max_radius + k.skin;
+    if cell <= 0 {
+        return Err(Error::InvalidState { reason: "cell size must be positive" });
+    }
+
+    // Grid extent.
+    let (origin, dims, cell_size) = match k.periodic {
+        Some(bx) => {
+            let nx = (bx[0] / cell).max(1);
+            let ny = (bx[1] / cell).max(1);
+            if nx < 3 || ny < 3 {
+                return Err(Error::InvalidParameter {
+                    name: "specimen.radius_factor",
+                    reason: "periodic packing box must be at least three cells wide",
+                });
+            }
+            ([0i64, 0i64], [nx, ny], [bx[0] / nx + 1, bx[1] / ny + 1])
+        }
+        None => {
+            let mut lo = [i64::MAX; 2];
+            let mut hi = [i64::MIN; 2];
+            for p in particles {
+                for d in 0..2 {
+                    lo[d] = lo[d].min(p.pos[d]);
+                    hi[d] = hi[d].max(p.pos[d]);
+                }
+            }
+            if n == 0 {
+                lo = [0, 0];
+                hi = [0, 0];
+            }
+            let nx = (hi[0] - lo[0]) / cell + 1;
+            let ny = (hi[1] - lo[1]) / cell + 1;
+            (lo, [nx, ny], [cell, cell])
+        }
+    };
+    let n_cells = (dims[0] as u128) * (dims[1] as u128);
+    if n_cells + 1 > s.cell_start.len() as u128 {
+        return Err(Error::CapacityExceeded {
+            what: "neighbour-search cells",
+            capacity: s.cell_start.len().saturating_sub(1),
+            needed: n_cells.min(usize::MAX as u128) as usize,
+        });
+    }
+    let n_cells = n_cells as usize;
+    let cell_of = |p: [i64; 2]| -> (i64, i64) {
+        let cx = ((p[0] - origin[0]) / cell_size[0]).clamp(0, dims[0] - 1);
+        let cy = ((p[1] - origin[1]) / cell_size[1]).clamp(0, dims[1] - 1);
+        (cx, cy)
+    };
+
+    // Counting sort of particles into cells: count, prefix-sum, place with the start
+    // offsets as cursors (they end as the next cell's start), then shift them back.
+    let starts = &mut s.cell_start[..n_cells + 1];
+    starts.fill(0);
+    for p in particles {
+        let (cx, cy) = cell_of(p.pos);
+        starts[(cy * dims[0] + cx) as usize + 1] += 1;
+    }
+    for c in 0..n_cells {
+        starts[c + 1] += starts[c];
+    }
+    for (i, p) in particles.iter().enumerate() {
+        let (cx, cy) = cell_of(p.pos);
+        let c = (cy * dims[0] + cx) as usize;
+        s.cell_items[starts[c] as usize] = i as u32;
+        starts[c] += 1;
+    }
+    for c in (1..=n_cells).rev() {
+        starts[c] = starts[c - 1];
+    }
+    starts[0] = 0;
+    let starts: &[u32] = starts;
+
+    // Candidate pairs merged with the old contacts, into scratch.
+    let old_n = st.contacts as usize;
+    let mut old = 0usize;
+    let mut out = 0usize;
+    let cap = s.scratch.len();
+    let mut candidates: Vec<u32, MAX_CANDIDATES> = Vec::new();
+    for i in 0..n {
+        let pi = &particles[i];
+        let (cx, cy) = cell_of(pi.pos);
+        candidates.clear();
+        for dy in -1..=1i64 {
+            for dx in -1..=1i64 {
+                let (mut nx, mut ny) = (cx + dx, cy + dy);
+                if k.periodic.is_some() {
+                    nx = nx.rem_euclid(dims[0]);
+                    ny = ny.rem_euclid(dims[1]);
+                } else if nx < 0 || ny < 0 || nx >= dims[0] || ny >= dims[1] {
+                    continue;
+                }
+                let c = (ny * dims[0] + nx) as usize;
+                for &j in &s.cell_items[starts[c] as usize..starts[c + 1] as usize] {
+                    if (j as usize) <= i {
+                        continue;
+                    }
+                    let pj = &particles[j as usize];
+                    if rigid_pair(pi.role, pj.role) {
+                        continue;
+                    }
+                    let d = separation(pi.pos, pj.pos, k.periodic);
+                    let reach = (pi.radius + pj.radius + k.skin) as i128;
+                    if (d[0] as i128).pow(2) + (d[1] as i128).pow(2) <= reach * reach {
+                        candidates.push(j).map_err(|_| Error::CapacityExceeded {
+                            what: "neighbour candidates of one particle",
+                            capacity: MAX_CANDIDATES,
+                            needed: MAX_CANDIDATES + 1,
+                        })?;
+                    }
+                }
+            }
+        }
+        candidates.sort_unstable();
+        // Merge old contacts with a == i and the sorted candidates.
+        let mut ci = 0usize;
+        loop {
+            let old_b = if old < old_n && s.contacts[old].a as usize == i { Some(s.contacts[old].b) } else { None };
+            let cand = candidates.get(ci).copied();
+            let next = match (old_b, cand) {
+                (None, None) => break,
+                (Some(b), Some(j)) if b == j => {
+                    ci += 1;
+                    old += 1;
+                    Some(s.contacts[old - 1])
+                }
+                (Some(b), Some(j)) if b < j => {
+                    old += 1;
+                    let c = s.contacts[old - 1];
+                    if c.is_bonded() { Some(c) } else { None }
+                }
+                (Some(_), None) => {
+                    old += 1;
+                    let c = s.contacts[old - 1];
+                    if c.is_bonded() { Some(c) } else { None }
+                }
+                (_, Some(j)) => {
+                    ci += 1;
+                    Some(new_contact(i as u32, j, particles, k, profile))
+                }
+            };
+            if let Some(c) = next {
+                if out >= cap {
+                    return Err(Error::CapacityExceeded { what: "contacts", capacity: cap, needed: out + 1 });
+                }
+                s.scratch[out] = c;
+                out += 1;
+            }
+        }
+        // Old contacts whose `a` is below i cannot remain (list sorted); skip any stragglers.
+        while old < old_n && (s.contacts[old].a as usize) < i {
+            old += 1;
+        }
+    }
+    if out > s.contacts.len() {
+        return Err(Error::CapacityExceeded { what: "contacts", capacity: s.contacts.len(), needed: out });
+    }
+    s.contacts[..out].copy_from_slice(&s.scratch[..out]);
+    st.contacts = out as u32;
+
+    // Adjacency (CSR): for each particle, the contacts it is part of, in contact order.
+    if 2 * out > s.adjacency.len() {
+        return Err(Error::CapacityExceeded { what: "adjacency", capacity: s.adjacency.len(), needed: 2 * out });
+    }
+    let adj_start = &mut s.adjacency_start[..n + 1];
+    adj_start.fill(0);
+    for c in &s.contacts[..out] {
+        adj_start[c.a as usize + 1] += 1;
+        adj_start[c.b as usize + 1] += 1;
+    }
+    for i in 0..n {
+        adj_start[i + 1] += adj_start[i];
+    }
+    // Fill with a running cursor held in cell_items (free again now; capacity >= n).
+    let cursor = &mut s.cell_items[..n];
+    cursor.copy_from_slice(&adj_start[..n]);
+    for (idx, c) in s.contacts[..out].iter().enumerate() {
+        let e = (idx as u32) << 1;
+        s.adjacency[cursor[c.a as usize] as usize] = e;
+        cursor[c.a as usize] += 1;
+        s.adjacency[cursor[c.b as usize] as usize] = e | 1;
+        cursor[c.b as usize] += 1;
+    }
+
+    for p in s.particles[..n].iter_mut() {
+        p.anchor = p.pos;
+    }
+    st.frame.anchor = st.frame.offset;
+    st.needs_rebuild = false;
+    st.rebuilds += 1;
+    Ok(())
+}
+
+/// A contact between two particles that just came within reach.
+pub fn new_contact(a: u32, b: u32, particles: &[crate::world::Particle], k: &Constants, profile: Option<&JointProfile>) -> Contact {
+    let (pa, pb) = (&particles[a as usize], &particles[b as usize]);
+    let model = match profile {
+        Some(prof) if pa.side != pb.side => {
+            let mid = [pa.pos[0] + (pb.pos[0] - pa.pos[0]) / 2, pa.pos[1] + (pb.pos[1] - pa.pos[1]) / 2];
+            let (_, normal) = prof.nearest(mid);
+            let r_min = pa.radius.min(pb.radius) as i128;
+            let kn = ((k.joint_normal_coef as i128 * r_min) >> crate::units::LENGTH_SHIFT) as i64;
+            let ks = ((k.joint_shear_coef as i128 * r_min) >> crate::units::LENGTH_SHIFT) as i64;
+            Model::Joint(JointState {
+                normal,
+                upper_is_b: pb.side == crate::world::Side::Upper,
+                normal_disp: 0,
+                shear_force: 0,
+                normal_stiffness: kn,
+                shear_stiffness: ks,
+            })
+        }
+        _ => Model::Linear,
+    };
+    Contact::new(a, b, model)
+}

@@ -1,0 +1,131 @@
+//! Contacts between discs: storage, kinematics and the three contact models.
+//!
+//! A [`Contact`] joins particles `a < b`. Its [`Model`] is one of
+//! - [`linear`]: linear spring with Coulomb friction (unbonded grains, broken bonds),
+//! - [`parallel_bond`]: a linear contact in parallel with a Potyondy-Cundall beam bond,
+//! - [`smooth_joint`]: the unbonded smooth joint across the profile (paper eqs. 6-12).
+//!
+//! Per step, the contact pass computes the [`Kinematics`] of every contact from the
+//! particle state (integer geometry, one square root with a good guess, one reciprocal),
+//! updates the model, and stores the resulting force on `b` (and `-force` on `a`) and the
+//! two moments in the contact. Particles gather those afterwards, so this pass writes
+//! only to its own contact and any executor may run it in any order.
+
+pub mod detect;
+pub mod linear;
+pub mod parallel_bond;
+pub mod smooth_joint;
+
+use crate::units::{Overflow, Quantity, UNIT_SHIFT};
+pub use parallel_bond::BondState;
+pub use smooth_joint::JointState;
+
+/// What a contact is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Model {
+    /// Unbonded grain contact (or a bond that broke).
+    Linear,
+    /// Intact parallel bond (with the linear contact acting in parallel when overlapping).
+    Bonded(BondState),
+    /// Smooth joint between particles on opposite sides of the profile.
+    Joint(JointState),
+}
+
+/// Kind of a bond break (a crack event).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[repr(u8)]
+pub enum BreakKind {
+    Tensile = 1,
+    Shear = 2,
+}
+
+/// One contact. Plain data; `a < b` always.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Contact {
+    pub a: u32,
+    pub b: u32,
+    pub model: Model,
+    /// Linear-contact shear force (force units), along the contact tangent.
+    pub shear_force: i64,
+    /// Centre distance at the last step (length units): the guess for the next square root.
+    pub last_distance: u64,
+    /// Force on `b` from this contact this step (force units); `a` receives the negative.
+    pub force: [i64; 2],
+    /// Moments on `a` and on `b` this step (moment units).
+    pub moment: [i64; 2],
+    /// A bond of this contact broke this step.
+    pub broke: Option<BreakKind>,
+}
+
+impl Contact {
+    /// A fresh contact with no history.
+    pub fn new(a: u32, b: u32, model: Model) -> Self {
+        Contact { a, b, model, shear_force: 0, last_distance: 0, force: [0; 2], moment: [0; 2], broke: None }
+    }
+
+    /// True for an intact parallel bond.
+    pub fn is_bonded(&self) -> bool {
+        matches!(self.model, Model::Bonded(_))
+    }
+}
+
+/// Relative motion at a contact during one step, from `a` to `b`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Kinematics {
+    /// Unit normal from `a` to `b` (unit scale).
+    pub normal: [i64; 2],
+    /// Geometric overlap `R_a + R_b - d` (length units; negative = gap).
+    pub overlap: i64,
+    /// Relative translational velocity of `b` w.r.t. `a` (length per step).
+    pub rel_velocity: [i64; 2],
+    /// Displacement of `b` relative to `a` since assembly (length units).
+    pub rel_displacement: [i64; 2],
+    /// Normal displacement increment, positive when the overlap grows (length units).
+    pub d_normal: i64,
+    /// Shear displacement increment at the contact point along the tangent (length units),
+    /// including the particles' rotations.
+    pub d_shear: i64,
+    /// Relative rotation increment `omega_b - omega_a` (angle units).
+    pub d_rotation: i64,
+    /// Radii (length units).
+    pub radius_a: i64,
+    pub radius_b: i64,
+}
+
+impl Kinematics {
+    /// Tangent `t = (-n_y, n_x)`.
+    #[inline(always)]
+    pub fn tangent(&self) -> [i64; 2] {
+        [-self.normal[1], self.normal[0]]
+    }
+}
+
+/// Force vector `f_n n + f_s t` from normal and tangential magnitudes (force units).
+#[inline(always)]
+pub fn compose(normal: [i64; 2], f_n: i64, f_s: i64) -> Result<[i64; 2], Overflow> {
+    let t = [-normal[1], normal[0]];
+    let fx = (f_n as i128 * normal[0] as i128 + f_s as i128 * t[0] as i128) >> UNIT_SHIFT;
+    let fy = (f_n as i128 * normal[1] as i128 + f_s as i128 * t[1] as i128) >> UNIT_SHIFT;
+    Ok([crate::units::narrow(fx, Quantity::Force)?, crate::units::narrow(fy, Quantity::Force)?])
+}
+
+/// Dot product of a length-scale vector with a unit vector, in length units.
+#[inline(always)]
+pub fn dot_unit(v: [i64; 2], n: [i64; 2]) -> i64 {
+    // |v| < 2^62 and |n| <= 2^30 ... sums of two products fit i128 trivially; the result
+    // is at most |v| in magnitude, so it fits i64.
+    ((v[0] as i128 * n[0] as i128 + v[1] as i128 * n[1] as i128) >> UNIT_SHIFT) as i64
+}
+
+/// Coulomb limit: clamps `f_s` to `|f_s| <= mu f_n` (friction as a 2^16 fraction).
+#[inline(always)]
+pub fn coulomb(f_s: i64, f_n: i64, friction: i64) -> (i64, bool) {
+    let limit = ((f_n.max(0) as i128 * friction as i128) >> crate::units::FRACTION_SHIFT) as i64;
+    if f_s > limit {
+        (limit, true)
+    } else if f_s < -limit {
+        (-limit, true)
+    } else {
+        (f_s, false)
+    }
+}

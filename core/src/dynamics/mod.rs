@@ -1,0 +1,4 @@
+//! Time integration: explicit central differences with local damping, and the stable timestep.
+
+pub mod integrate;
+pub mod timestep;

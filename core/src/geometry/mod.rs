@@ -1,0 +1,5 @@
+//! Geometry of the joint: the two-order triangular profile that splits the specimen.
+
+pub mod joint_profile;
+
+pub use joint_profile::JointProfile;

@@ -1,0 +1,372 @@
+//! Physical parameters in SI units, with the paper's values as defaults.
+//!
+//! These are set-up inputs (floats are allowed here: they are converted once to the
+//! integer units of [`crate::units`] by [`crate::specimen::assembly`] and never touched by
+//! the stepping loop). Every default cites its source in Liu et al. (the seed paper):
+//! Table 3 (particles and parallel bonds), Table 4 (smooth joint), section 2 and 4.3
+//! (specimen and loading).
+
+use crate::error::Error;
+
+/// Micro-parameters of the bonded-particle material (paper Table 3) and the smooth joint
+/// (paper Table 4).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MaterialParams {
+    /// Particle Young's modulus `E_c` (Table 3: 13.5 GPa); contact `k_n = 2 t E_c`, eq. (1).
+    pub particle_modulus_pa: f64,
+    /// Particle normal-to-shear stiffness ratio `k_n/k_s` (Table 3: 2.6), eq. (2).
+    pub particle_stiffness_ratio: f64,
+    /// Particle friction coefficient `mu` (Table 3: 0.5).
+    pub particle_friction: f64,
+    /// Particle density `rho` (Table 3: 2700 kg/m3).
+    pub density_kg_m3: f64,
+    /// Minimum particle radius at paper resolution (Table 3: 0.35 mm).
+    pub radius_min_m: f64,
+    /// Maximum particle radius at paper resolution (Table 3: 0.51 mm).
+    pub radius_max_m: f64,
+    /// Parallel-bond modulus `E_c bar` (Table 3: 13.5 GPa); `k_n bar = E/(R_A+R_B)`, eq. (3).
+    pub bond_modulus_pa: f64,
+    /// Parallel-bond stiffness ratio `k_n bar / k_s bar` (Table 3: 2.0), eq. (4).
+    pub bond_stiffness_ratio: f64,
+    /// Parallel-bond radius multiplier `lambda bar` (Table 3: 1.1), eq. (5).
+    pub bond_radius_multiplier: f64,
+    /// Mean parallel-bond tensile strength `sigma_c bar` (Table 3: 22.5 MPa).
+    pub bond_tensile_strength_pa: f64,
+    /// Standard deviation of the tensile strength (Table 3: +-5 MPa).
+    pub bond_tensile_strength_sd_pa: f64,
+    /// Mean parallel-bond shear strength `tau_c bar` (Table 3: 36.5 MPa).
+    pub bond_shear_strength_pa: f64,
+    /// Standard deviation of the shear strength (Table 3: +-5 MPa).
+    pub bond_shear_strength_sd_pa: f64,
+    /// Bonds never break (verification runs: Patton sawtooth, flat-joint friction).
+    pub bonds_unbreakable: bool,
+    /// Bonds are installed between same-side particles whose gap is at most this fraction
+    /// of the smaller radius (PFC's installation gap; 0 = touching or overlapping only).
+    pub bond_gap_ratio: f64,
+    /// Smooth-joint normal stiffness `k_nj` (Table 4: 100 GPa/m).
+    pub joint_normal_stiffness_pa_m: f64,
+    /// Smooth-joint shear stiffness `k_sj` (Table 4: 100 GPa/m).
+    pub joint_shear_stiffness_pa_m: f64,
+    /// Smooth-joint friction coefficient `mu_j` (Table 4: 0.3).
+    pub joint_friction: f64,
+    /// Local non-viscous damping coefficient (PFC default 0.7; DESIGN.md section 3).
+    pub damping: f64,
+}
+
+impl Default for MaterialParams {
+    fn default() -> Self {
+        MaterialParams {
+            particle_modulus_pa: 13.5e9,
+            particle_stiffness_ratio: 2.6,
+            particle_friction: 0.5,
+            density_kg_m3: 2700.0,
+            radius_min_m: 0.35e-3,
+            radius_max_m: 0.51e-3,
+            bond_modulus_pa: 13.5e9,
+            bond_stiffness_ratio: 2.0,
+            bond_radius_multiplier: 1.1,
+            bond_tensile_strength_pa: 22.5e6,
+            bond_tensile_strength_sd_pa: 5.0e6,
+            bond_shear_strength_pa: 36.5e6,
+            bond_shear_strength_sd_pa: 5.0e6,
+            bonds_unbreakable: false,
+            bond_gap_ratio: 0.05,
+            joint_normal_stiffness_pa_m: 100e9,
+            joint_shear_stiffness_pa_m: 100e9,
+            joint_friction: 0.3,
+            damping: 0.7,
+        }
+    }
+}
+
+/// The specimen: size, packing and joint geometry (paper sections 2 and 4.3).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SpecimenParams {
+    /// Specimen width (section 2: 160 mm).
+    pub width_m: f64,
+    /// Specimen height (section 2: 120 mm).
+    pub height_m: f64,
+    /// Out-of-plane thickness `t` of the 2D model (section 4.1: t = 1).
+    pub thickness_m: f64,
+    /// Porosity of the packing (section 4.3: 0.14), reached by radius expansion before the
+    /// isotropic-stress installation (which may open it slightly; the run reports the final value).
+    pub porosity: f64,
+    /// Isotropic stress locked into the packing before bonding (PFC material genesis; a
+    /// small fraction of the strength so the cut specimen does not spring apart).
+    pub isotropic_stress_pa: f64,
+    /// Radius factor: radii are uniform in `[r_min, r_max] * factor`. See [`Resolution`].
+    pub radius_factor: f64,
+    /// Seed of the packing and of the bond-strength scatter.
+    pub seed: u64,
+    /// Primary asperity (waviness) base angle `i_w` in degrees; 0 = planar joint.
+    pub angle_deg: f64,
+    /// Primary wavelength `lambda_w` (section 2: 40 mm).
+    pub wavelength_m: f64,
+    /// Secondary (unevenness) teeth per primary slope (section 2: 5).
+    pub secondary_teeth: u32,
+    /// Secondary tooth base angle (section 2: 45 deg).
+    pub secondary_angle_deg: f64,
+}
+
+impl Default for SpecimenParams {
+    fn default() -> Self {
+        SpecimenParams {
+            width_m: 0.160,
+            height_m: 0.120,
+            thickness_m: 1.0,
+            porosity: 0.14,
+            isotropic_stress_pa: 0.5e6,
+            radius_factor: Resolution::Medium.radius_factor(),
+            seed: 1,
+            angle_deg: 15.0,
+            wavelength_m: 0.040,
+            secondary_teeth: 5,
+            secondary_angle_deg: 45.0,
+        }
+    }
+}
+
+/// Loading and time integration (paper section 4.3; DESIGN.md section 3).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LoadingParams {
+    /// Constant normal stress of the CNL test (Table 1: 1, 2, 3, 4 MPa).
+    pub normal_stress_pa: f64,
+    /// Horizontal velocity of the upper block (section 4.3: 0.2 m/s).
+    pub shear_velocity_m_s: f64,
+    /// Shear displacement at which the test stops (section 3: 10 mm).
+    pub max_disp_m: f64,
+    /// Shear displacement between two rows of the curve.
+    pub record_interval_m: f64,
+    /// Mass scaling factor (1 = physical density). Density scaling by `s` lengthens the
+    /// stable timestep by `sqrt(s)`; stated in the run summary.
+    pub density_scale: f64,
+    /// Fraction of the critical timestep `sqrt(m/k)` used (PFC uses 0.8).
+    pub timestep_safety: f64,
+    /// Steps over which the shear velocity ramps up from zero (avoids a shock).
+    pub ramp_steps: u32,
+    /// Upper bound on the consolidation steps before shearing starts.
+    pub max_consolidation_steps: u32,
+}
+
+impl Default for LoadingParams {
+    fn default() -> Self {
+        LoadingParams {
+            normal_stress_pa: 1.0e6,
+            shear_velocity_m_s: 0.2,
+            max_disp_m: 0.010,
+            record_interval_m: 0.02e-3,
+            density_scale: 1.0,
+            timestep_safety: 0.8,
+            ramp_steps: 2000,
+            max_consolidation_steps: 40_000,
+        }
+    }
+}
+
+/// Named resolutions. Radius factors are chosen so that the particle count at porosity
+/// 0.14 is the paper's 20,316 (`Paper`), a quarter of it (`Medium`) or a sixteenth
+/// (`Coarse`).
+///
+/// Why not factor 1.0 for the paper: with radii uniform in [0.35, 0.51] mm, a 160 x 120 mm
+/// specimen at 2D porosity 0.14 holds 28,101 discs, not the 20,316 the paper states; the
+/// two statements of section 4.3 cannot both hold. We keep the porosity and the count and
+/// scale the radii by 1.176 (same size ratio 1.457, Table 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Resolution {
+    Coarse,
+    Medium,
+    Paper,
+}
+
+/// Particle count stated for the paper's specimen (section 4.3).
+pub const PAPER_PARTICLE_COUNT: f64 = 20_316.0;
+/// Discs of radii uniform in [0.35, 0.51] mm at porosity 0.14 in 160 x 120 mm.
+const COUNT_AT_FACTOR_ONE: f64 = 28_101.0;
+
+impl Resolution {
+    pub fn radius_factor(self) -> f64 {
+        let divisor = match self {
+            Resolution::Coarse => 16.0,
+            Resolution::Medium => 4.0,
+            Resolution::Paper => 1.0,
+        };
+        libm::sqrt(COUNT_AT_FACTOR_ONE / (PAPER_PARTICLE_COUNT / divisor))
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Resolution::Coarse => "coarse",
+            Resolution::Medium => "medium",
+            Resolution::Paper => "paper",
+        }
+    }
+}
+
+/// Everything a run needs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunParams {
+    pub material: MaterialParams,
+    pub specimen: SpecimenParams,
+    pub loading: LoadingParams,
+}
+
+fn check(ok: bool, name: &'static str, reason: &'static str) -> Result<(), Error> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter { name, reason })
+    }
+}
+
+fn positive(x: f64, name: &'static str) -> Result<(), Error> {
+    check(x.is_finite() && x > 0.0, name, "must be a finite number > 0")
+}
+
+impl RunParams {
+    /// Checks every parameter against its physical range. Names the field that is wrong.
+    pub fn validate(&self) -> Result<(), Error> {
+        let m = &self.material;
+        positive(m.particle_modulus_pa, "material.particle_modulus_pa")?;
+        positive(m.particle_stiffness_ratio, "material.particle_stiffness_ratio")?;
+        check(
+            m.particle_friction.is_finite() && (0.0..=10.0).contains(&m.particle_friction),
+            "material.particle_friction",
+            "must be in [0, 10]",
+        )?;
+        positive(m.density_kg_m3, "material.density_kg_m3")?;
+        positive(m.radius_min_m, "material.radius_min_m")?;
+        positive(m.radius_max_m, "material.radius_max_m")?;
+        check(m.radius_max_m >= m.radius_min_m, "material.radius_max_m", "must be >= radius_min_m")?;
+        positive(m.bond_modulus_pa, "material.bond_modulus_pa")?;
+        positive(m.bond_stiffness_ratio, "material.bond_stiffness_ratio")?;
+        check(
+            m.bond_radius_multiplier.is_finite() && m.bond_radius_multiplier > 0.0 && m.bond_radius_multiplier <= 2.0,
+            "material.bond_radius_multiplier",
+            "must be in (0, 2]",
+        )?;
+        positive(m.bond_tensile_strength_pa, "material.bond_tensile_strength_pa")?;
+        positive(m.bond_shear_strength_pa, "material.bond_shear_strength_pa")?;
+        check(
+            m.bond_tensile_strength_sd_pa.is_finite() && m.bond_tensile_strength_sd_pa >= 0.0,
+            "material.bond_tensile_strength_sd_pa",
+            "must be >= 0",
+        )?;
+        check(
+            m.bond_shear_strength_sd_pa.is_finite() && m.bond_shear_strength_sd_pa >= 0.0,
+            "material.bond_shear_strength_sd_pa",
+            "must be >= 0",
+        )?;
+        check(
+            m.bond_gap_ratio.is_finite() && (0.0..=0.5).contains(&m.bond_gap_ratio),
+            "material.bond_gap_ratio",
+            "must be in [0, 0.5]",
+        )?;
+        positive(m.joint_normal_stiffness_pa_m, "material.joint_normal_stiffness_pa_m")?;
+        positive(m.joint_shear_stiffness_pa_m, "material.joint_shear_stiffness_pa_m")?;
+        check(
+            m.joint_friction.is_finite() && (0.0..=10.0).contains(&m.joint_friction),
+            "material.joint_friction",
+            "must be in [0, 10]",
+        )?;
+        check(m.damping.is_finite() && (0.0..1.0).contains(&m.damping), "material.damping", "must be in [0, 1)")?;
+
+        let s = &self.specimen;
+        positive(s.width_m, "specimen.width_m")?;
+        positive(s.height_m, "specimen.height_m")?;
+        check(s.width_m <= 1.0 && s.height_m <= 1.0, "specimen.width_m", "specimen must fit in 1 m x 1 m")?;
+        positive(s.thickness_m, "specimen.thickness_m")?;
+        check(
+            s.porosity.is_finite() && (0.08..=0.5).contains(&s.porosity),
+            "specimen.porosity",
+            "must be in [0.08, 0.5]",
+        )?;
+        check(
+            s.isotropic_stress_pa.is_finite() && s.isotropic_stress_pa >= 0.0,
+            "specimen.isotropic_stress_pa",
+            "must be >= 0",
+        )?;
+        check(
+            s.radius_factor.is_finite() && (0.5..=20.0).contains(&s.radius_factor),
+            "specimen.radius_factor",
+            "must be in [0.5, 20]",
+        )?;
+        check(
+            s.angle_deg.is_finite() && (0.0..75.0).contains(&s.angle_deg),
+            "specimen.angle_deg",
+            "must be in [0, 75) degrees",
+        )?;
+        positive(s.wavelength_m, "specimen.wavelength_m")?;
+        check(s.secondary_teeth <= 20, "specimen.secondary_teeth", "must be at most 20")?;
+        check(
+            s.secondary_angle_deg.is_finite() && (0.0..75.0).contains(&s.secondary_angle_deg),
+            "specimen.secondary_angle_deg",
+            "must be in [0, 75) degrees",
+        )?;
+        let r_max = m.radius_max_m * s.radius_factor;
+        check(
+            s.width_m >= 20.0 * r_max && s.height_m >= 20.0 * r_max,
+            "specimen.radius_factor",
+            "particles too large for the specimen (need at least 10 diameters across)",
+        )?;
+
+        let l = &self.loading;
+        check(
+            l.normal_stress_pa.is_finite() && l.normal_stress_pa > 0.0 && l.normal_stress_pa <= 100e6,
+            "loading.normal_stress_pa",
+            "must be in (0, 100] MPa",
+        )?;
+        positive(l.shear_velocity_m_s, "loading.shear_velocity_m_s")?;
+        check(l.shear_velocity_m_s <= 10.0, "loading.shear_velocity_m_s", "must be at most 10 m/s")?;
+        positive(l.max_disp_m, "loading.max_disp_m")?;
+        check(l.max_disp_m <= 0.05, "loading.max_disp_m", "must be at most 50 mm")?;
+        positive(l.record_interval_m, "loading.record_interval_m")?;
+        check(
+            l.record_interval_m <= l.max_disp_m,
+            "loading.record_interval_m",
+            "must not exceed max_disp_m",
+        )?;
+        check(
+            l.density_scale.is_finite() && (1.0..=1e6).contains(&l.density_scale),
+            "loading.density_scale",
+            "must be in [1, 1e6]",
+        )?;
+        check(
+            l.timestep_safety.is_finite() && l.timestep_safety > 0.0 && l.timestep_safety <= 1.0,
+            "loading.timestep_safety",
+            "must be in (0, 1]",
+        )?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_resolutions_give_paper_counts() {
+        RunParams::default().validate().unwrap();
+        let f = Resolution::Paper.radius_factor();
+        assert!((f - 1.176).abs() < 0.001, "{f}");
+        assert!((Resolution::Coarse.radius_factor() / f - 4.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_values_name_the_field() {
+        let mut p = RunParams::default();
+        p.specimen.angle_deg = 80.0;
+        assert_eq!(
+            p.validate(),
+            Err(Error::InvalidParameter { name: "specimen.angle_deg", reason: "must be in [0, 75) degrees" })
+        );
+        let mut p = RunParams::default();
+        p.loading.normal_stress_pa = f64::NAN;
+        assert!(matches!(p.validate(), Err(Error::InvalidParameter { name: "loading.normal_stress_pa", .. })));
+        let mut p = RunParams::default();
+        p.loading.normal_stress_pa = -1.0;
+        assert!(p.validate().is_err());
+    }
+}

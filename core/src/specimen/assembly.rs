@@ -1,0 +1,229 @@
+//! From a packing to a jointed specimen in a shear box (paper section 4.3).
+//!
+//! 1. The joint profile splits the particles: each is in the upper or lower block by the
+//!    side its centre lies on ([`JointProfile::is_upper`]).
+//! 2. The shear-box frames are marked ([`crate::boundary::shear_box`]); particles are
+//!    reordered free / upper frame / lower frame, and spatially (rows) within each group
+//!    for memory locality. The order is a pure function of the packing.
+//! 3. Contacts are searched; every same-side pair with a gap of at most
+//!    `bond_gap_ratio * min(R_A, R_B)` gets a parallel bond, every pair across the profile
+//!    a smooth joint. Bond strengths are drawn per bond, in contact order, from a normal
+//!    distribution with the Table 3 mean and standard deviation, truncated at +-2 standard
+//!    deviations (and at 10 % of the mean), from the seeded [`Rng`].
+//! 4. The stable timestep (with density scaling) fixes `dt^2/m` and `dt^2/I` of every particle
+//!    and `dt^2/M` of the upper frame; the CNL target becomes a force.
+
+use crate::boundary::shear_box::{role_of, FrameGeometry};
+use crate::boundary::FrameState;
+use crate::contact::detect;
+use crate::contact::linear::LinearParams;
+use crate::contact::parallel_bond::{BondSpec, BondState};
+use crate::contact::Model;
+use crate::dynamics::timestep;
+use crate::error::{Error, Site};
+use crate::geometry::JointProfile;
+use crate::params::{MaterialParams, RunParams};
+use crate::rng::Rng;
+use crate::units::{convert, Quantity, INV_INERTIA_SHIFT, INV_MASS_SHIFT};
+use crate::world::{Constants, Role, Side, Store, World};
+
+/// What the assembly built.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AssemblyReport {
+    pub particles: u32,
+    pub free: u32,
+    pub upper_frame: u32,
+    pub lower_frame: u32,
+    pub bonds: u32,
+    pub joint_contacts: u32,
+    pub timestep_s: f64,
+    pub density_scale: f64,
+    pub min_radius_m: f64,
+    pub max_radius_m: f64,
+}
+
+fn len(x: f64, name: &'static str) -> Result<i64, Error> {
+    convert::length(x).ok_or(Error::InvalidParameter { name, reason: "length out of range" })
+}
+
+/// Integer constants of the shear test.
+pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<Constants, Error> {
+    let m = &p.material;
+    let t = p.specimen.thickness_m;
+    let kn = 2.0 * t * m.particle_modulus_pa;
+    let frac = |x: f64, name| convert::fraction(x).ok_or(Error::InvalidParameter { name, reason: "out of range" });
+    let coef = |k: f64| libm::round(k * 2.0 * m.bond_radius_multiplier * t) as i64;
+    let tol = (m.bond_gap_ratio * convert::length_m(max_radius) * 1.5).max(0.1 * convert::length_m(min_radius));
+    Ok(Constants {
+        linear: LinearParams {
+            normal_stiffness: libm::round(kn) as i64,
+            shear_stiffness: libm::round(kn / m.particle_stiffness_ratio) as i64,
+            friction: frac(m.particle_friction, "material.particle_friction")?,
+        },
+        joint_friction: frac(m.joint_friction, "material.joint_friction")?,
+        joint_normal_coef: coef(m.joint_normal_stiffness_pa_m),
+        joint_shear_coef: coef(m.joint_shear_stiffness_pa_m),
+        damping: frac(m.damping, "material.damping")?,
+        skin: len(tol, "material.bond_gap_ratio")?,
+        max_radius,
+        periodic: None,
+    })
+}
+
+/// A strength drawn from N(mean, sd) truncated at +-2 sd and at 10 % of the mean.
+pub fn draw_strength(rng: &mut Rng, mean: f64, sd: f64) -> f64 {
+    if sd <= 0.0 {
+        return mean;
+    }
+    loop {
+        // Box-Muller (set-up only; libm keeps it identical on every target).
+        let u1 = rng.unit_f64().max(1e-300);
+        let u2 = rng.unit_f64();
+        let z = libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2);
+        let x = mean + sd * z;
+        if z.abs() <= 2.0 && x >= 0.1 * mean {
+            return x;
+        }
+    }
+}
+
+fn bond_spec(m: &MaterialParams, t: f64, ra: f64, rb: f64, rng: &mut Rng) -> BondSpec {
+    let (tensile, shear) = if m.bonds_unbreakable {
+        (f64::INFINITY, f64::INFINITY)
+    } else {
+        (
+            draw_strength(rng, m.bond_tensile_strength_pa, m.bond_tensile_strength_sd_pa),
+            draw_strength(rng, m.bond_shear_strength_pa, m.bond_shear_strength_sd_pa),
+        )
+    };
+    BondSpec {
+        radius_a_m: ra,
+        radius_b_m: rb,
+        modulus_pa: m.bond_modulus_pa,
+        stiffness_ratio: m.bond_stiffness_ratio,
+        radius_multiplier: m.bond_radius_multiplier,
+        thickness_m: t,
+        tensile_strength_pa: tensile,
+        shear_strength_pa: shear,
+    }
+}
+
+/// Turns the packing in `world` (particles `[0, N)`) into the jointed specimen.
+pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<AssemblyReport, Error> {
+    p.validate()?;
+    let n = world.state.particles as usize;
+    if n == 0 {
+        return Err(Error::InvalidState { reason: "assemble needs a packing" });
+    }
+    let profile = JointProfile::new(&p.specimen)?;
+    let (mut r_min, mut r_max) = (i64::MAX, 0i64);
+    {
+        let sl = world.store.slices();
+        for q in &sl.particles[..n] {
+            r_min = r_min.min(q.radius);
+            r_max = r_max.max(q.radius);
+        }
+    }
+    let sp = &p.specimen;
+    let width = len(sp.width_m, "specimen.width_m")?;
+    let height = len(sp.height_m, "specimen.height_m")?;
+    let r_max_m = convert::length_m(r_max);
+    let geometry = FrameGeometry {
+        width,
+        height,
+        layer: 2 * r_max,
+        side_clearance: profile.primary_height / 2
+            + profile.secondary_height
+            + len((2e-3f64).max(4.0 * r_max_m), "material.radius_max_m")?,
+        mean_y: profile.mean_y,
+    };
+
+    let dt = timestep::stable_timestep(p, convert::length_m(r_min));
+    let mut frame_mass = 0.0;
+    let row = 4 * r_max;
+    let (mut free, mut upper) = (0u32, 0u32);
+    {
+        let sl = world.store.slices();
+        let parts = &mut sl.particles[..n];
+        for q in parts.iter_mut() {
+            q.side = if profile.is_upper(q.pos) { Side::Upper } else { Side::Lower };
+            q.role = role_of(q, &geometry);
+            q.vel = [0, 0];
+            q.spin = 0;
+            q.angle = 0;
+            q.origin = q.pos;
+            let r = convert::length_m(q.radius);
+            let (im, ii) = timestep::coefficients(p, r, dt);
+            let bad = Error::Overflow { quantity: Quantity::Coefficient, step: 0, index: 0, at: Site::Assembly };
+            q.inv_mass = convert::scaled(im, INV_MASS_SHIFT).ok_or(bad)?;
+            q.inv_inertia = convert::scaled(ii, INV_INERTIA_SHIFT).ok_or(bad)?;
+            match q.role {
+                Role::Free => free += 1,
+                Role::UpperFrame => {
+                    upper += 1;
+                    frame_mass += p.material.density_kg_m3 * p.loading.density_scale * core::f64::consts::PI * r * r * sp.thickness_m;
+                }
+                Role::LowerFrame => {}
+            }
+        }
+        // Positions are distinct after relaxation, so the key is a total order.
+        parts.sort_unstable_by_key(|q| (q.role as u8, q.pos[1] / row, q.pos[0], q.pos[1]));
+    }
+
+    world.constants = run_constants(p, r_max, r_min)?;
+    world.profile = Some(profile);
+    let st = &mut world.state;
+    st.free = free;
+    st.upper_frame = upper;
+    st.contacts = 0;
+    st.needs_rebuild = true;
+    st.frame = FrameState {
+        normal_load: convert::force(p.loading.normal_stress_pa * sp.width_m * sp.thickness_m)
+            .ok_or(Error::InvalidParameter { name: "loading.normal_stress_pa", reason: "out of range" })?,
+        normal_load_on: true,
+        inv_mass: if frame_mass > 0.0 { convert::scaled(dt * dt / frame_mass, INV_MASS_SHIFT).unwrap_or(0) } else { 0 },
+        ..FrameState::default()
+    };
+
+    // Contacts, then bonds on the same-side pairs close enough.
+    {
+        let mut sl = world.store.slices();
+        detect::rebuild(&mut sl, &mut world.state, &world.constants, world.profile.as_ref())?;
+    }
+    let mut rng = Rng::new(sp.seed).fork(0xB0D5);
+    let gap_ratio = p.material.bond_gap_ratio;
+    let (mut bonds, mut joints) = (0u32, 0u32);
+    let nc = world.state.contacts as usize;
+    let sl = world.store.slices();
+    for c in sl.contacts[..nc].iter_mut() {
+        let (pa, pb) = (&sl.particles[c.a as usize], &sl.particles[c.b as usize]);
+        if matches!(c.model, Model::Joint(_)) {
+            joints += 1;
+            continue;
+        }
+        let d = [pb.pos[0] - pa.pos[0], pb.pos[1] - pa.pos[1]];
+        let dist = libm::hypot(convert::length_m(d[0]), convert::length_m(d[1]));
+        let (ra, rb) = (convert::length_m(pa.radius), convert::length_m(pb.radius));
+        if dist - ra - rb <= gap_ratio * ra.min(rb) {
+            let spec = bond_spec(&p.material, sp.thickness_m, ra, rb, &mut rng);
+            let bond = BondState::new(&spec).ok_or(Error::InvalidParameter {
+                name: "material.bond_modulus_pa",
+                reason: "bond constants out of the fixed-point range",
+            })?;
+            c.model = Model::Bonded(bond);
+            bonds += 1;
+        }
+    }
+    Ok(AssemblyReport {
+        particles: n as u32,
+        free,
+        upper_frame: upper,
+        lower_frame: n as u32 - free - upper,
+        bonds,
+        joint_contacts: joints,
+        timestep_s: dt,
+        density_scale: p.loading.density_scale,
+        min_radius_m: convert::length_m(r_min),
+        max_radius_m: r_max_m,
+    })
+}

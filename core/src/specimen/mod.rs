@@ -1,0 +1,4 @@
+//! The specimen: a deterministic dense packing, cut into two blocks by the joint profile.
+
+pub mod assembly;
+pub mod packing;

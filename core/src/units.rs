@@ -1,0 +1,242 @@
+//! Fixed-point quantities of the stepping loop.
+//!
+//! Every quantity the time-stepping loop touches is a plain `i64` (or `u64`) holding an
+//! integer count of a fixed binary unit. The unit of *time* is one timestep `dt`: velocities
+//! are stored as displacement per step, angular velocities as rotation per step. The
+//! physical timestep only enters through the per-particle coefficients `dt^2/m` and
+//! `dt^2/I` (computed once at assembly), so the loop needs no multiplication by `dt`.
+//!
+//! | quantity | type | unit of the integer | resolution | range (i64) |
+//! |---|---|---|---|---|
+//! | length, position, displacement, overlap | `i64` | 2^-56 m | 1.4e-17 m | +-128 m |
+//! | velocity | `i64` | 2^-56 m per step | 1.4e-17 m/step | |
+//! | angle, angular velocity | `i64` | 2^-48 rad (per step) | 3.6e-15 rad | |
+//! | force | `i64` | 2^-24 N | 6.0e-8 N | +-5.5e11 N |
+//! | moment | `i64` | 2^-40 N m | 9.1e-13 N m | +-8.4e6 N m |
+//! | stiffness (translational) | `i64` | 1 N/m | 1 N/m (contacts are 1e7..3e10 N/m) | 9.2e18 N/m |
+//! | stiffness (rotational) | `i64` | 2^-16 N m/rad | 1.5e-5 N m/rad | |
+//! | unit vector component | `i64` | 2^-30 | 9.3e-10 | |
+//! | `dt^2/m` | `i64` | 2^-72 m/N | 2.1e-22 m/N (values ~1e-13..1e-10) | |
+//! | `dt^2/I` | `i64` | 2^-48 rad/(N m) | 3.6e-15 (values ~1e-6..1e-3) | |
+//!
+//! Sizing against the worst cases of DESIGN.md section 2: positions to 0.2 m use 2^53.7
+//! units; a per-step increment of 1e-10 m is 7.2e6 units (relative resolution 1.4e-7);
+//! overlaps of 1e-6 m are 7.2e10 units; forces to 1e6 N use 2^43.9 units. The fine length
+//! unit is for the velocity: a force of 1 N on a disc with `dt^2/m = 1e-11 m/N` changes its
+//! velocity by 7.2e5 units per step, so small out-of-balance forces are resolved. Squared
+//! distances (to 2^108) are formed in `u128`. Stiffness to
+//! 3e10 N/m times displacement increments is formed in `i128` before the shift, so the
+//! product cannot overflow, and the narrowing back to `i64` is checked
+//! ([`narrow`]). Force accumulators use wrapping addition: integer addition is
+//! associative and commutative, so any summation order gives the same bits, and the
+//! per-contact forces are bounded far below `i64::MAX / max_contacts_per_particle`.
+
+/// Binary scale of lengths: 1 unit = 2^-56 m.
+pub const LENGTH_SHIFT: u32 = 56;
+/// Binary scale of angles: 1 unit = 2^-48 rad.
+pub const ANGLE_SHIFT: u32 = 48;
+/// Binary scale of forces: 1 unit = 2^-24 N.
+pub const FORCE_SHIFT: u32 = 24;
+/// Binary scale of moments: 1 unit = 2^-40 N m.
+pub const MOMENT_SHIFT: u32 = 40;
+/// Binary scale of rotational stiffness: 1 unit = 2^-16 N m/rad.
+pub const ROT_STIFFNESS_SHIFT: u32 = 16;
+/// Binary scale of unit-vector components: 1.0 = 2^30.
+pub const UNIT_SHIFT: u32 = 30;
+/// 1.0 as a unit-vector component.
+pub const UNIT_ONE: i64 = 1 << UNIT_SHIFT;
+/// Binary scale of `dt^2/m`: 1 unit = 2^-72 m/N.
+pub const INV_MASS_SHIFT: u32 = 72;
+/// Binary scale of `dt^2/I`: 1 unit = 2^-48 rad/(N m).
+pub const INV_INERTIA_SHIFT: u32 = 48;
+/// Binary scale of dimensionless fractions (damping, friction): 1.0 = 2^16.
+pub const FRACTION_SHIFT: u32 = 16;
+/// 1.0 as a fraction.
+pub const FRACTION_ONE: i64 = 1 << FRACTION_SHIFT;
+
+/// A value left the range of its fixed-point type. Carries which quantity overflowed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Overflow(pub Quantity);
+
+/// The physical quantity an [`Overflow`] happened in, for error messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Quantity {
+    Length,
+    Velocity,
+    AngularVelocity,
+    Force,
+    Moment,
+    Stiffness,
+    Coefficient,
+}
+
+/// Narrows an `i128` intermediate to `i64`, reporting overflow instead of wrapping.
+#[inline(always)]
+pub fn narrow(x: i128, q: Quantity) -> Result<i64, Overflow> {
+    i64::try_from(x).map_err(|_| Overflow(q))
+}
+
+/// `(a * b) >> shift` with the product formed in `i128`; arithmetic shift (floor).
+#[inline(always)]
+pub fn mul_shift(a: i64, b: i64, shift: u32, q: Quantity) -> Result<i64, Overflow> {
+    narrow(((a as i128) * (b as i128)) >> shift, q)
+}
+
+/// `(a * b) >> shift` with rounding to nearest (ties toward +inf), product in `i128`.
+///
+/// Used where a floor bias would accumulate step after step (velocity and position
+/// updates): the floor of a shift is biased by half a unit on average.
+#[inline(always)]
+pub fn mul_shift_round(a: i64, b: i64, shift: u32, q: Quantity) -> Result<i64, Overflow> {
+    let p = (a as i128) * (b as i128);
+    narrow((p + (1i128 << (shift - 1))) >> shift, q)
+}
+
+/// Floor of the square root of a `u128`, exact, bit by bit (no floating point).
+///
+/// Used when no good first guess exists; see [`isqrt_near`] for the per-step path.
+pub fn isqrt_u128(n: u128) -> u128 {
+    if n < 2 {
+        return n;
+    }
+    // Newton's iteration from a power of two above the root decreases monotonically
+    // to floor(sqrt(n)) (standard integer Newton; exact, no rounding involved).
+    let bits = 128 - n.leading_zeros();
+    let mut x: u128 = 1u128 << bits.div_ceil(2);
+    loop {
+        let y = (x + n / x) >> 1;
+        if y >= x {
+            return x;
+        }
+        x = y;
+    }
+}
+
+/// Floor of the square root of `n`, starting from `guess` (e.g. last step's distance).
+///
+/// The result is exactly `floor(sqrt(n))` whatever the guess, so it is bit-identical to
+/// [`isqrt_u128`]; the guess only makes it fast: one `i64` division and a one-unit
+/// correction when the distance changed little since the guess was taken.
+#[inline]
+pub fn isqrt_near(n: u128, guess: u64) -> u64 {
+    if guess > 0 {
+        let g = guess as u128;
+        let g2 = g * g;
+        // Linearised correction r ~ g + (n - g^2) / (2g), valid when the change is small.
+        let diff = n as i128 - g2 as i128;
+        if let Ok(d) = i64::try_from(diff) {
+            let two_g = (2 * g) as i64;
+            if two_g > 0 {
+                let mut r = (g as i128 + (d / two_g) as i128).max(0) as u128;
+                // Converge to the exact floor by unit steps (one or two at most here).
+                let mut iterations = 0;
+                while r * r > n && iterations < 8 {
+                    r -= 1;
+                    iterations += 1;
+                }
+                while (r + 1) * (r + 1) <= n && iterations < 8 {
+                    r += 1;
+                    iterations += 1;
+                }
+                if r * r <= n && (r + 1) * (r + 1) > n {
+                    return r as u64;
+                }
+            }
+        }
+    }
+    // Root of a u128 always fits u64.
+    isqrt_u128(n) as u64
+}
+
+/// Conversions between SI floats and the fixed units. Only for set-up and output,
+/// never called from the stepping loop.
+pub mod convert {
+    use super::*;
+
+    #[inline]
+    fn to_raw(x: f64, shift: u32) -> Option<i64> {
+        let scaled = x * libm::ldexp(1.0, shift as i32);
+        if !scaled.is_finite() || scaled.abs() >= 9.2e18 {
+            return None;
+        }
+        Some(libm::round(scaled) as i64)
+    }
+
+    /// Metres to length units; `None` when out of range or not finite.
+    pub fn length(m: f64) -> Option<i64> {
+        to_raw(m, LENGTH_SHIFT)
+    }
+    /// Length units to metres.
+    pub fn length_m(raw: i64) -> f64 {
+        raw as f64 / libm::ldexp(1.0, LENGTH_SHIFT as i32)
+    }
+    /// Newtons to force units.
+    pub fn force(n: f64) -> Option<i64> {
+        to_raw(n, FORCE_SHIFT)
+    }
+    /// Force units to newtons.
+    pub fn force_n(raw: i64) -> f64 {
+        raw as f64 / libm::ldexp(1.0, FORCE_SHIFT as i32)
+    }
+    /// Moment units to N m.
+    pub fn moment_nm(raw: i64) -> f64 {
+        raw as f64 / libm::ldexp(1.0, MOMENT_SHIFT as i32)
+    }
+    /// A fraction (0..=1 typically) to its fixed form.
+    pub fn fraction(x: f64) -> Option<i64> {
+        to_raw(x, FRACTION_SHIFT)
+    }
+    /// A dimensionless ratio at any shift.
+    pub fn scaled(x: f64, shift: u32) -> Option<i64> {
+        to_raw(x, shift)
+    }
+    /// Unit-vector component from a float in [-1, 1].
+    pub fn unit(x: f64) -> Option<i64> {
+        to_raw(x, UNIT_SHIFT)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isqrt_exact_at_edges() {
+        for n in [0u128, 1, 2, 3, 4, 15, 16, 17, u64::MAX as u128, u128::MAX] {
+            let r = isqrt_u128(n);
+            assert!(r * r <= n);
+            assert!(r.checked_add(1).and_then(|r1| r1.checked_mul(r1)).is_none_or(|s| s > n));
+        }
+    }
+
+    #[test]
+    fn isqrt_near_matches_exact_for_any_guess() {
+        let mut x = 0x1234_5678_9abc_def0u64;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let n = (x as u128) * ((x >> 20) as u128 + 1);
+            let exact = isqrt_u128(n) as u64;
+            for guess in [0, 1, exact, exact.saturating_sub(3), exact + 5, exact / 2 + 1, x] {
+                assert_eq!(isqrt_near(n, guess), exact, "n={n} guess={guess}");
+            }
+        }
+    }
+
+    #[test]
+    fn mul_shift_reports_overflow() {
+        assert!(mul_shift(i64::MAX, i64::MAX, 10, Quantity::Force).is_err());
+        assert_eq!(mul_shift(3 << 20, 5, 20, Quantity::Force), Ok(15));
+        assert_eq!(mul_shift_round(3, 1, 1, Quantity::Force), Ok(2));
+        assert_eq!(mul_shift_round(-3, 1, 1, Quantity::Force), Ok(-1));
+    }
+
+    #[test]
+    fn conversions_round_trip() {
+        let raw = convert::length(0.2).unwrap();
+        assert!((convert::length_m(raw) - 0.2).abs() < 1e-14);
+        assert!(convert::length(f64::NAN).is_none());
+        assert!(convert::length(1e9).is_none());
+    }
+}

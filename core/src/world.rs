@@ -1,0 +1,527 @@
+//! The simulated world: particles, contacts, the shear-box frames, and one timestep.
+//!
+//! A step reads top to bottom:
+//!
+//! 1. [`contact::detect::rebuild`] when any particle moved more than half the skin since
+//!    the last neighbour search (cell grid, O(N), contacts kept sorted by `(a, b)`);
+//! 2. the **contact pass**: every contact computes its force from the particle state
+//!    ([`contact_step`]), in parallel chunks;
+//! 3. bond breaks of the step become crack events, in contact order;
+//! 4. the **particle pass**: every free particle gathers its contact forces and is
+//!    integrated ([`crate::dynamics::integrate`]), in parallel chunks;
+//! 5. the **frame pass**: the rigid upper frame gathers its reaction, the CNL load
+//!    sets its vertical motion ([`crate::boundary::cnl_servo`]), the shear velocity its
+//!    horizontal one.
+//!
+//! Storage is provided by the caller through a [`Store`] (no allocation in the core).
+//! Memory: a [`Particle`] is 112 bytes plus 12 bytes of index buffers; a [`Contact`] is
+//! `size_of::<Contact>()` (136 bytes on x86_64) twice (current + merge scratch) plus 8
+//! bytes of adjacency. [`memory_per_particle`] reports the figure for a given contact ratio.
+
+use crate::boundary::FrameState;
+use crate::contact::{self, detect, linear::LinearParams, Contact, Kinematics, Model};
+use crate::error::{Error, Site};
+use crate::exec::Executor;
+use crate::geometry::JointProfile;
+use crate::protocol::cracks::{CrackEvent, CrackTally};
+use crate::state_hash::StateHasher;
+use crate::units::{
+    isqrt_near, mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
+    UNIT_ONE,
+};
+
+/// What a particle belongs to in the shear box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[repr(u8)]
+pub enum Role {
+    /// Moves under its contact forces.
+    Free = 0,
+    /// Part of the rigid upper frame (sheared, normal load applied).
+    UpperFrame = 1,
+    /// Part of the rigid lower frame (held).
+    LowerFrame = 2,
+}
+
+/// Which block a particle belongs to (by the side of the profile its centre lies on).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[repr(u8)]
+pub enum Side {
+    Lower = 0,
+    Upper = 1,
+}
+
+/// One disc. Plain data, integer units of [`crate::units`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Particle {
+    pub pos: [i64; 2],
+    /// Displacement per step.
+    pub vel: [i64; 2],
+    pub angle: i64,
+    /// Rotation per step.
+    pub spin: i64,
+    pub radius: i64,
+    /// `dt^2 / m` (2^-72 m/N).
+    pub inv_mass: i64,
+    /// `dt^2 / I` (2^-48 rad/(N m)).
+    pub inv_inertia: i64,
+    /// Position at the last neighbour search.
+    pub anchor: [i64; 2],
+    /// Position when the specimen was assembled (reference of the smooth joint).
+    pub origin: [i64; 2],
+    pub role: Role,
+    pub side: Side,
+}
+
+impl Particle {
+    /// A resting disc at `pos`.
+    pub fn at(pos: [i64; 2], radius: i64) -> Self {
+        Particle {
+            pos,
+            vel: [0; 2],
+            angle: 0,
+            spin: 0,
+            radius,
+            inv_mass: 0,
+            inv_inertia: 0,
+            anchor: pos,
+            origin: pos,
+            role: Role::Free,
+            side: Side::Lower,
+        }
+    }
+}
+
+/// Mutable views of every buffer the world works in.
+pub struct Slices<'a> {
+    pub particles: &'a mut [Particle],
+    pub contacts: &'a mut [Contact],
+    /// Merge target of the neighbour search; same capacity as `contacts`.
+    pub scratch: &'a mut [Contact],
+    /// Cell grid: `cells + 1` start offsets.
+    pub cell_start: &'a mut [u32],
+    /// Cell grid: particle indices sorted by cell; capacity = particles.
+    pub cell_items: &'a mut [u32],
+    /// Per particle: start of its entries in `adjacency`; capacity = particles + 1.
+    pub adjacency_start: &'a mut [u32],
+    /// Contact index << 1 | (particle is `b`); capacity = 2 x contacts.
+    pub adjacency: &'a mut [u32],
+    /// Crack events not yet taken by the caller.
+    pub cracks: &'a mut [CrackEvent],
+}
+
+/// Caller-provided storage (host: `Vec`s; firmware: static arrays).
+pub trait Store {
+    fn slices(&mut self) -> Slices<'_>;
+}
+
+/// Integer constants of the stepping loop, compiled from [`crate::params::RunParams`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Constants {
+    pub linear: LinearParams,
+    /// Smooth-joint friction (2^16 fraction).
+    pub joint_friction: i64,
+    /// `k_nj 2 lambda t` and `k_sj 2 lambda t` (N/m per metre of min radius): a new joint
+    /// gets stiffness `coef * min(R_A, R_B)`.
+    pub joint_normal_coef: i64,
+    pub joint_shear_coef: i64,
+    /// Local damping coefficient (2^16 fraction).
+    pub damping: i64,
+    /// Neighbour-search margin (length units).
+    pub skin: i64,
+    /// Largest particle radius (length units).
+    pub max_radius: i64,
+    /// Periodic box (packing only).
+    pub periodic: Option<[i64; 2]>,
+}
+
+/// Counters and bookkeeping of a world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct WorldState {
+    pub step: u64,
+    pub particles: u32,
+    /// Particles `[0, free)` are free, `[free, free + upper_frame)` the upper frame, the
+    /// rest the lower frame.
+    pub free: u32,
+    pub upper_frame: u32,
+    pub contacts: u32,
+    pub needs_rebuild: bool,
+    pub rebuilds: u64,
+    pub frame: FrameState,
+    pub cracks: CrackTally,
+    /// Crack events in the buffer, not yet drained.
+    pub pending_cracks: u32,
+}
+
+/// A world over a store.
+pub struct World<S: Store> {
+    pub store: S,
+    pub constants: Constants,
+    pub profile: Option<JointProfile>,
+    pub state: WorldState,
+}
+
+/// Result of a contact-pass chunk: bonds broken and the first overflow (by index).
+#[derive(Clone, Copy, Debug, Default)]
+struct ContactOutcome {
+    breaks: u32,
+    error: Option<(u32, Quantity)>,
+}
+
+fn first_error(a: Option<(u32, Quantity)>, b: Option<(u32, Quantity)>) -> Option<(u32, Quantity)> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(if x.0 <= y.0 { x } else { y }),
+        (x, None) => x,
+        (None, y) => y,
+    }
+}
+
+/// Result of a particle-pass chunk.
+#[derive(Clone, Copy, Debug, Default)]
+struct ParticleOutcome {
+    max_disp2: u128,
+    error: Option<(u32, Quantity)>,
+}
+
+/// Unit vector of `d` (length `dist`), with one division.
+#[inline(always)]
+pub fn unit_vector(d: [i64; 2], dist: u64) -> [i64; 2] {
+    if dist == 0 {
+        return [UNIT_ONE, 0];
+    }
+    let shift = (64 - dist.leading_zeros()).saturating_sub(31);
+    let ds = (dist >> shift) as i64;
+    let inv = (1i64 << 61) / ds;
+    let nx = ((d[0] >> shift) as i128 * inv as i128) >> 31;
+    let ny = ((d[1] >> shift) as i128 * inv as i128) >> 31;
+    [nx as i64, ny as i64]
+}
+
+/// Centre-to-centre vector from `a` to `b`, with the minimum image in a periodic box.
+#[inline(always)]
+pub fn separation(a: [i64; 2], b: [i64; 2], periodic: Option<[i64; 2]>) -> [i64; 2] {
+    let mut d = [b[0].wrapping_sub(a[0]), b[1].wrapping_sub(a[1])];
+    if let Some(bx) = periodic {
+        for k in 0..2 {
+            if d[k] > bx[k] / 2 {
+                d[k] -= bx[k];
+            } else if d[k] < -bx[k] / 2 {
+                d[k] += bx[k];
+            }
+        }
+    }
+    d
+}
+
+const R_TIMES_F_TO_MOMENT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
+
+/// One contact, one step: kinematics, model update, force and moments.
+/// Returns `true` when a bond broke.
+#[inline]
+pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> Result<bool, Overflow> {
+    let pa = &particles[c.a as usize];
+    let pb = &particles[c.b as usize];
+    let d = separation(pa.pos, pb.pos, k.periodic);
+    let r_sum = pa.radius + pb.radius;
+    let dist2 = (d[0] as i128 * d[0] as i128 + d[1] as i128 * d[1] as i128) as u128;
+    let bonded = c.is_bonded();
+    if !bonded && dist2 >= (r_sum as i128 * r_sum as i128) as u128 {
+        // Out of touch: no force; history of unbonded models is cleared.
+        c.shear_force = 0;
+        if let Model::Joint(j) = &mut c.model {
+            j.normal_disp = 0;
+            j.shear_force = 0;
+        }
+        c.force = [0, 0];
+        c.moment = [0, 0];
+        c.last_distance = 0;
+        return Ok(false);
+    }
+    let dist = isqrt_near(dist2, c.last_distance);
+    c.last_distance = dist;
+    let normal = unit_vector(d, dist);
+    let rel_velocity = [pb.vel[0].wrapping_sub(pa.vel[0]), pb.vel[1].wrapping_sub(pa.vel[1])];
+    let t = [-normal[1], normal[0]];
+    let roll = mul_shift(pa.spin, pa.radius, ANGLE_SHIFT, Quantity::Velocity)?
+        .wrapping_add(mul_shift(pb.spin, pb.radius, ANGLE_SHIFT, Quantity::Velocity)?);
+    let kin = Kinematics {
+        normal,
+        overlap: r_sum - dist as i64,
+        rel_velocity,
+        rel_displacement: [
+            (pb.pos[0].wrapping_sub(pb.origin[0])).wrapping_sub(pa.pos[0].wrapping_sub(pa.origin[0])),
+            (pb.pos[1].wrapping_sub(pb.origin[1])).wrapping_sub(pa.pos[1].wrapping_sub(pa.origin[1])),
+        ],
+        d_normal: -contact::dot_unit(rel_velocity, normal),
+        d_shear: contact::dot_unit(rel_velocity, t).wrapping_sub(roll),
+        d_rotation: pb.spin.wrapping_sub(pa.spin),
+        radius_a: pa.radius,
+        radius_b: pb.radius,
+    };
+    let mut broke = false;
+    let (f_n, f_s, bond_moment) = match &mut c.model {
+        Model::Joint(j) => {
+            let f = j.update(&kin, k.joint_friction)?;
+            c.force = f;
+            c.moment = [0, 0];
+            return Ok(false);
+        }
+        Model::Linear => {
+            let (f_n, f_s) = contact::linear::update(&mut c.shear_force, &kin, &k.linear)?;
+            (f_n, f_s, 0)
+        }
+        Model::Bonded(bond) => {
+            let outcome = bond.update(&kin)?;
+            let (bn, bs, bm) = (bond.normal_force, bond.shear_force, bond.moment);
+            let (f_n, f_s) = contact::linear::update(&mut c.shear_force, &kin, &k.linear)?;
+            match outcome {
+                None => (
+                    narrow(f_n as i128 + bn as i128, Quantity::Force)?,
+                    narrow(f_s as i128 + bs as i128, Quantity::Force)?,
+                    bm,
+                ),
+                Some(kind) => {
+                    c.model = Model::Linear;
+                    c.broke = Some(kind);
+                    broke = true;
+                    (f_n, f_s, 0)
+                }
+            }
+        }
+    };
+    c.force = contact::compose(normal, f_n, f_s)?;
+    let m_a = mul_shift(-pa.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
+    let m_b = mul_shift(-pb.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
+    c.moment = [m_a.wrapping_sub(bond_moment), m_b.wrapping_add(bond_moment)];
+    Ok(broke)
+}
+
+/// Sum of contact forces and moments on particle `i` (wrapping: order-free, exact).
+#[inline(always)]
+pub fn gather(i: usize, contacts: &[Contact], adjacency_start: &[u32], adjacency: &[u32]) -> ([i64; 2], i64) {
+    let mut f = [0i64; 2];
+    let mut m = 0i64;
+    let (s, e) = (adjacency_start[i] as usize, adjacency_start[i + 1] as usize);
+    for &entry in &adjacency[s..e] {
+        let c = &contacts[(entry >> 1) as usize];
+        if entry & 1 == 1 {
+            f[0] = f[0].wrapping_add(c.force[0]);
+            f[1] = f[1].wrapping_add(c.force[1]);
+            m = m.wrapping_add(c.moment[1]);
+        } else {
+            f[0] = f[0].wrapping_sub(c.force[0]);
+            f[1] = f[1].wrapping_sub(c.force[1]);
+            m = m.wrapping_add(c.moment[0]);
+        }
+    }
+    (f, m)
+}
+
+impl<S: Store> World<S> {
+    /// An empty world over `store`.
+    pub fn new(store: S, constants: Constants) -> Self {
+        World {
+            store,
+            constants,
+            profile: None,
+            state: WorldState {
+                step: 0,
+                particles: 0,
+                free: 0,
+                upper_frame: 0,
+                contacts: 0,
+                needs_rebuild: true,
+                rebuilds: 0,
+                frame: FrameState::default(),
+                cracks: CrackTally::default(),
+                pending_cracks: 0,
+            },
+        }
+    }
+
+    /// Runs one timestep.
+    pub fn step<E: Executor>(&mut self, exec: &E) -> Result<(), Error> {
+        let step = self.state.step;
+        if self.state.needs_rebuild {
+            let mut s = self.store.slices();
+            detect::rebuild(&mut s, &mut self.state, &self.constants, self.profile.as_ref())?;
+        }
+        let k = self.constants;
+        let s = self.store.slices();
+        let n_contacts = self.state.contacts as usize;
+        let n_free = self.state.free as usize;
+        let particles: &[Particle] = s.particles;
+
+        // 2. Contact pass.
+        let outcome = exec.map_reduce(
+            &mut s.contacts[..n_contacts],
+            |offset, chunk| {
+                let mut out = ContactOutcome::default();
+                for (j, c) in chunk.iter_mut().enumerate() {
+                    match contact_step(c, particles, &k) {
+                        Ok(true) => out.breaks += 1,
+                        Ok(false) => {}
+                        Err(Overflow(q)) => out.error = first_error(out.error, Some(((offset + j) as u32, q))),
+                    }
+                }
+                out
+            },
+            |x, y| ContactOutcome { breaks: x.breaks + y.breaks, error: first_error(x.error, y.error) },
+            ContactOutcome::default(),
+        );
+        if let Some((index, quantity)) = outcome.error {
+            return Err(Error::Overflow { quantity, step, index, at: Site::Contact });
+        }
+
+        // 3. Crack events, in contact order.
+        if outcome.breaks > 0 {
+            crate::protocol::cracks::collect(
+                &mut s.contacts[..n_contacts],
+                particles,
+                s.cracks,
+                &mut self.state,
+                self.profile.as_ref(),
+                &k,
+            )?;
+        }
+
+        // 4. Particle pass over the free particles.
+        let contacts: &[Contact] = s.contacts;
+        let (adj_start, adj): (&[u32], &[u32]) = (s.adjacency_start, s.adjacency);
+        let damping = k.damping;
+        // Damping reference of the upper block: the frame's shear velocity and its steady
+        // (smoothed) climbing rate; see dynamics::integrate.
+        let upper_reference = [self.state.frame.velocity[0], self.state.frame.smoothed_vertical_velocity];
+        let outcome = exec.map_reduce(
+            &mut s.particles[..n_free],
+            |offset, chunk| {
+                let mut out = ParticleOutcome::default();
+                for (j, p) in chunk.iter_mut().enumerate() {
+                    let (f, m) = gather(offset + j, contacts, adj_start, adj);
+                    let reference = if p.side == Side::Upper { upper_reference } else { [0, 0] };
+                    match crate::dynamics::integrate::advance(p, f, m, damping, reference) {
+                        Ok(d2) => out.max_disp2 = out.max_disp2.max(d2),
+                        Err(Overflow(q)) => out.error = first_error(out.error, Some(((offset + j) as u32, q))),
+                    }
+                }
+                out
+            },
+            |x, y| ParticleOutcome { max_disp2: x.max_disp2.max(y.max_disp2), error: first_error(x.error, y.error) },
+            ParticleOutcome::default(),
+        );
+        if let Some((index, quantity)) = outcome.error {
+            return Err(Error::Overflow { quantity, step, index, at: Site::Particle });
+        }
+
+        // 5. Frame pass.
+        let frame_range = n_free..n_free + self.state.upper_frame as usize;
+        let frame_disp2 =
+            crate::boundary::shear_box::advance_upper_frame(&mut s.particles[..], frame_range, contacts, adj_start, adj, &mut self.state.frame, damping)
+                .map_err(|Overflow(quantity)| Error::Overflow { quantity, step, index: 0, at: Site::Boundary })?;
+
+        let half_skin = (k.skin / 2) as i128;
+        let limit = (half_skin * half_skin) as u128;
+        if outcome.max_disp2 > limit || frame_disp2 > limit {
+            self.state.needs_rebuild = true;
+        }
+        self.state.step += 1;
+        Ok(())
+    }
+
+    /// Runs `n` steps.
+    pub fn run<E: Executor>(&mut self, exec: &E, n: u64) -> Result<(), Error> {
+        for _ in 0..n {
+            self.step(exec)?;
+        }
+        Ok(())
+    }
+
+    /// Hash of the full integer state (particles, contacts, frame, counters).
+    pub fn state_hash(&mut self) -> u64 {
+        let st = self.state;
+        let s = self.store.slices();
+        let mut h = StateHasher::default();
+        h.u64(st.step);
+        h.u32(st.particles);
+        h.u32(st.contacts);
+        for p in &s.particles[..st.particles as usize] {
+            for v in [p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.angle, p.spin, p.radius] {
+                h.i64(v);
+            }
+            h.u8(p.role as u8);
+            h.u8(p.side as u8);
+        }
+        for c in &s.contacts[..st.contacts as usize] {
+            h.u32(c.a);
+            h.u32(c.b);
+            h.i64(c.shear_force);
+            h.i64(c.force[0]);
+            h.i64(c.force[1]);
+            h.i64(c.moment[0]);
+            h.i64(c.moment[1]);
+            match c.model {
+                Model::Linear => h.u8(0),
+                Model::Bonded(b) => {
+                    h.u8(1);
+                    for v in [b.normal_force, b.shear_force, b.moment, b.tensile_capacity, b.shear_capacity] {
+                        h.i64(v);
+                    }
+                }
+                Model::Joint(j) => {
+                    h.u8(2);
+                    for v in [j.normal_disp, j.shear_force, j.normal[0], j.normal[1]] {
+                        h.i64(v);
+                    }
+                }
+            }
+        }
+        st.frame.hash_into(&mut h);
+        h.u64(st.cracks.tensile);
+        h.u64(st.cracks.shear);
+        h.finish()
+    }
+
+    /// Sum over all particles of the contact forces they receive (force units). Newton's
+    /// third law makes this exactly zero in the integer state.
+    pub fn net_contact_force(&mut self) -> [i64; 2] {
+        let n = self.state.particles as usize;
+        let s = self.store.slices();
+        let mut total = [0i64; 2];
+        for i in 0..n {
+            let (f, _) = gather(i, s.contacts, s.adjacency_start, s.adjacency);
+            total[0] = total[0].wrapping_add(f[0]);
+            total[1] = total[1].wrapping_add(f[1]);
+        }
+        total
+    }
+
+    /// Bonds still intact.
+    pub fn intact_bonds(&mut self) -> u32 {
+        let n = self.state.contacts as usize;
+        let s = self.store.slices();
+        s.contacts[..n].iter().filter(|c| c.is_bonded()).count() as u32
+    }
+
+    /// Contacts currently of the smooth-joint kind.
+    pub fn joint_contacts(&mut self) -> u32 {
+        let n = self.state.contacts as usize;
+        let s = self.store.slices();
+        s.contacts[..n].iter().filter(|c| matches!(c.model, Model::Joint(_))).count() as u32
+    }
+
+    /// Moves the crack events out of the buffer, in order.
+    pub fn drain_cracks(&mut self, mut sink: impl FnMut(&CrackEvent)) {
+        let n = self.state.pending_cracks as usize;
+        let s = self.store.slices();
+        for e in &s.cracks[..n] {
+            sink(e);
+        }
+        self.state.pending_cracks = 0;
+    }
+}
+
+/// Bytes of storage per particle for a given contacts-per-particle ratio.
+pub fn memory_per_particle(contacts_per_particle: f64) -> f64 {
+    let particle = core::mem::size_of::<Particle>() + 3 * core::mem::size_of::<u32>();
+    let contact = 2 * core::mem::size_of::<Contact>() + 2 * core::mem::size_of::<u32>();
+    particle as f64 + contacts_per_particle * contact as f64
+}

@@ -1,0 +1,52 @@
+//! Run configuration: TOML files with the sections of [`RunParams`] in SI units.
+//!
+//! ```toml
+//! [material]            # paper Tables 3 and 4
+//! particle_friction = 0.5
+//! [specimen]
+//! angle_deg = 30.0
+//! [loading]
+//! normal_stress_pa = 2.0e6
+//! ```
+//!
+//! Unknown keys are errors (with line and column), so a typo never silently falls back
+//! to a default.
+
+use crate::UsageError;
+use rockjoint_core::params::RunParams;
+use std::path::Path;
+
+/// Reads a TOML configuration file.
+pub fn load(path: &Path) -> Result<RunParams, UsageError> {
+    let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("{}: cannot read: {e}", path.display())))?;
+    parse(&text).map_err(|e| UsageError(format!("{}: {e}", path.display())))
+}
+
+/// Parses TOML text (errors name line and column).
+pub fn parse(text: &str) -> Result<RunParams, String> {
+    toml::from_str::<RunParams>(text).map_err(|e| {
+        let mut msg = e.message().to_string();
+        if let Some(span) = e.span() {
+            let line = text[..span.start].matches('\n').count() + 1;
+            let col = span.start - text[..span.start].rfind('\n').map_or(0, |i| i + 1) + 1;
+            msg = format!("line {line}, column {col}: {msg}");
+        }
+        msg
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unknown_keys_and_bad_types_are_located() {
+        let err = parse("[specimen]\nangle_deg = 30.0\nangel = 2\n").unwrap_err();
+        assert!(err.contains("line 3"), "{err}");
+        let err = parse("[loading]\nnormal_stress_pa = \"two\"\n").unwrap_err();
+        assert!(err.contains("line 2"), "{err}");
+        let p = parse("[specimen]\nangle_deg = 30.0\n").unwrap();
+        assert_eq!(p.specimen.angle_deg, 30.0);
+        assert_eq!(p.material.joint_friction, 0.3, "defaults fill the rest");
+    }
+}

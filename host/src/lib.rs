@@ -1,0 +1,17 @@
+//! rockjoint host: the command-line tool around `rockjoint-core`.
+//!
+//! - [`sim`]: building specimens (with the packing cache) and driving protocols;
+//! - [`shear`]: the `shear` subcommand (direct shear under CNL);
+//! - [`io`]: configuration, output directories, CSV/JSON/SVG writers, the packing cache;
+//! - [`store`], [`exec`]: heap storage and the rayon executor for the core.
+
+pub mod exec;
+pub mod io;
+pub mod shear;
+pub mod sim;
+pub mod store;
+
+/// Errors the user must fix (bad arguments, bad files): exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);

@@ -1,0 +1,358 @@
+//! `rockjoint shear`: a CNL direct shear test of a two-order asperity joint (paper 4.3).
+//!
+//! Writes into `--out DIR`: `curve.csv` (a row every `record_interval` of shear
+//! displacement), `cracks.csv` (one row per broken bond), `summary.json`, and `curve.svg`
+//! (shear stress and dilation against shear displacement).
+
+use crate::exec::Rayon;
+use crate::io::output::OutputDir;
+use crate::io::packing_cache::PackingCache;
+use crate::io::plot::{self, Panel, Series};
+use crate::sim::{build_specimen, Specimen};
+use crate::UsageError;
+use clap::Args;
+use plotters::style::RGBColor;
+use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::protocol::cracks::CrackEvent;
+use rockjoint_core::protocol::direct::{CurvePoint, DirectShear, Event};
+use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
+use rockjoint_core::contact::BreakKind;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options shared by the commands that build a specimen.
+#[derive(Args, Debug, Clone)]
+pub struct SpecimenArgs {
+    /// Primary asperity angle i_w in degrees, 0 <= a < 75 (0 = planar joint).
+    #[arg(long)]
+    pub angle: Option<f64>,
+    /// Constant normal stress in MPa (> 0).
+    #[arg(long = "normal-stress")]
+    pub normal_stress: Option<f64>,
+    /// coarse (~1/16 of the paper's 20,316 particles), medium (~1/4), paper, or a radius factor.
+    #[arg(long)]
+    pub resolution: Option<String>,
+    /// Seed of the packing and of the bond-strength scatter.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// TOML file with any parameter of DESIGN.md section 3 (defaults: paper Tables 3-4).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Where generated packings are cached (default: ~/.cache/rockjoint).
+    #[arg(long = "cache-dir")]
+    pub cache_dir: Option<PathBuf>,
+    /// Do not read or write the packing cache.
+    #[arg(long = "no-cache")]
+    pub no_cache: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ShearArgs {
+    #[command(flatten)]
+    pub specimen: SpecimenArgs,
+    /// Shear displacement at which the test stops, in mm (default 10).
+    #[arg(long = "max-disp-mm")]
+    pub max_disp_mm: Option<f64>,
+    /// Output directory (must be new or empty unless --force).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace the results in an existing non-empty --out directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Parses `--resolution`.
+pub fn parse_resolution(s: &str) -> Result<(f64, String), UsageError> {
+    let named = match s {
+        "coarse" => Some(Resolution::Coarse),
+        "medium" => Some(Resolution::Medium),
+        "paper" => Some(Resolution::Paper),
+        _ => None,
+    };
+    if let Some(r) = named {
+        return Ok((r.radius_factor(), r.name().to_string()));
+    }
+    match s.parse::<f64>() {
+        Ok(f) if f.is_finite() && (0.5..=20.0).contains(&f) => Ok((f, format!("factor {f}"))),
+        _ => Err(UsageError(format!(
+            "--resolution: expected coarse, medium, paper or a radius factor in [0.5, 20], got `{s}`"
+        ))),
+    }
+}
+
+impl SpecimenArgs {
+    /// The run parameters: defaults, then `--config`, then the flags.
+    pub fn params(&self) -> Result<(RunParams, String), UsageError> {
+        let mut p = match &self.config {
+            Some(path) => crate::io::config::load(path)?,
+            None => RunParams::default(),
+        };
+        let mut resolution = "medium".to_string();
+        if let Some(a) = self.angle {
+            if !(a.is_finite() && (0.0..75.0).contains(&a)) {
+                return Err(UsageError(format!("--angle: must be in [0, 75) degrees, got {a}")));
+            }
+            p.specimen.angle_deg = a;
+        }
+        if let Some(s) = self.normal_stress {
+            if !(s.is_finite() && s > 0.0 && s <= 100.0) {
+                return Err(UsageError(format!("--normal-stress: must be in (0, 100] MPa, got {s}")));
+            }
+            p.loading.normal_stress_pa = s * 1e6;
+        }
+        if let Some(r) = &self.resolution {
+            let (f, name) = parse_resolution(r)?;
+            p.specimen.radius_factor = f;
+            resolution = name;
+        } else if self.config.is_some() {
+            resolution = format!("factor {}", p.specimen.radius_factor);
+        }
+        if let Some(seed) = self.seed {
+            p.specimen.seed = seed;
+        }
+        if self.threads == Some(0) {
+            return Err(UsageError("--threads: must be at least 1".into()));
+        }
+        Ok((p, resolution))
+    }
+
+    pub fn cache(&self) -> Option<PackingCache> {
+        if self.no_cache {
+            None
+        } else {
+            Some(PackingCache::new(self.cache_dir.clone().unwrap_or_else(PackingCache::default_dir)))
+        }
+    }
+}
+
+/// Everything a direct shear run produced.
+pub struct ShearResult {
+    pub curve: Vec<CurvePoint>,
+    pub cracks: Vec<CrackEvent>,
+    pub consolidation_steps: u64,
+    pub consolidation_converged: bool,
+    pub state_hash: u64,
+    pub steps: u64,
+    pub peak_mpa: f64,
+    pub residual_mpa: f64,
+}
+
+/// Runs the direct shear protocol on a specimen, reporting progress in mm.
+pub fn run_direct(spec: &mut Specimen, p: &RunParams, exec: &Rayon, mut progress: impl FnMut(f64)) -> anyhow::Result<ShearResult> {
+    let mut protocol = DirectShear::new(p, spec.assembly.timestep_s)?;
+    let world = &mut spec.world;
+    let mut curve = Vec::new();
+    let mut cracks = Vec::new();
+    let (mut consolidation_steps, mut consolidation_converged) = (0, false);
+    loop {
+        let event = protocol.advance(world, exec)?;
+        world.drain_cracks(|e| cracks.push(*e));
+        match event {
+            Event::Consolidated { steps, converged } => {
+                consolidation_steps = steps;
+                consolidation_converged = converged;
+            }
+            Event::Point(pt) => {
+                progress(mm(pt.shear_disp));
+                curve.push(pt);
+            }
+            Event::Finished => break,
+        }
+    }
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    let tau: Vec<(f64, f64)> = curve.iter().map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6)).collect();
+    let (peak_mpa, residual_mpa) = peak_and_residual(&tau).unwrap_or((f64::NAN, f64::NAN));
+    Ok(ShearResult {
+        curve,
+        cracks,
+        consolidation_steps,
+        consolidation_converged,
+        state_hash: world.state_hash(),
+        steps: world.state.step,
+        peak_mpa,
+        residual_mpa,
+    })
+}
+
+/// The summary written to `summary.json`.
+#[derive(serde::Serialize, serde::Deserialize, Debug)]
+pub struct Summary {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    pub peak_mpa: f64,
+    pub residual_mpa: f64,
+    pub residual_rule: String,
+    pub cracks_tensile: u64,
+    pub cracks_shear: u64,
+    pub cracks_subordinate: u64,
+    pub cracks_primary: u64,
+    pub cracks_bulk: u64,
+    pub particles: u32,
+    pub bonds: u32,
+    pub joint_contacts: u32,
+    pub steps: u64,
+    pub consolidation_steps: u64,
+    pub consolidation_converged: bool,
+    pub timestep_s: f64,
+    pub density_scale: f64,
+    pub shear_velocity_m_s: f64,
+    pub resolution: String,
+    pub radius_factor: f64,
+    pub porosity: f64,
+    pub packing_cached: bool,
+    pub seed: u64,
+    pub threads: usize,
+    pub memory_bytes: usize,
+    pub state_hash: String,
+    pub elapsed_s: f64,
+    pub params: RunParams,
+}
+
+fn kind_name(k: BreakKind) -> &'static str {
+    match k {
+        BreakKind::Tensile => "tensile",
+        BreakKind::Shear => "shear",
+    }
+}
+
+/// CSV of the curve.
+pub fn curve_csv(curve: &[CurvePoint], p: &RunParams) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["shear_disp_mm", "shear_stress_mpa", "normal_disp_mm", "cracks_tensile", "cracks_shear", "normal_stress_mpa"])?;
+    let (wd, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    for c in curve {
+        w.write_record([
+            format!("{:.6}", mm(c.shear_disp)),
+            format!("{:.6}", stress_pa(c.shear_force, wd, t) * 1e-6),
+            format!("{:.6}", mm(c.normal_disp)),
+            c.cracks_tensile.to_string(),
+            c.cracks_shear.to_string(),
+            format!("{:.6}", stress_pa(c.normal_force, wd, t) * 1e-6),
+        ])?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// CSV of the cracks.
+pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["step", "x_mm", "y_mm", "angle_deg", "kind", "region"])?;
+    for e in cracks {
+        // Crack plane is perpendicular to the bond axis; angle in [0, 180).
+        let angle = (f64::atan2(e.normal[0] as f64, -(e.normal[1] as f64)).to_degrees() + 360.0) % 180.0;
+        w.write_record([
+            e.step.to_string(),
+            format!("{:.4}", mm(e.pos[0])),
+            format!("{:.4}", mm(e.pos[1])),
+            format!("{angle:.2}"),
+            kind_name(e.kind).to_string(),
+            e.region.name().to_string(),
+        ])?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// SVG of shear stress and dilation against shear displacement.
+pub fn curve_svg(curve: &[CurvePoint], p: &RunParams, title: &str) -> anyhow::Result<String> {
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    let tau: Vec<(f64, f64)> = curve.iter().map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6)).collect();
+    let dil: Vec<(f64, f64)> = curve.iter().map(|c| (mm(c.shear_disp), mm(c.normal_disp))).collect();
+    plot::stacked(
+        title,
+        "shear displacement (mm)",
+        &[
+            Panel { y_label: "shear stress (MPa)", series: vec![Series { label: "DEM", points: &tau, color: RGBColor(200, 40, 40) }] },
+            Panel { y_label: "dilation (mm)", series: vec![Series { label: "DEM", points: &dil, color: RGBColor(30, 90, 200) }] },
+        ],
+    )
+}
+
+/// The `shear` subcommand.
+pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
+    let (mut p, resolution) = args.specimen.params()?;
+    if let Some(d) = args.max_disp_mm {
+        if !(d.is_finite() && d > 0.0 && d <= 50.0) {
+            return Err(UsageError(format!("--max-disp-mm: must be in (0, 50] mm, got {d}")).into());
+        }
+        p.loading.max_disp_m = d * 1e-3;
+    }
+    p.validate().map_err(|e| UsageError(e.to_string()))?;
+    let out = OutputDir::check(&args.out, args.force)?;
+    let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;
+    let started = Instant::now();
+
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some((p.loading.max_disp_m * 1e6) as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} um  {elapsed_precise} eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message("packing");
+    let cache = args.specimen.cache();
+    let mut spec = build_specimen(&p, &exec, cache.as_ref())?;
+    bar.set_message("shearing");
+    let result = run_direct(&mut spec, &p, &exec, |d| bar.set_position((d * 1e3) as u64))?;
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+
+    let tally = spec.world.state.cracks;
+    let summary = Summary {
+        angle_deg: p.specimen.angle_deg,
+        normal_stress_mpa: p.loading.normal_stress_pa * 1e-6,
+        peak_mpa: result.peak_mpa,
+        residual_mpa: result.residual_mpa,
+        residual_rule: "mean shear stress over the last 20% of the shear displacement".into(),
+        cracks_tensile: tally.tensile,
+        cracks_shear: tally.shear,
+        cracks_subordinate: tally.by_region[0],
+        cracks_primary: tally.by_region[1],
+        cracks_bulk: tally.by_region[2],
+        particles: spec.assembly.particles,
+        bonds: spec.assembly.bonds,
+        joint_contacts: spec.assembly.joint_contacts,
+        steps: result.steps,
+        consolidation_steps: result.consolidation_steps,
+        consolidation_converged: result.consolidation_converged,
+        timestep_s: spec.assembly.timestep_s,
+        density_scale: spec.assembly.density_scale,
+        shear_velocity_m_s: p.loading.shear_velocity_m_s,
+        resolution,
+        radius_factor: p.specimen.radius_factor,
+        porosity: spec.packing.porosity,
+        packing_cached: spec.cached,
+        seed: p.specimen.seed,
+        threads: exec.threads(),
+        memory_bytes: spec.store_bytes,
+        state_hash: format!("{:016x}", result.state_hash),
+        elapsed_s: elapsed,
+        params: p,
+    };
+    out.create()?;
+    out.write("curve.csv", &curve_csv(&result.curve, &p)?)?;
+    out.write("cracks.csv", &cracks_csv(&result.cracks)?)?;
+    let title = format!(
+        "CNL direct shear: i_w = {} deg, sigma_n = {} MPa",
+        p.specimen.angle_deg,
+        p.loading.normal_stress_pa * 1e-6
+    );
+    out.write("curve.svg", curve_svg(&result.curve, &p, &title)?.as_bytes())?;
+    out.write("summary.json", serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    println!(
+        "peak {:.3} MPa, residual {:.3} MPa, cracks {} tensile / {} shear, {} particles, {} steps, {:.1} s, state {}",
+        summary.peak_mpa,
+        summary.residual_mpa,
+        summary.cracks_tensile,
+        summary.cracks_shear,
+        summary.particles,
+        summary.steps,
+        summary.elapsed_s,
+        summary.state_hash
+    );
+    println!("results in {}", out.path().display());
+    Ok(())
+}
