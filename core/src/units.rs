@@ -119,28 +119,29 @@ pub fn isqrt_u128(n: u128) -> u128 {
 /// correction when the distance changed little since the guess was taken.
 #[inline]
 pub fn isqrt_near(n: u128, guess: u64) -> u64 {
-    if guess > 0 {
+    // Roots of squared lengths below 2^124 are below 2^62, so the fast path never needs
+    // more and all its products stay inside u128.
+    if guess > 0 && guess < (1 << 62) && n < (1u128 << 124) {
         let g = guess as u128;
-        let g2 = g * g;
-        // Linearised correction r ~ g + (n - g^2) / (2g), valid when the change is small.
-        let diff = n as i128 - g2 as i128;
-        if let Ok(d) = i64::try_from(diff) {
-            let two_g = (2 * g) as i64;
-            if two_g > 0 {
-                let mut r = (g as i128 + (d / two_g) as i128).max(0) as u128;
-                // Converge to the exact floor by unit steps (one or two at most here).
-                let mut iterations = 0;
-                while r * r > n && iterations < 8 {
-                    r -= 1;
-                    iterations += 1;
-                }
-                while (r + 1) * (r + 1) <= n && iterations < 8 {
-                    r += 1;
-                    iterations += 1;
-                }
-                if r * r <= n && (r + 1) * (r + 1) > n {
-                    return r as u64;
-                }
+        // Linearised correction r ~ g + (n - g^2) / (2g), estimated in i64 after dropping
+        // low bits that cannot change the estimate by a unit; the loops make it exact.
+        let diff = n as i128 - (g * g) as i128;
+        let s = (128 - diff.unsigned_abs().leading_zeros()).saturating_sub(62);
+        let den = ((2 * g) >> s) as i64;
+        if den > 0 {
+            let q = ((diff >> s) as i64) / den;
+            let mut r = (g as i128 + q as i128).clamp(0, 1 << 62) as u128;
+            let mut iterations = 0;
+            while r * r > n && iterations < 8 {
+                r -= 1;
+                iterations += 1;
+            }
+            while (r + 1) * (r + 1) <= n && iterations < 8 {
+                r += 1;
+                iterations += 1;
+            }
+            if r * r <= n && (r + 1) * (r + 1) > n {
+                return r as u64;
             }
         }
     }

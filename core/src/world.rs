@@ -220,7 +220,15 @@ const R_TIMES_F_TO_MOMENT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
 pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> Result<bool, Overflow> {
     let pa = &particles[c.a as usize];
     let pb = &particles[c.b as usize];
-    let d = separation(pa.pos, pb.pos, k.periodic);
+    let ovf = |q| Overflow(q);
+    let sub = |x: i64, y: i64, q| x.checked_sub(y).ok_or(ovf(q));
+    // Positions are bounded by the box (< 2^62 units), so the difference cannot wrap;
+    // checked anyway so a runaway particle is an error, not a silent wrap.
+    let d = [sub(pb.pos[0], pa.pos[0], Quantity::Length)?, sub(pb.pos[1], pa.pos[1], Quantity::Length)?];
+    let d = match k.periodic {
+        Some(_) => separation(pa.pos, pb.pos, k.periodic),
+        None => d,
+    };
     let r_sum = pa.radius + pb.radius;
     let dist2 = (d[0] as i128 * d[0] as i128 + d[1] as i128 * d[1] as i128) as u128;
     let bonded = c.is_bonded();
@@ -233,27 +241,28 @@ pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> R
         }
         c.force = [0, 0];
         c.moment = [0, 0];
-        c.last_distance = 0;
         return Ok(false);
     }
     let dist = isqrt_near(dist2, c.last_distance);
     c.last_distance = dist;
     let normal = unit_vector(d, dist);
-    let rel_velocity = [pb.vel[0].wrapping_sub(pa.vel[0]), pb.vel[1].wrapping_sub(pa.vel[1])];
+    let rel_velocity = [sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?, sub(pb.vel[1], pa.vel[1], Quantity::Velocity)?];
     let t = [-normal[1], normal[0]];
     let roll = mul_shift(pa.spin, pa.radius, ANGLE_SHIFT, Quantity::Velocity)?
-        .wrapping_add(mul_shift(pb.spin, pb.radius, ANGLE_SHIFT, Quantity::Velocity)?);
+        .checked_add(mul_shift(pb.spin, pb.radius, ANGLE_SHIFT, Quantity::Velocity)?)
+        .ok_or(ovf(Quantity::Velocity))?;
+    let disp = |p: &Particle, k: usize| sub(p.pos[k], p.origin[k], Quantity::Length);
     let kin = Kinematics {
         normal,
         overlap: r_sum - dist as i64,
         rel_velocity,
         rel_displacement: [
-            (pb.pos[0].wrapping_sub(pb.origin[0])).wrapping_sub(pa.pos[0].wrapping_sub(pa.origin[0])),
-            (pb.pos[1].wrapping_sub(pb.origin[1])).wrapping_sub(pa.pos[1].wrapping_sub(pa.origin[1])),
+            sub(disp(pb, 0)?, disp(pa, 0)?, Quantity::Length)?,
+            sub(disp(pb, 1)?, disp(pa, 1)?, Quantity::Length)?,
         ],
         d_normal: -contact::dot_unit(rel_velocity, normal),
-        d_shear: contact::dot_unit(rel_velocity, t).wrapping_sub(roll),
-        d_rotation: pb.spin.wrapping_sub(pa.spin),
+        d_shear: sub(contact::dot_unit(rel_velocity, t), roll, Quantity::Velocity)?,
+        d_rotation: sub(pb.spin, pa.spin, Quantity::AngularVelocity)?,
         radius_a: pa.radius,
         radius_b: pb.radius,
     };
@@ -261,7 +270,7 @@ pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> R
     let (f_n, f_s, bond_moment) = match &mut c.model {
         Model::Joint(j) => {
             let f = j.update(&kin, k.joint_friction)?;
-            c.force = f;
+            c.force = bounded_force(f)?;
             c.moment = [0, 0];
             return Ok(false);
         }
@@ -288,11 +297,28 @@ pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> R
             }
         }
     };
-    c.force = contact::compose(normal, f_n, f_s)?;
+    c.force = bounded_force(contact::compose(normal, f_n, f_s)?)?;
     let m_a = mul_shift(-pa.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
     let m_b = mul_shift(-pb.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
-    c.moment = [m_a.wrapping_sub(bond_moment), m_b.wrapping_add(bond_moment)];
+    let m = [sub(m_a, bond_moment, Quantity::Moment)?, m_b.checked_add(bond_moment).ok_or(ovf(Quantity::Moment))?];
+    if m[0].unsigned_abs() >= CONTACT_LIMIT || m[1].unsigned_abs() >= CONTACT_LIMIT {
+        return Err(Overflow(Quantity::Moment));
+    }
+    c.moment = m;
     Ok(broke)
+}
+
+/// Largest force or moment one contact may carry (2^56 units: 4.3e9 N, 6.6e4 N m). With
+/// fewer than 2^6 contacts per particle the per-particle sums then stay below 2^62, so the
+/// wrapping (order-free) accumulation in [`gather`] can never actually wrap.
+pub const CONTACT_LIMIT: u64 = 1 << 56;
+
+#[inline(always)]
+fn bounded_force(f: [i64; 2]) -> Result<[i64; 2], Overflow> {
+    if f[0].unsigned_abs() >= CONTACT_LIMIT || f[1].unsigned_abs() >= CONTACT_LIMIT {
+        return Err(Overflow(Quantity::Force));
+    }
+    Ok(f)
 }
 
 /// Sum of contact forces and moments on particle `i` (wrapping: order-free, exact).

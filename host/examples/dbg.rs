@@ -13,6 +13,8 @@ fn main() {
     p.specimen.secondary_teeth = 0;
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.loading.max_disp_m = 1e-3;
+    p.loading.shear_velocity_m_s = std::env::args().nth(3).map(|s| s.parse().unwrap()).unwrap_or(0.2);
+    p.loading.ramp_steps = std::env::args().nth(2).map(|s| s.parse().unwrap()).unwrap_or(2000);
     let exec = Rayon::new(2).unwrap();
     let cache = PackingCache::new("/tmp/rjcache".into());
     let mut spec = build_specimen(&p, &exec, Some(&cache)).unwrap();
@@ -24,7 +26,7 @@ fn main() {
             Event::Finished => break,
             Event::Point(pt) => {
                 k += 1;
-                if k % 5 != 0 { continue; }
+                if k % 2 != 0 { continue; }
                 let n = w.state.contacts as usize;
                 let free = w.state.free as usize;
                 let s = w.store.slices();
@@ -37,7 +39,7 @@ fn main() {
                     _ => if pa.side != pb.side { fx_lin_cross += force_n(fx); } }
                 }
                 let _ = (free, Role::Free);
-                println!("d={:.3} tau={:.4} MPa frameRx={:.1} N  joint Fx={:.1} Fy={:.1} ratio={:.4} active={} cross-linear Fx={:.1}", rockjoint_core::protocol::observe::mm(pt.shear_disp), force_n(pt.shear_force)/0.16e6, force_n(w.state.frame.reaction[0]), fx_joint, fy_joint, -fx_joint/fy_joint, nj, fx_lin_cross);
+                println!("v={:.5} d={:.3} tau={:.4} MPa frameRx={:.1} N  joint Fx={:.1} Fy={:.1} ratio={:.4} active={} cross-linear Fx={:.1}", rockjoint_core::protocol::observe::mm(pt.normal_disp), rockjoint_core::protocol::observe::mm(pt.shear_disp), force_n(pt.shear_force)/0.16e6, force_n(w.state.frame.reaction[0]), fx_joint, fy_joint, -fx_joint/fy_joint, nj, fx_lin_cross);
             }
             _ => {}
         }

@@ -1,1 +1,53 @@
+//! Helpers shared by the integration tests.
 
+use rockjoint::exec::Rayon;
+use rockjoint::io::packing_cache::PackingCache;
+use rockjoint::shear::{run_direct, ShearResult};
+use rockjoint::sim::build_specimen;
+use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::protocol::observe::{mm, stress_pa};
+use std::path::PathBuf;
+
+/// Coarse-resolution parameters with unbreakable bonds on a single-order sawtooth
+/// (`angle_deg = 0` is planar): the verification setting of Patton's law.
+pub fn verification_params(angle_deg: f64, normal_stress_mpa: f64, max_disp_mm: f64) -> RunParams {
+    let mut p = RunParams::default();
+    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    p.specimen.angle_deg = angle_deg;
+    p.specimen.secondary_teeth = 0;
+    p.material.bonds_unbreakable = true;
+    p.loading.normal_stress_pa = normal_stress_mpa * 1e6;
+    p.loading.max_disp_m = max_disp_mm * 1e-3;
+    p
+}
+
+/// A packing cache shared by the tests of one build (`target/tmp`).
+pub fn cache(tmp: &str) -> PackingCache {
+    PackingCache::new(PathBuf::from(tmp).join("packings"))
+}
+
+/// Builds the specimen and runs a direct shear test on one thread.
+pub fn direct_shear(p: &RunParams, tmp: &str) -> ShearResult {
+    let exec = Rayon::new(1).expect("a one-thread pool can always be built");
+    let mut spec = build_specimen(p, &exec, Some(&cache(tmp))).expect("specimen");
+    run_direct(&mut spec, p, &exec, |_| {}).expect("direct shear")
+}
+
+/// `(shear disp mm, shear stress / normal stress, dilation mm)` per curve row.
+pub fn ratios(r: &ShearResult, p: &RunParams) -> Vec<(f64, f64, f64)> {
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    r.curve
+        .iter()
+        .map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) / p.loading.normal_stress_pa, mm(c.normal_disp)))
+        .collect()
+}
+
+/// Least-squares slope of y on x.
+pub fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    sxy / sxx
+}

@@ -1,0 +1,54 @@
+//! Physics verification of the DEM against closed-form answers (issue tests 1 and 2).
+
+use rockjoint_tests::{direct_shear, ratios, slope, verification_params};
+
+const TMP: &str = env!("CARGO_TARGET_TMPDIR");
+/// Smooth-joint friction of Table 4.
+const MU_J: f64 = 0.3;
+
+/// Mean of the stress ratio over the rows past `from_mm`.
+fn mean_ratio(rows: &[(f64, f64, f64)], from_mm: f64) -> f64 {
+    let v: Vec<f64> = rows.iter().filter(|r| r.0 >= from_mm).map(|r| r.1).collect();
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn planar_joint_slides_at_the_joint_friction_at_two_normal_stresses() {
+    for sigma in [1.0, 3.0] {
+        let p = verification_params(0.0, sigma, 1.0);
+        let r = direct_shear(&p, TMP);
+        let rows = ratios(&r, &p);
+        let ratio = mean_ratio(&rows, 0.4);
+        assert!(
+            (ratio - MU_J).abs() / MU_J < 0.03,
+            "sigma_n = {sigma} MPa: steady tau/sigma = {ratio:.4}, joint friction {MU_J}"
+        );
+        // A planar joint neither dilates nor compacts while sliding (no dilation angle).
+        let dil: Vec<(f64, f64)> = rows.iter().filter(|r| r.0 >= 0.4).map(|r| (r.0, r.2)).collect();
+        assert!(slope(&dil).abs() < 0.01, "dilation rate {}", slope(&dil));
+        assert!(r.consolidation_converged);
+    }
+}
+
+#[test]
+fn sawtooth_follows_patton() {
+    let phi_b = MU_J.atan();
+    for i_deg in [10.0f64, 20.0] {
+        let mut p = verification_params(i_deg, 1.0, 1.0);
+        // At the paper's 0.2 m/s the onset of climbing overshoots by ~15 % at coarse
+        // resolution (the upper block bounces on the joint before it settles into climbing):
+        // not quasi-static. A quarter of the rate removes the overshoot.
+        p.loading.shear_velocity_m_s = 0.05;
+        let r = direct_shear(&p, TMP);
+        let rows = ratios(&r, &p);
+        let i = i_deg.to_radians();
+        let patton = (phi_b + i).tan();
+        let ratio = mean_ratio(&rows, 0.5);
+        let peak = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+        assert!((ratio - patton).abs() / patton < 0.05, "i = {i_deg}: tau/sigma = {ratio:.4}, Patton {patton:.4}");
+        assert!((peak - patton).abs() / patton < 0.05, "i = {i_deg}: peak {peak:.4} vs Patton {patton:.4}");
+        let dil: Vec<(f64, f64)> = rows.iter().filter(|r| r.0 >= 0.5).map(|r| (r.0, r.2)).collect();
+        let rate = slope(&dil);
+        assert!((rate - i.tan()).abs() / i.tan() < 0.05, "i = {i_deg}: dilation rate {rate:.4}, tan i = {:.4}", i.tan());
+    }
+}
