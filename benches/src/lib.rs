@@ -1,1 +1,28 @@
+//! Shared set-up of the benches: a consolidated specimen ready to be stepped.
 
+use rockjoint::exec::Rayon;
+use rockjoint::io::packing_cache::PackingCache;
+use rockjoint::sim::{build_specimen, Specimen};
+use rockjoint_core::params::{Resolution, RunParams};
+
+/// A 30 deg / 2 MPa specimen at `resolution`, consolidated for 2000 steps and sheared for
+/// 500, so the bench measures a loaded, sliding joint. Packings are cached under
+/// `target/bench-cache`.
+pub fn loaded_specimen(resolution: Resolution, exec: &Rayon) -> (Specimen, RunParams) {
+    let mut p = RunParams::default();
+    p.specimen.radius_factor = resolution.radius_factor();
+    p.specimen.angle_deg = 30.0;
+    p.loading.normal_stress_pa = 2.0e6;
+    let cache = PackingCache::new(
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/bench-cache"),
+    );
+    let mut spec = build_specimen(&p, exec, Some(&cache)).expect("specimen");
+    spec.world.run(exec, 2000).expect("consolidation");
+    let v = rockjoint_core::units::convert::length(
+        p.loading.shear_velocity_m_s * spec.assembly.timestep_s,
+    )
+    .unwrap_or(0);
+    spec.world.state.frame.shear_velocity = v;
+    spec.world.run(exec, 500).expect("shear");
+    (spec, p)
+}

@@ -6,11 +6,23 @@ use crate::units::Quantity;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Error {
     /// A parameter is out of its physical or numerical range.
-    InvalidParameter { name: &'static str, reason: &'static str },
+    InvalidParameter {
+        name: &'static str,
+        reason: &'static str,
+    },
     /// A caller-provided buffer is too small.
-    CapacityExceeded { what: &'static str, capacity: usize, needed: usize },
+    CapacityExceeded {
+        what: &'static str,
+        capacity: usize,
+        needed: usize,
+    },
     /// A fixed-point quantity left its range. Never silent.
-    Overflow { quantity: Quantity, step: u64, index: u32, at: Site },
+    Overflow {
+        quantity: Quantity,
+        step: u64,
+        index: u32,
+        at: Site,
+    },
     /// An operation was asked of a world in the wrong state.
     InvalidState { reason: &'static str },
 }
@@ -27,11 +39,25 @@ pub enum Site {
 impl core::fmt::Display for Error {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            Error::InvalidParameter { name, reason } => write!(f, "invalid parameter `{name}`: {reason}"),
-            Error::CapacityExceeded { what, capacity, needed } => {
-                write!(f, "capacity exceeded: {what} needs {needed}, buffer holds {capacity}")
+            Error::InvalidParameter { name, reason } => {
+                write!(f, "invalid parameter `{name}`: {reason}")
             }
-            Error::Overflow { quantity, step, index, at } => write!(
+            Error::CapacityExceeded {
+                what,
+                capacity,
+                needed,
+            } => {
+                write!(
+                    f,
+                    "capacity exceeded: {what} needs {needed}, buffer holds {capacity}"
+                )
+            }
+            Error::Overflow {
+                quantity,
+                step,
+                index,
+                at,
+            } => write!(
                 f,
                 "fixed-point overflow of {quantity:?} at step {step} ({at:?} {index}): \
                  the simulation left the range of its integer units (unstable timestep or \

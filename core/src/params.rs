@@ -222,7 +222,11 @@ fn check(ok: bool, name: &'static str, reason: &'static str) -> Result<(), Error
 }
 
 fn positive(x: f64, name: &'static str) -> Result<(), Error> {
-    check(x.is_finite() && x > 0.0, name, "must be a finite number > 0")
+    check(
+        x.is_finite() && x > 0.0,
+        name,
+        "must be a finite number > 0",
+    )
 }
 
 impl RunParams {
@@ -230,7 +234,10 @@ impl RunParams {
     pub fn validate(&self) -> Result<(), Error> {
         let m = &self.material;
         positive(m.particle_modulus_pa, "material.particle_modulus_pa")?;
-        positive(m.particle_stiffness_ratio, "material.particle_stiffness_ratio")?;
+        positive(
+            m.particle_stiffness_ratio,
+            "material.particle_stiffness_ratio",
+        )?;
         check(
             m.particle_friction.is_finite() && (0.0..=10.0).contains(&m.particle_friction),
             "material.particle_friction",
@@ -239,15 +246,24 @@ impl RunParams {
         positive(m.density_kg_m3, "material.density_kg_m3")?;
         positive(m.radius_min_m, "material.radius_min_m")?;
         positive(m.radius_max_m, "material.radius_max_m")?;
-        check(m.radius_max_m >= m.radius_min_m, "material.radius_max_m", "must be >= radius_min_m")?;
+        check(
+            m.radius_max_m >= m.radius_min_m,
+            "material.radius_max_m",
+            "must be >= radius_min_m",
+        )?;
         positive(m.bond_modulus_pa, "material.bond_modulus_pa")?;
         positive(m.bond_stiffness_ratio, "material.bond_stiffness_ratio")?;
         check(
-            m.bond_radius_multiplier.is_finite() && m.bond_radius_multiplier > 0.0 && m.bond_radius_multiplier <= 2.0,
+            m.bond_radius_multiplier.is_finite()
+                && m.bond_radius_multiplier > 0.0
+                && m.bond_radius_multiplier <= 2.0,
             "material.bond_radius_multiplier",
             "must be in (0, 2]",
         )?;
-        positive(m.bond_tensile_strength_pa, "material.bond_tensile_strength_pa")?;
+        positive(
+            m.bond_tensile_strength_pa,
+            "material.bond_tensile_strength_pa",
+        )?;
         positive(m.bond_shear_strength_pa, "material.bond_shear_strength_pa")?;
         check(
             m.bond_tensile_strength_sd_pa.is_finite() && m.bond_tensile_strength_sd_pa >= 0.0,
@@ -264,19 +280,33 @@ impl RunParams {
             "material.bond_gap_ratio",
             "must be in [0, 0.5]",
         )?;
-        positive(m.joint_normal_stiffness_pa_m, "material.joint_normal_stiffness_pa_m")?;
-        positive(m.joint_shear_stiffness_pa_m, "material.joint_shear_stiffness_pa_m")?;
+        positive(
+            m.joint_normal_stiffness_pa_m,
+            "material.joint_normal_stiffness_pa_m",
+        )?;
+        positive(
+            m.joint_shear_stiffness_pa_m,
+            "material.joint_shear_stiffness_pa_m",
+        )?;
         check(
             m.joint_friction.is_finite() && (0.0..=10.0).contains(&m.joint_friction),
             "material.joint_friction",
             "must be in [0, 10]",
         )?;
-        check(m.damping.is_finite() && (0.0..1.0).contains(&m.damping), "material.damping", "must be in [0, 1)")?;
+        check(
+            m.damping.is_finite() && (0.0..1.0).contains(&m.damping),
+            "material.damping",
+            "must be in [0, 1)",
+        )?;
 
         let s = &self.specimen;
         positive(s.width_m, "specimen.width_m")?;
         positive(s.height_m, "specimen.height_m")?;
-        check(s.width_m <= 1.0 && s.height_m <= 1.0, "specimen.width_m", "specimen must fit in 1 m x 1 m")?;
+        check(
+            s.width_m <= 1.0 && s.height_m <= 1.0,
+            "specimen.width_m",
+            "specimen must fit in 1 m x 1 m",
+        )?;
         positive(s.thickness_m, "specimen.thickness_m")?;
         check(
             s.porosity.is_finite() && (0.08..=0.5).contains(&s.porosity),
@@ -299,7 +329,11 @@ impl RunParams {
             "must be in [0, 75) degrees",
         )?;
         positive(s.wavelength_m, "specimen.wavelength_m")?;
-        check(s.secondary_teeth <= 20, "specimen.secondary_teeth", "must be at most 20")?;
+        check(
+            s.secondary_teeth <= 20,
+            "specimen.secondary_teeth",
+            "must be at most 20",
+        )?;
         check(
             s.secondary_angle_deg.is_finite() && (0.0..75.0).contains(&s.secondary_angle_deg),
             "specimen.secondary_angle_deg",
@@ -314,14 +348,24 @@ impl RunParams {
 
         let l = &self.loading;
         check(
-            l.normal_stress_pa.is_finite() && l.normal_stress_pa > 0.0 && l.normal_stress_pa <= 100e6,
+            l.normal_stress_pa.is_finite()
+                && l.normal_stress_pa > 0.0
+                && l.normal_stress_pa <= 100e6,
             "loading.normal_stress_pa",
             "must be in (0, 100] MPa",
         )?;
         positive(l.shear_velocity_m_s, "loading.shear_velocity_m_s")?;
-        check(l.shear_velocity_m_s <= 10.0, "loading.shear_velocity_m_s", "must be at most 10 m/s")?;
+        check(
+            l.shear_velocity_m_s <= 10.0,
+            "loading.shear_velocity_m_s",
+            "must be at most 10 m/s",
+        )?;
         positive(l.max_disp_m, "loading.max_disp_m")?;
-        check(l.max_disp_m <= 0.05, "loading.max_disp_m", "must be at most 50 mm")?;
+        check(
+            l.max_disp_m <= 0.05,
+            "loading.max_disp_m",
+            "must be at most 50 mm",
+        )?;
         positive(l.record_interval_m, "loading.record_interval_m")?;
         check(
             l.record_interval_m <= l.max_disp_m,
@@ -360,11 +404,20 @@ mod tests {
         p.specimen.angle_deg = 80.0;
         assert_eq!(
             p.validate(),
-            Err(Error::InvalidParameter { name: "specimen.angle_deg", reason: "must be in [0, 75) degrees" })
+            Err(Error::InvalidParameter {
+                name: "specimen.angle_deg",
+                reason: "must be in [0, 75) degrees"
+            })
         );
         let mut p = RunParams::default();
         p.loading.normal_stress_pa = f64::NAN;
-        assert!(matches!(p.validate(), Err(Error::InvalidParameter { name: "loading.normal_stress_pa", .. })));
+        assert!(matches!(
+            p.validate(),
+            Err(Error::InvalidParameter {
+                name: "loading.normal_stress_pa",
+                ..
+            })
+        ));
         let mut p = RunParams::default();
         p.loading.normal_stress_pa = -1.0;
         assert!(p.validate().is_err());

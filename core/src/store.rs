@@ -36,13 +36,17 @@ impl<const P: usize, const C: usize, const G: usize, const K: usize> ArrayStore<
     }
 }
 
-impl<const P: usize, const C: usize, const G: usize, const K: usize> Default for ArrayStore<P, C, G, K> {
+impl<const P: usize, const C: usize, const G: usize, const K: usize> Default
+    for ArrayStore<P, C, G, K>
+{
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const P: usize, const C: usize, const G: usize, const K: usize> Store for ArrayStore<P, C, G, K> {
+impl<const P: usize, const C: usize, const G: usize, const K: usize> Store
+    for ArrayStore<P, C, G, K>
+{
     fn slices(&mut self) -> Slices<'_> {
         // adjacency_start needs P + 1 entries: the last particle slot is given up for it.
         let n = P.saturating_sub(1);

@@ -206,7 +206,10 @@ mod tests {
         for n in [0u128, 1, 2, 3, 4, 15, 16, 17, u64::MAX as u128, u128::MAX] {
             let r = isqrt_u128(n);
             assert!(r * r <= n);
-            assert!(r.checked_add(1).and_then(|r1| r1.checked_mul(r1)).is_none_or(|s| s > n));
+            assert!(r
+                .checked_add(1)
+                .and_then(|r1| r1.checked_mul(r1))
+                .is_none_or(|s| s > n));
         }
     }
 
@@ -219,7 +222,15 @@ mod tests {
             x ^= x << 17;
             let n = (x as u128) * ((x >> 20) as u128 + 1);
             let exact = isqrt_u128(n) as u64;
-            for guess in [0, 1, exact, exact.saturating_sub(3), exact + 5, exact / 2 + 1, x] {
+            for guess in [
+                0,
+                1,
+                exact,
+                exact.saturating_sub(3),
+                exact + 5,
+                exact / 2 + 1,
+                x,
+            ] {
                 assert_eq!(isqrt_near(n, guess), exact, "n={n} guess={guess}");
             }
         }

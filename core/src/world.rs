@@ -26,8 +26,8 @@ use crate::geometry::JointProfile;
 use crate::protocol::cracks::{CrackEvent, CrackTally};
 use crate::state_hash::StateHasher;
 use crate::units::{
-    isqrt_near, mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
-    UNIT_ONE,
+    isqrt_near, mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT,
+    MOMENT_SHIFT, UNIT_ONE,
 };
 
 /// What a particle belongs to in the shear box.
@@ -217,14 +217,21 @@ const R_TIMES_F_TO_MOMENT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
 /// One contact, one step: kinematics, model update, force and moments.
 /// Returns `true` when a bond broke.
 #[inline]
-pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> Result<bool, Overflow> {
+pub fn contact_step(
+    c: &mut Contact,
+    particles: &[Particle],
+    k: &Constants,
+) -> Result<bool, Overflow> {
     let pa = &particles[c.a as usize];
     let pb = &particles[c.b as usize];
     let ovf = |q| Overflow(q);
     let sub = |x: i64, y: i64, q| x.checked_sub(y).ok_or(ovf(q));
     // Positions are bounded by the box (< 2^62 units), so the difference cannot wrap;
     // checked anyway so a runaway particle is an error, not a silent wrap.
-    let d = [sub(pb.pos[0], pa.pos[0], Quantity::Length)?, sub(pb.pos[1], pa.pos[1], Quantity::Length)?];
+    let d = [
+        sub(pb.pos[0], pa.pos[0], Quantity::Length)?,
+        sub(pb.pos[1], pa.pos[1], Quantity::Length)?,
+    ];
     let d = match k.periodic {
         Some(_) => separation(pa.pos, pb.pos, k.periodic),
         None => d,
@@ -246,10 +253,18 @@ pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> R
     let dist = isqrt_near(dist2, c.last_distance);
     c.last_distance = dist;
     let normal = unit_vector(d, dist);
-    let rel_velocity = [sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?, sub(pb.vel[1], pa.vel[1], Quantity::Velocity)?];
+    let rel_velocity = [
+        sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?,
+        sub(pb.vel[1], pa.vel[1], Quantity::Velocity)?,
+    ];
     let t = [-normal[1], normal[0]];
     let roll = mul_shift(pa.spin, pa.radius, ANGLE_SHIFT, Quantity::Velocity)?
-        .checked_add(mul_shift(pb.spin, pb.radius, ANGLE_SHIFT, Quantity::Velocity)?)
+        .checked_add(mul_shift(
+            pb.spin,
+            pb.radius,
+            ANGLE_SHIFT,
+            Quantity::Velocity,
+        )?)
         .ok_or(ovf(Quantity::Velocity))?;
     let disp = |p: &Particle, k: usize| sub(p.pos[k], p.origin[k], Quantity::Length);
     let kin = Kinematics {
@@ -300,7 +315,10 @@ pub fn contact_step(c: &mut Contact, particles: &[Particle], k: &Constants) -> R
     c.force = bounded_force(contact::compose(normal, f_n, f_s)?)?;
     let m_a = mul_shift(-pa.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
     let m_b = mul_shift(-pb.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
-    let m = [sub(m_a, bond_moment, Quantity::Moment)?, m_b.checked_add(bond_moment).ok_or(ovf(Quantity::Moment))?];
+    let m = [
+        sub(m_a, bond_moment, Quantity::Moment)?,
+        m_b.checked_add(bond_moment).ok_or(ovf(Quantity::Moment))?,
+    ];
     if m[0].unsigned_abs() >= CONTACT_LIMIT || m[1].unsigned_abs() >= CONTACT_LIMIT {
         return Err(Overflow(Quantity::Moment));
     }
@@ -323,7 +341,12 @@ fn bounded_force(f: [i64; 2]) -> Result<[i64; 2], Overflow> {
 
 /// Sum of contact forces and moments on particle `i` (wrapping: order-free, exact).
 #[inline(always)]
-pub fn gather(i: usize, contacts: &[Contact], adjacency_start: &[u32], adjacency: &[u32]) -> ([i64; 2], i64) {
+pub fn gather(
+    i: usize,
+    contacts: &[Contact],
+    adjacency_start: &[u32],
+    adjacency: &[u32],
+) -> ([i64; 2], i64) {
     let mut f = [0i64; 2];
     let mut m = 0i64;
     let (s, e) = (adjacency_start[i] as usize, adjacency_start[i + 1] as usize);
@@ -369,7 +392,12 @@ impl<S: Store> World<S> {
         let step = self.state.step;
         if self.state.needs_rebuild {
             let mut s = self.store.slices();
-            detect::rebuild(&mut s, &mut self.state, &self.constants, self.profile.as_ref())?;
+            detect::rebuild(
+                &mut s,
+                &mut self.state,
+                &self.constants,
+                self.profile.as_ref(),
+            )?;
         }
         let k = self.constants;
         let s = self.store.slices();
@@ -386,16 +414,26 @@ impl<S: Store> World<S> {
                     match contact_step(c, particles, &k) {
                         Ok(true) => out.breaks += 1,
                         Ok(false) => {}
-                        Err(Overflow(q)) => out.error = first_error(out.error, Some(((offset + j) as u32, q))),
+                        Err(Overflow(q)) => {
+                            out.error = first_error(out.error, Some(((offset + j) as u32, q)))
+                        }
                     }
                 }
                 out
             },
-            |x, y| ContactOutcome { breaks: x.breaks + y.breaks, error: first_error(x.error, y.error) },
+            |x, y| ContactOutcome {
+                breaks: x.breaks + y.breaks,
+                error: first_error(x.error, y.error),
+            },
             ContactOutcome::default(),
         );
         if let Some((index, quantity)) = outcome.error {
-            return Err(Error::Overflow { quantity, step, index, at: Site::Contact });
+            return Err(Error::Overflow {
+                quantity,
+                step,
+                index,
+                at: Site::Contact,
+            });
         }
 
         // 3. Crack events, in contact order.
@@ -416,33 +454,62 @@ impl<S: Store> World<S> {
         let damping = k.damping;
         // Damping reference of the upper block: the frame's shear velocity and its steady
         // (smoothed) climbing rate; see dynamics::integrate.
-        let upper_reference = [self.state.frame.velocity[0], self.state.frame.smoothed_vertical_velocity];
+        let upper_reference = [
+            self.state.frame.velocity[0],
+            self.state.frame.smoothed_vertical_velocity,
+        ];
         let outcome = exec.map_reduce(
             &mut s.particles[..n_free],
             |offset, chunk| {
                 let mut out = ParticleOutcome::default();
                 for (j, p) in chunk.iter_mut().enumerate() {
                     let (f, m) = gather(offset + j, contacts, adj_start, adj);
-                    let reference = if p.side == Side::Upper { upper_reference } else { [0, 0] };
+                    let reference = if p.side == Side::Upper {
+                        upper_reference
+                    } else {
+                        [0, 0]
+                    };
                     match crate::dynamics::integrate::advance(p, f, m, damping, reference) {
                         Ok(d2) => out.max_disp2 = out.max_disp2.max(d2),
-                        Err(Overflow(q)) => out.error = first_error(out.error, Some(((offset + j) as u32, q))),
+                        Err(Overflow(q)) => {
+                            out.error = first_error(out.error, Some(((offset + j) as u32, q)))
+                        }
                     }
                 }
                 out
             },
-            |x, y| ParticleOutcome { max_disp2: x.max_disp2.max(y.max_disp2), error: first_error(x.error, y.error) },
+            |x, y| ParticleOutcome {
+                max_disp2: x.max_disp2.max(y.max_disp2),
+                error: first_error(x.error, y.error),
+            },
             ParticleOutcome::default(),
         );
         if let Some((index, quantity)) = outcome.error {
-            return Err(Error::Overflow { quantity, step, index, at: Site::Particle });
+            return Err(Error::Overflow {
+                quantity,
+                step,
+                index,
+                at: Site::Particle,
+            });
         }
 
         // 5. Frame pass.
         let frame_range = n_free..n_free + self.state.upper_frame as usize;
-        let frame_disp2 =
-            crate::boundary::shear_box::advance_upper_frame(&mut s.particles[..], frame_range, contacts, adj_start, adj, &mut self.state.frame, damping)
-                .map_err(|Overflow(quantity)| Error::Overflow { quantity, step, index: 0, at: Site::Boundary })?;
+        let frame_disp2 = crate::boundary::shear_box::advance_upper_frame(
+            &mut s.particles[..],
+            frame_range,
+            contacts,
+            adj_start,
+            adj,
+            &mut self.state.frame,
+            damping,
+        )
+        .map_err(|Overflow(quantity)| Error::Overflow {
+            quantity,
+            step,
+            index: 0,
+            at: Site::Boundary,
+        })?;
 
         let half_skin = (k.skin / 2) as i128;
         let limit = (half_skin * half_skin) as u128;
@@ -470,7 +537,9 @@ impl<S: Store> World<S> {
         h.u32(st.particles);
         h.u32(st.contacts);
         for p in &s.particles[..st.particles as usize] {
-            for v in [p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.angle, p.spin, p.radius] {
+            for v in [
+                p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.angle, p.spin, p.radius,
+            ] {
                 h.i64(v);
             }
             h.u8(p.role as u8);
@@ -488,7 +557,13 @@ impl<S: Store> World<S> {
                 Model::Linear => h.u8(0),
                 Model::Bonded(b) => {
                     h.u8(1);
-                    for v in [b.normal_force, b.shear_force, b.moment, b.tensile_capacity, b.shear_capacity] {
+                    for v in [
+                        b.normal_force,
+                        b.shear_force,
+                        b.moment,
+                        b.tensile_capacity,
+                        b.shear_capacity,
+                    ] {
                         h.i64(v);
                     }
                 }
@@ -531,7 +606,10 @@ impl<S: Store> World<S> {
     pub fn joint_contacts(&mut self) -> u32 {
         let n = self.state.contacts as usize;
         let s = self.store.slices();
-        s.contacts[..n].iter().filter(|c| matches!(c.model, Model::Joint(_))).count() as u32
+        s.contacts[..n]
+            .iter()
+            .filter(|c| matches!(c.model, Model::Joint(_)))
+            .count() as u32
     }
 
     /// Moves the crack events out of the buffer, in order.

@@ -13,7 +13,9 @@ pub struct Rayon {
 impl Rayon {
     /// A pool of `threads` workers (0 = all cores).
     pub fn new(threads: usize) -> anyhow::Result<Self> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
         let threads = pool.current_num_threads();
         Ok(Rayon { pool, threads })
     }

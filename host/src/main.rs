@@ -4,7 +4,11 @@ use clap::{Parser, Subcommand};
 use rockjoint::UsageError;
 
 #[derive(Parser)]
-#[command(name = "rockjoint", version, about = "Deterministic DEM of rock joints under CNL shear")]
+#[command(
+    name = "rockjoint",
+    version,
+    about = "Deterministic DEM of rock joints under CNL shear"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

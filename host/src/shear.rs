@@ -12,11 +12,11 @@ use crate::sim::{build_specimen, Specimen};
 use crate::UsageError;
 use clap::Args;
 use plotters::style::RGBColor;
+use rockjoint_core::contact::BreakKind;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::direct::{CurvePoint, DirectShear, Event};
 use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
-use rockjoint_core::contact::BreakKind;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -24,10 +24,10 @@ use std::time::Instant;
 #[derive(Args, Debug, Clone)]
 pub struct SpecimenArgs {
     /// Primary asperity angle i_w in degrees, 0 <= a < 75 (0 = planar joint).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub angle: Option<f64>,
     /// Constant normal stress in MPa (> 0).
-    #[arg(long = "normal-stress")]
+    #[arg(long = "normal-stress", allow_negative_numbers = true)]
     pub normal_stress: Option<f64>,
     /// coarse (~1/16 of the paper's 20,316 particles), medium (~1/4), paper, or a radius factor.
     #[arg(long)]
@@ -54,7 +54,7 @@ pub struct ShearArgs {
     #[command(flatten)]
     pub specimen: SpecimenArgs,
     /// Shear displacement at which the test stops, in mm (default 10).
-    #[arg(long = "max-disp-mm")]
+    #[arg(long = "max-disp-mm", allow_negative_numbers = true)]
     pub max_disp_mm: Option<f64>,
     /// Output directory (must be new or empty unless --force).
     #[arg(long)]
@@ -93,13 +93,17 @@ impl SpecimenArgs {
         let mut resolution = "medium".to_string();
         if let Some(a) = self.angle {
             if !(a.is_finite() && (0.0..75.0).contains(&a)) {
-                return Err(UsageError(format!("--angle: must be in [0, 75) degrees, got {a}")));
+                return Err(UsageError(format!(
+                    "--angle: must be in [0, 75) degrees, got {a}"
+                )));
             }
             p.specimen.angle_deg = a;
         }
         if let Some(s) = self.normal_stress {
             if !(s.is_finite() && s > 0.0 && s <= 100.0) {
-                return Err(UsageError(format!("--normal-stress: must be in (0, 100] MPa, got {s}")));
+                return Err(UsageError(format!(
+                    "--normal-stress: must be in (0, 100] MPa, got {s}"
+                )));
             }
             p.loading.normal_stress_pa = s * 1e6;
         }
@@ -123,7 +127,11 @@ impl SpecimenArgs {
         if self.no_cache {
             None
         } else {
-            Some(PackingCache::new(self.cache_dir.clone().unwrap_or_else(PackingCache::default_dir)))
+            Some(PackingCache::new(
+                self.cache_dir
+                    .clone()
+                    .unwrap_or_else(PackingCache::default_dir),
+            ))
         }
     }
 }
@@ -141,7 +149,12 @@ pub struct ShearResult {
 }
 
 /// Runs the direct shear protocol on a specimen, reporting progress in mm.
-pub fn run_direct(spec: &mut Specimen, p: &RunParams, exec: &Rayon, mut progress: impl FnMut(f64)) -> anyhow::Result<ShearResult> {
+pub fn run_direct(
+    spec: &mut Specimen,
+    p: &RunParams,
+    exec: &Rayon,
+    mut progress: impl FnMut(f64),
+) -> anyhow::Result<ShearResult> {
     let mut protocol = DirectShear::new(p, spec.assembly.timestep_s)?;
     let world = &mut spec.world;
     let mut curve = Vec::new();
@@ -163,7 +176,10 @@ pub fn run_direct(spec: &mut Specimen, p: &RunParams, exec: &Rayon, mut progress
         }
     }
     let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
-    let tau: Vec<(f64, f64)> = curve.iter().map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6)).collect();
+    let tau: Vec<(f64, f64)> = curve
+        .iter()
+        .map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6))
+        .collect();
     let (peak_mpa, residual_mpa) = peak_and_residual(&tau).unwrap_or((f64::NAN, f64::NAN));
     Ok(ShearResult {
         curve,
@@ -221,7 +237,14 @@ fn kind_name(k: BreakKind) -> &'static str {
 /// CSV of the curve.
 pub fn curve_csv(curve: &[CurvePoint], p: &RunParams) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["shear_disp_mm", "shear_stress_mpa", "normal_disp_mm", "cracks_tensile", "cracks_shear", "normal_stress_mpa"])?;
+    w.write_record([
+        "shear_disp_mm",
+        "shear_stress_mpa",
+        "normal_disp_mm",
+        "cracks_tensile",
+        "cracks_shear",
+        "normal_stress_mpa",
+    ])?;
     let (wd, t) = (p.specimen.width_m, p.specimen.thickness_m);
     for c in curve {
         w.write_record([
@@ -242,7 +265,8 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
     w.write_record(["step", "x_mm", "y_mm", "angle_deg", "kind", "region"])?;
     for e in cracks {
         // Crack plane is perpendicular to the bond axis; angle in [0, 180).
-        let angle = (f64::atan2(e.normal[0] as f64, -(e.normal[1] as f64)).to_degrees() + 360.0) % 180.0;
+        let angle =
+            (f64::atan2(e.normal[0] as f64, -(e.normal[1] as f64)).to_degrees() + 360.0) % 180.0;
         w.write_record([
             e.step.to_string(),
             format!("{:.4}", mm(e.pos[0])),
@@ -258,14 +282,34 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
 /// SVG of shear stress and dilation against shear displacement.
 pub fn curve_svg(curve: &[CurvePoint], p: &RunParams, title: &str) -> anyhow::Result<String> {
     let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
-    let tau: Vec<(f64, f64)> = curve.iter().map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6)).collect();
-    let dil: Vec<(f64, f64)> = curve.iter().map(|c| (mm(c.shear_disp), mm(c.normal_disp))).collect();
+    let tau: Vec<(f64, f64)> = curve
+        .iter()
+        .map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6))
+        .collect();
+    let dil: Vec<(f64, f64)> = curve
+        .iter()
+        .map(|c| (mm(c.shear_disp), mm(c.normal_disp)))
+        .collect();
     plot::stacked(
         title,
         "shear displacement (mm)",
         &[
-            Panel { y_label: "shear stress (MPa)", series: vec![Series { label: "DEM", points: &tau, color: RGBColor(200, 40, 40) }] },
-            Panel { y_label: "dilation (mm)", series: vec![Series { label: "DEM", points: &dil, color: RGBColor(30, 90, 200) }] },
+            Panel {
+                y_label: "shear stress (MPa)",
+                series: vec![Series {
+                    label: "DEM",
+                    points: &tau,
+                    color: RGBColor(200, 40, 40),
+                }],
+            },
+            Panel {
+                y_label: "dilation (mm)",
+                series: vec![Series {
+                    label: "DEM",
+                    points: &dil,
+                    color: RGBColor(30, 90, 200),
+                }],
+            },
         ],
     )
 }
@@ -275,7 +319,9 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
     let (mut p, resolution) = args.specimen.params()?;
     if let Some(d) = args.max_disp_mm {
         if !(d.is_finite() && d > 0.0 && d <= 50.0) {
-            return Err(UsageError(format!("--max-disp-mm: must be in (0, 50] mm, got {d}")).into());
+            return Err(
+                UsageError(format!("--max-disp-mm: must be in (0, 50] mm, got {d}")).into(),
+            );
         }
         p.loading.max_disp_m = d * 1e-3;
     }
@@ -289,8 +335,10 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
         indicatif::ProgressDrawTarget::stderr(),
     );
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} um  {elapsed_precise} eta {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{msg:>12} [{bar:40}] {pos}/{len} um  {elapsed_precise} eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message("packing");
     let cache = args.specimen.cache();
@@ -340,8 +388,14 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
         p.specimen.angle_deg,
         p.loading.normal_stress_pa * 1e-6
     );
-    out.write("curve.svg", curve_svg(&result.curve, &p, &title)?.as_bytes())?;
-    out.write("summary.json", serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    out.write(
+        "curve.svg",
+        curve_svg(&result.curve, &p, &title)?.as_bytes(),
+    )?;
+    out.write(
+        "summary.json",
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
     println!(
         "peak {:.3} MPa, residual {:.3} MPa, cracks {} tensile / {} shear, {} particles, {} steps, {:.1} s, state {}",
         summary.peak_mpa,

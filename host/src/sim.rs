@@ -30,7 +30,11 @@ pub fn grid_cells(p: &RunParams, margin_m: f64) -> usize {
 }
 
 /// Builds the jointed specimen: the packing (from the cache when there), then assembly.
-pub fn build_specimen(p: &RunParams, exec: &Rayon, cache: Option<&PackingCache>) -> anyhow::Result<Specimen> {
+pub fn build_specimen(
+    p: &RunParams,
+    exec: &Rayon,
+    cache: Option<&PackingCache>,
+) -> anyhow::Result<Specimen> {
     p.validate().map_err(|e| crate::UsageError(e.to_string()))?;
     let n = packing::particle_count(p);
     // Room for the packing's neighbour list and the travel of a 10+ mm shear.
@@ -48,10 +52,21 @@ pub fn build_specimen(p: &RunParams, exec: &Rayon, cache: Option<&PackingCache>)
         None => (generate(p, &mut world, exec, cache)?, false),
     };
     let assembly = assemble(&mut world, p)?;
-    Ok(Specimen { world, packing: report, assembly, cached, store_bytes })
+    Ok(Specimen {
+        world,
+        packing: report,
+        assembly,
+        cached,
+        store_bytes,
+    })
 }
 
-fn generate(p: &RunParams, world: &mut World<VecStore>, exec: &Rayon, cache: Option<&PackingCache>) -> anyhow::Result<PackingReport> {
+fn generate(
+    p: &RunParams,
+    world: &mut World<VecStore>,
+    exec: &Rayon,
+    cache: Option<&PackingCache>,
+) -> anyhow::Result<PackingReport> {
     let report = packing::generate(world, p, exec)?;
     if let Some(c) = cache {
         if let Err(e) = c.store(p, world, &report) {
@@ -60,4 +75,3 @@ fn generate(p: &RunParams, world: &mut World<VecStore>, exec: &Rayon, cache: Opt
     }
     Ok(report)
 }
-

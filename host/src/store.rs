@@ -42,7 +42,11 @@ impl VecStore {
         use std::mem::size_of;
         self.particles.len() * size_of::<Particle>()
             + 2 * self.contacts.len() * size_of::<Contact>()
-            + (self.cell_start.len() + self.cell_items.len() + self.adjacency_start.len() + self.adjacency.len()) * 4
+            + (self.cell_start.len()
+                + self.cell_items.len()
+                + self.adjacency_start.len()
+                + self.adjacency.len())
+                * 4
             + self.cracks.len() * size_of::<CrackEvent>()
     }
 }

@@ -38,7 +38,13 @@ pub fn ratios(r: &ShearResult, p: &RunParams) -> Vec<(f64, f64, f64)> {
     let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
     r.curve
         .iter()
-        .map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) / p.loading.normal_stress_pa, mm(c.normal_disp)))
+        .map(|c| {
+            (
+                mm(c.shear_disp),
+                stress_pa(c.shear_force, w, t) / p.loading.normal_stress_pa,
+                mm(c.normal_disp),
+            )
+        })
         .collect()
 }
 

@@ -8,7 +8,11 @@ const MU_J: f64 = 0.3;
 
 /// Mean of the stress ratio over the rows past `from_mm`.
 fn mean_ratio(rows: &[(f64, f64, f64)], from_mm: f64) -> f64 {
-    let v: Vec<f64> = rows.iter().filter(|r| r.0 >= from_mm).map(|r| r.1).collect();
+    let v: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.0 >= from_mm)
+        .map(|r| r.1)
+        .collect();
     v.iter().sum::<f64>() / v.len() as f64
 }
 
@@ -24,7 +28,11 @@ fn planar_joint_slides_at_the_joint_friction_at_two_normal_stresses() {
             "sigma_n = {sigma} MPa: steady tau/sigma = {ratio:.4}, joint friction {MU_J}"
         );
         // A planar joint neither dilates nor compacts while sliding (no dilation angle).
-        let dil: Vec<(f64, f64)> = rows.iter().filter(|r| r.0 >= 0.4).map(|r| (r.0, r.2)).collect();
+        let dil: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.0 >= 0.4)
+            .map(|r| (r.0, r.2))
+            .collect();
         assert!(slope(&dil).abs() < 0.01, "dilation rate {}", slope(&dil));
         assert!(r.consolidation_converged);
     }
@@ -45,10 +53,24 @@ fn sawtooth_follows_patton() {
         let patton = (phi_b + i).tan();
         let ratio = mean_ratio(&rows, 0.5);
         let peak = rows.iter().map(|r| r.1).fold(0.0, f64::max);
-        assert!((ratio - patton).abs() / patton < 0.05, "i = {i_deg}: tau/sigma = {ratio:.4}, Patton {patton:.4}");
-        assert!((peak - patton).abs() / patton < 0.05, "i = {i_deg}: peak {peak:.4} vs Patton {patton:.4}");
-        let dil: Vec<(f64, f64)> = rows.iter().filter(|r| r.0 >= 0.5).map(|r| (r.0, r.2)).collect();
+        assert!(
+            (ratio - patton).abs() / patton < 0.05,
+            "i = {i_deg}: tau/sigma = {ratio:.4}, Patton {patton:.4}"
+        );
+        assert!(
+            (peak - patton).abs() / patton < 0.05,
+            "i = {i_deg}: peak {peak:.4} vs Patton {patton:.4}"
+        );
+        let dil: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.0 >= 0.5)
+            .map(|r| (r.0, r.2))
+            .collect();
         let rate = slope(&dil);
-        assert!((rate - i.tan()).abs() / i.tan() < 0.05, "i = {i_deg}: dilation rate {rate:.4}, tan i = {:.4}", i.tan());
+        assert!(
+            (rate - i.tan()).abs() / i.tan() < 0.05,
+            "i = {i_deg}: dilation rate {rate:.4}, tan i = {:.4}",
+            i.tan()
+        );
     }
 }

@@ -24,10 +24,19 @@ pub fn update_vertical(frame: &mut FrameState, alpha: i64) -> Result<(), Overflo
         frame.velocity[1] = 0;
         return Ok(());
     }
-    let net = frame.reaction[1].checked_sub(frame.normal_load).ok_or(Overflow(Quantity::Force))?;
+    let net = frame.reaction[1]
+        .checked_sub(frame.normal_load)
+        .ok_or(Overflow(Quantity::Force))?;
     let fd = damp(net, frame.velocity[1], alpha)?;
-    let dv = mul_shift_round(fd, frame.inv_mass, FORCE_TO_VELOCITY_SHIFT, Quantity::Velocity)?;
-    frame.velocity[1] = frame.velocity[1].checked_add(dv).ok_or(Overflow(Quantity::Velocity))?;
+    let dv = mul_shift_round(
+        fd,
+        frame.inv_mass,
+        FORCE_TO_VELOCITY_SHIFT,
+        Quantity::Velocity,
+    )?;
+    frame.velocity[1] = frame.velocity[1]
+        .checked_add(dv)
+        .ok_or(Overflow(Quantity::Velocity))?;
     Ok(())
 }
 
@@ -37,7 +46,12 @@ mod tests {
 
     #[test]
     fn frame_moves_down_when_reaction_is_below_the_load_and_stops_at_balance() {
-        let mut f = FrameState { normal_load: 1_000_000, inv_mass: 1 << 40, normal_load_on: true, ..Default::default() };
+        let mut f = FrameState {
+            normal_load: 1_000_000,
+            inv_mass: 1 << 40,
+            normal_load_on: true,
+            ..Default::default()
+        };
         f.reaction = [0, 0];
         update_vertical(&mut f, 0).unwrap();
         assert!(f.velocity[1] < 0);

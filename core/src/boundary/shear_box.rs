@@ -11,10 +11,10 @@
 //! the nominal area `W t`; shear displacement and dilation are the frame's horizontal and
 //! vertical displacement (DESIGN.md section 3).
 
+use crate::contact::Contact;
 use crate::state_hash::StateHasher;
 use crate::units::{Overflow, Quantity};
 use crate::world::{gather, Particle, Role, Side};
-use crate::contact::Contact;
 
 /// State of the rigid upper frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -118,13 +118,20 @@ pub fn advance_upper_frame(
     super::cnl_servo::update_vertical(frame, alpha)?;
     frame.velocity[0] = frame.shear_velocity;
     let v = frame.velocity;
-    frame.smoothed_vertical_velocity += (v[1] - frame.smoothed_vertical_velocity) >> SMOOTHING_SHIFT;
+    frame.smoothed_vertical_velocity +=
+        (v[1] - frame.smoothed_vertical_velocity) >> SMOOTHING_SHIFT;
     for d in 0..2 {
-        frame.offset[d] = frame.offset[d].checked_add(v[d]).ok_or(Overflow(Quantity::Length))?;
+        frame.offset[d] = frame.offset[d]
+            .checked_add(v[d])
+            .ok_or(Overflow(Quantity::Length))?;
     }
     for p in &mut particles[range] {
-        p.pos[0] = p.pos[0].checked_add(v[0]).ok_or(Overflow(Quantity::Length))?;
-        p.pos[1] = p.pos[1].checked_add(v[1]).ok_or(Overflow(Quantity::Length))?;
+        p.pos[0] = p.pos[0]
+            .checked_add(v[0])
+            .ok_or(Overflow(Quantity::Length))?;
+        p.pos[1] = p.pos[1]
+            .checked_add(v[1])
+            .ok_or(Overflow(Quantity::Length))?;
         p.vel = v;
         p.spin = 0;
     }

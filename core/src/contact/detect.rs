@@ -28,12 +28,20 @@ fn rigid_pair(a: Role, b: Role) -> bool {
 }
 
 /// Rebuilds the contact list and the per-particle adjacency.
-pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: Option<&JointProfile>) -> Result<(), Error> {
+pub fn rebuild(
+    s: &mut Slices<'_>,
+    st: &mut WorldState,
+    k: &Constants,
+    profile: Option<&JointProfile>,
+) -> Result<(), Error> {
     let n = st.particles as usize;
     if n > s.cell_items.len() || n + 1 > s.adjacency_start.len() {
         return Err(Error::CapacityExceeded {
             what: "particle index buffers",
-            capacity: s.cell_items.len().min(s.adjacency_start.len().saturating_sub(1)),
+            capacity: s
+                .cell_items
+                .len()
+                .min(s.adjacency_start.len().saturating_sub(1)),
             needed: n,
         });
     }
@@ -46,7 +54,9 @@ pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: 
     let particles = &s.particles[..n];
     let cell = 2 * k.max_radius + k.skin;
     if cell <= 0 {
-        return Err(Error::InvalidState { reason: "cell size must be positive" });
+        return Err(Error::InvalidState {
+            reason: "cell size must be positive",
+        });
     }
 
     // Grid extent.
@@ -162,7 +172,11 @@ pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: 
         // Merge old contacts with a == i and the sorted candidates.
         let mut ci = 0usize;
         loop {
-            let old_b = if old < old_n && s.contacts[old].a as usize == i { Some(s.contacts[old].b) } else { None };
+            let old_b = if old < old_n && s.contacts[old].a as usize == i {
+                Some(s.contacts[old].b)
+            } else {
+                None
+            };
             let cand = candidates.get(ci).copied();
             let next = match (old_b, cand) {
                 (None, None) => break,
@@ -174,12 +188,20 @@ pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: 
                 (Some(b), Some(j)) if b < j => {
                     old += 1;
                     let c = s.contacts[old - 1];
-                    if c.is_bonded() { Some(c) } else { None }
+                    if c.is_bonded() {
+                        Some(c)
+                    } else {
+                        None
+                    }
                 }
                 (Some(_), None) => {
                     old += 1;
                     let c = s.contacts[old - 1];
-                    if c.is_bonded() { Some(c) } else { None }
+                    if c.is_bonded() {
+                        Some(c)
+                    } else {
+                        None
+                    }
                 }
                 (_, Some(j)) => {
                     ci += 1;
@@ -188,7 +210,11 @@ pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: 
             };
             if let Some(c) = next {
                 if out >= cap {
-                    return Err(Error::CapacityExceeded { what: "contacts", capacity: cap, needed: out + 1 });
+                    return Err(Error::CapacityExceeded {
+                        what: "contacts",
+                        capacity: cap,
+                        needed: out + 1,
+                    });
                 }
                 s.scratch[out] = c;
                 out += 1;
@@ -200,14 +226,22 @@ pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: 
         }
     }
     if out > s.contacts.len() {
-        return Err(Error::CapacityExceeded { what: "contacts", capacity: s.contacts.len(), needed: out });
+        return Err(Error::CapacityExceeded {
+            what: "contacts",
+            capacity: s.contacts.len(),
+            needed: out,
+        });
     }
     s.contacts[..out].copy_from_slice(&s.scratch[..out]);
     st.contacts = out as u32;
 
     // Adjacency (CSR): for each particle, the contacts it is part of, in contact order.
     if 2 * out > s.adjacency.len() {
-        return Err(Error::CapacityExceeded { what: "adjacency", capacity: s.adjacency.len(), needed: 2 * out });
+        return Err(Error::CapacityExceeded {
+            what: "adjacency",
+            capacity: s.adjacency.len(),
+            needed: 2 * out,
+        });
     }
     let adj_start = &mut s.adjacency_start[..n + 1];
     adj_start.fill(0);
@@ -239,11 +273,20 @@ pub fn rebuild(s: &mut Slices<'_>, st: &mut WorldState, k: &Constants, profile: 
 }
 
 /// A contact between two particles that just came within reach.
-pub fn new_contact(a: u32, b: u32, particles: &[crate::world::Particle], k: &Constants, profile: Option<&JointProfile>) -> Contact {
+pub fn new_contact(
+    a: u32,
+    b: u32,
+    particles: &[crate::world::Particle],
+    k: &Constants,
+    profile: Option<&JointProfile>,
+) -> Contact {
     let (pa, pb) = (&particles[a as usize], &particles[b as usize]);
     let model = match profile {
         Some(prof) if pa.side != pb.side => {
-            let mid = [pa.pos[0] + (pb.pos[0] - pa.pos[0]) / 2, pa.pos[1] + (pb.pos[1] - pa.pos[1]) / 2];
+            let mid = [
+                pa.pos[0] + (pb.pos[0] - pa.pos[0]) / 2,
+                pa.pos[1] + (pb.pos[1] - pa.pos[1]) / 2,
+            ];
             let (_, normal) = prof.nearest(mid);
             let r_min = pa.radius.min(pb.radius) as i128;
             let kn = ((k.joint_normal_coef as i128 * r_min) >> crate::units::LENGTH_SHIFT) as i64;

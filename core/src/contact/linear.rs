@@ -26,14 +26,30 @@ pub const STIFFNESS_TO_FORCE_SHIFT: u32 = LENGTH_SHIFT - FORCE_SHIFT;
 
 /// Updates the linear contact; returns `(F_n, F_s)` in force units.
 #[inline]
-pub fn update(shear_force: &mut i64, kin: &Kinematics, p: &LinearParams) -> Result<(i64, i64), Overflow> {
+pub fn update(
+    shear_force: &mut i64,
+    kin: &Kinematics,
+    p: &LinearParams,
+) -> Result<(i64, i64), Overflow> {
     if kin.overlap <= 0 {
         *shear_force = 0;
         return Ok((0, 0));
     }
-    let f_n = mul_shift(p.normal_stiffness, kin.overlap, STIFFNESS_TO_FORCE_SHIFT, Quantity::Force)?;
-    let d_fs = mul_shift(p.shear_stiffness, kin.d_shear, STIFFNESS_TO_FORCE_SHIFT, Quantity::Force)?;
-    let trial = shear_force.checked_sub(d_fs).ok_or(Overflow(Quantity::Force))?;
+    let f_n = mul_shift(
+        p.normal_stiffness,
+        kin.overlap,
+        STIFFNESS_TO_FORCE_SHIFT,
+        Quantity::Force,
+    )?;
+    let d_fs = mul_shift(
+        p.shear_stiffness,
+        kin.d_shear,
+        STIFFNESS_TO_FORCE_SHIFT,
+        Quantity::Force,
+    )?;
+    let trial = shear_force
+        .checked_sub(d_fs)
+        .ok_or(Overflow(Quantity::Force))?;
     let (f_s, _) = coulomb(trial, f_n, p.friction);
     *shear_force = f_s;
     Ok((f_n, f_s))
@@ -46,13 +62,21 @@ mod tests {
     use crate::units::{FRACTION_ONE, UNIT_ONE};
 
     fn params() -> LinearParams {
-        LinearParams { normal_stiffness: 27_000_000_000, shear_stiffness: 10_384_615_384, friction: FRACTION_ONE / 2 }
+        LinearParams {
+            normal_stiffness: 27_000_000_000,
+            shear_stiffness: 10_384_615_384,
+            friction: FRACTION_ONE / 2,
+        }
     }
 
     #[test]
     fn normal_force_is_stiffness_times_overlap_and_zero_in_a_gap() {
         let mut fs = 0;
-        let kin = Kinematics { normal: [UNIT_ONE, 0], overlap: length(1e-6).unwrap(), ..Default::default() };
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            overlap: length(1e-6).unwrap(),
+            ..Default::default()
+        };
         let (f_n, _) = update(&mut fs, &kin, &params()).unwrap();
         assert!((force_n(f_n) - 27_000.0).abs() < 1e-3);
         let gap = Kinematics { overlap: -5, ..kin };
@@ -65,12 +89,21 @@ mod tests {
     fn shear_is_elastic_then_slides_at_mu() {
         let mut fs = 0;
         let ov = length(1e-6).unwrap();
-        let step = Kinematics { normal: [UNIT_ONE, 0], overlap: ov, d_shear: length(1e-8).unwrap(), ..Default::default() };
+        let step = Kinematics {
+            normal: [UNIT_ONE, 0],
+            overlap: ov,
+            d_shear: length(1e-8).unwrap(),
+            ..Default::default()
+        };
         let (_, f_s) = update(&mut fs, &step, &params()).unwrap();
         assert!((force_n(f_s) + 103.846).abs() < 0.01, "{}", force_n(f_s));
         for _ in 0..1000 {
             update(&mut fs, &step, &params()).unwrap();
         }
-        assert!((force_n(fs) + 13_500.0).abs() < 1e-3, "capped at mu F_n: {}", force_n(fs));
+        assert!(
+            (force_n(fs) + 13_500.0).abs() < 1e-3,
+            "capped at mu F_n: {}",
+            force_n(fs)
+        );
     }
 }

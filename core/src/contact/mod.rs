@@ -60,7 +60,16 @@ pub struct Contact {
 impl Contact {
     /// A fresh contact with no history.
     pub fn new(a: u32, b: u32, model: Model) -> Self {
-        Contact { a, b, model, shear_force: 0, last_distance: 0, force: [0; 2], moment: [0; 2], broke: None }
+        Contact {
+            a,
+            b,
+            model,
+            shear_force: 0,
+            last_distance: 0,
+            force: [0; 2],
+            moment: [0; 2],
+            broke: None,
+        }
     }
 
     /// True for an intact parallel bond.
@@ -106,7 +115,10 @@ pub fn compose(normal: [i64; 2], f_n: i64, f_s: i64) -> Result<[i64; 2], Overflo
     let t = [-normal[1], normal[0]];
     let fx = (f_n as i128 * normal[0] as i128 + f_s as i128 * t[0] as i128) >> UNIT_SHIFT;
     let fy = (f_n as i128 * normal[1] as i128 + f_s as i128 * t[1] as i128) >> UNIT_SHIFT;
-    Ok([crate::units::narrow(fx, Quantity::Force)?, crate::units::narrow(fy, Quantity::Force)?])
+    Ok([
+        crate::units::narrow(fx, Quantity::Force)?,
+        crate::units::narrow(fy, Quantity::Force)?,
+    ])
 }
 
 /// Dot product of a length-scale vector with a unit vector, in length units.

@@ -23,7 +23,8 @@
 
 use super::{BreakKind, Kinematics};
 use crate::units::{
-    mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT, ROT_STIFFNESS_SHIFT,
+    mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
+    ROT_STIFFNESS_SHIFT,
 };
 
 /// State and constants of one intact bond (all integers).
@@ -84,7 +85,11 @@ impl BondState {
                 crate::units::convert::force(stress * area)
             }
         };
-        let q = 3.0 / r * libm::ldexp(1.0, (MOMENT_TO_FORCE_SHIFT + FORCE_SHIFT) as i32 - MOMENT_SHIFT as i32);
+        let q = 3.0 / r
+            * libm::ldexp(
+                1.0,
+                (MOMENT_TO_FORCE_SHIFT + FORCE_SHIFT) as i32 - MOMENT_SHIFT as i32,
+            );
         Some(BondState {
             normal_force: 0,
             shear_force: 0,
@@ -111,9 +116,19 @@ impl BondState {
     /// then void), `None` while intact.
     #[inline]
     pub fn update(&mut self, kin: &Kinematics) -> Result<Option<BreakKind>, Overflow> {
-        let d_fn = mul_shift(self.normal_stiffness, kin.d_normal, K_SHIFT, Quantity::Force)?;
+        let d_fn = mul_shift(
+            self.normal_stiffness,
+            kin.d_normal,
+            K_SHIFT,
+            Quantity::Force,
+        )?;
         let d_fs = mul_shift(self.shear_stiffness, kin.d_shear, K_SHIFT, Quantity::Force)?;
-        let d_m = mul_shift(self.rotational_stiffness, kin.d_rotation, KR_SHIFT, Quantity::Moment)?;
+        let d_m = mul_shift(
+            self.rotational_stiffness,
+            kin.d_rotation,
+            KR_SHIFT,
+            Quantity::Moment,
+        )?;
         self.normal_force = narrow(self.normal_force as i128 + d_fn as i128, Quantity::Force)?;
         self.shear_force = narrow(self.shear_force as i128 - d_fs as i128, Quantity::Force)?;
         self.moment = narrow(self.moment as i128 - d_m as i128, Quantity::Moment)?;
@@ -167,19 +182,30 @@ mod tests {
     fn pure_tension_breaks_at_sigma_c() {
         // Pull apart by 1e-9 m per step; k_n A = E/(2R) * 2 * 1.1 R = 1.1 E.
         let du = length(1e-9).unwrap();
-        let kin = Kinematics { normal: [UNIT_ONE, 0], d_normal: -du, ..Default::default() };
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_normal: -du,
+            ..Default::default()
+        };
         let (b, broke) = load(kin, 100_000);
         let (_, kind) = broke.expect("must break");
         assert_eq!(kind, BreakKind::Tensile);
         let stress = -force_n(b.normal_force) / area();
-        assert!((stress - 22.5e6).abs() / 22.5e6 < 1e-3, "broke at {stress} Pa");
+        assert!(
+            (stress - 22.5e6).abs() / 22.5e6 < 1e-3,
+            "broke at {stress} Pa"
+        );
         assert_eq!(b.shear_force, 0);
     }
 
     #[test]
     fn pure_compression_does_not_break() {
         let du = length(1e-9).unwrap();
-        let kin = Kinematics { normal: [UNIT_ONE, 0], d_normal: du, ..Default::default() };
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_normal: du,
+            ..Default::default()
+        };
         let (_, broke) = load(kin, 20_000);
         assert!(broke.is_none());
     }
@@ -187,14 +213,24 @@ mod tests {
     #[test]
     fn pure_shear_breaks_at_tau_c() {
         let du = length(1e-9).unwrap();
-        let kin = Kinematics { normal: [UNIT_ONE, 0], d_shear: du, ..Default::default() };
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_shear: du,
+            ..Default::default()
+        };
         let (b, broke) = load(kin, 100_000);
         assert_eq!(broke.map(|x| x.1), Some(BreakKind::Shear));
         let stress = force_n(b.shear_force).abs() / area();
-        assert!((stress - 36.5e6).abs() / 36.5e6 < 1e-3, "broke at {stress} Pa");
+        assert!(
+            (stress - 36.5e6).abs() / 36.5e6 < 1e-3,
+            "broke at {stress} Pa"
+        );
         // Shear stiffness is half the normal one (k_n/k_s = 2): force per displacement.
         let d = force_n(b.shear_force).abs() / (length_m_steps(&b) * 1e-9);
-        assert!((d - 0.5 * 1.1 * 13.5e9).abs() / (0.5 * 1.1 * 13.5e9) < 1e-3, "k_s A = {d}");
+        assert!(
+            (d - 0.5 * 1.1 * 13.5e9).abs() / (0.5 * 1.1 * 13.5e9) < 1e-3,
+            "k_s A = {d}"
+        );
     }
 
     fn length_m_steps(b: &BondState) -> f64 {
@@ -206,19 +242,33 @@ mod tests {
     fn bending_moment_follows_beam_theory() {
         // Pure relative rotation: M = -k_n I theta; tension at the periphery M R / I.
         let dtheta = crate::units::convert::scaled(1e-7, crate::units::ANGLE_SHIFT).unwrap();
-        let kin = Kinematics { normal: [UNIT_ONE, 0], d_rotation: dtheta, ..Default::default() };
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_rotation: dtheta,
+            ..Default::default()
+        };
         let (b, broke) = load(kin, 1_000_000);
         let (k, kind) = broke.expect("bending breaks the bond");
-        assert_eq!(kind, BreakKind::Tensile, "bending fails in tension on the periphery");
+        assert_eq!(
+            kind,
+            BreakKind::Tensile,
+            "bending fails in tension on the periphery"
+        );
         let rb = 1.1 * R;
         let inertia = 2.0 * rb * rb * rb / 3.0;
         let m = moment_nm(b.moment).abs();
         let stress = m * rb / inertia;
-        assert!((stress - 22.5e6).abs() / 22.5e6 < 1e-3, "bending stress at break {stress}");
+        assert!(
+            (stress - 22.5e6).abs() / 22.5e6 < 1e-3,
+            "bending stress at break {stress}"
+        );
         // The moment is k_n I theta with theta = (k+1) * 1e-7 rad.
         let kn = 13.5e9 / (2.0 * R);
         let expected = kn * inertia * (k as f64 + 1.0) * 1e-7;
-        assert!((m - expected).abs() / expected < 1e-4, "M = {m}, beam theory {expected}");
+        assert!(
+            (m - expected).abs() / expected < 1e-4,
+            "M = {m}, beam theory {expected}"
+        );
     }
 
     #[test]
@@ -227,7 +277,11 @@ mod tests {
         let dtheta = crate::units::convert::scaled(1e-7, crate::units::ANGLE_SHIFT).unwrap();
         let mut pre = BondState::new(&spec()).unwrap();
         pre.normal_force = crate::units::convert::force(10e6 * area()).unwrap();
-        let kin = Kinematics { normal: [UNIT_ONE, 0], d_rotation: dtheta, ..Default::default() };
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_rotation: dtheta,
+            ..Default::default()
+        };
         let mut steps_pre = 0;
         while pre.update(&kin).unwrap().is_none() {
             steps_pre += 1;

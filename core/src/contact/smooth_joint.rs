@@ -29,7 +29,6 @@
 use super::{compose, coulomb, dot_unit, Kinematics};
 use crate::units::{mul_shift, narrow, Overflow, Quantity, FORCE_SHIFT, LENGTH_SHIFT};
 
-
 /// State and constants of one smooth joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct JointState {
@@ -51,7 +50,13 @@ const K_SHIFT: u32 = LENGTH_SHIFT - FORCE_SHIFT;
 
 impl JointState {
     /// A joint with no history. `area_m2 = 2 R t`.
-    pub fn new(normal: [i64; 2], upper_is_b: bool, kn_pa_m: f64, ks_pa_m: f64, area_m2: f64) -> Self {
+    pub fn new(
+        normal: [i64; 2],
+        upper_is_b: bool,
+        kn_pa_m: f64,
+        ks_pa_m: f64,
+        area_m2: f64,
+    ) -> Self {
         JointState {
             normal,
             upper_is_b,
@@ -80,13 +85,22 @@ impl JointState {
             self.shear_force = 0;
             return Ok([0, 0]);
         }
-        let f_n = mul_shift(self.normal_stiffness, self.normal_disp, K_SHIFT, Quantity::Force)?;
+        let f_n = mul_shift(
+            self.normal_stiffness,
+            self.normal_disp,
+            K_SHIFT,
+            Quantity::Force,
+        )?;
         let d_fs = mul_shift(self.shear_stiffness, d_us, K_SHIFT, Quantity::Force)?;
         let trial = narrow(self.shear_force as i128 - d_fs as i128, Quantity::Force)?;
         let (f_s, _) = coulomb(trial, f_n, friction);
         self.shear_force = f_s;
         let on_upper = compose(self.normal, f_n, f_s)?;
-        Ok(if self.upper_is_b { on_upper } else { [-on_upper[0], -on_upper[1]] })
+        Ok(if self.upper_is_b {
+            on_upper
+        } else {
+            [-on_upper[0], -on_upper[1]]
+        })
     }
 }
 
@@ -108,24 +122,36 @@ mod tests {
         let push = Kinematics {
             normal: [UNIT_ONE, 0],
             overlap: ov,
-            rel_displacement: [length(1e-6 * libm::sin(a)).unwrap(), length(-1e-6 * libm::cos(a)).unwrap()],
+            rel_displacement: [
+                length(1e-6 * libm::sin(a)).unwrap(),
+                length(-1e-6 * libm::cos(a)).unwrap(),
+            ],
             ..Default::default()
         };
         let f = j.update(&push, mu).unwrap();
         let fmag = libm::hypot(force_n(f[0]), force_n(f[1]));
-        assert!((fmag - 100e9 * 1e-3 * 1e-6).abs() < 1e-3, "k_nj A U_n = {fmag}");
+        assert!(
+            (fmag - 100e9 * 1e-3 * 1e-6).abs() < 1e-3,
+            "k_nj A U_n = {fmag}"
+        );
         // Force along +n_j: x component negative for this inclination.
         assert!(f[0] < 0 && f[1] > 0);
         // Slide far along t_j: the shear force saturates at mu_j F_n.
         let slide = Kinematics {
-            rel_velocity: [length(1e-6 * libm::cos(a)).unwrap(), length(1e-6 * libm::sin(a)).unwrap()],
+            rel_velocity: [
+                length(1e-6 * libm::cos(a)).unwrap(),
+                length(1e-6 * libm::sin(a)).unwrap(),
+            ],
             ..push
         };
         // Sliding along the joint plane does not change U_n.
         for _ in 0..10 {
             j.update(&slide, mu).unwrap();
         }
-        let ratio = -force_n(j.shear_force) / force_n(mul_shift(j.normal_stiffness, j.normal_disp, K_SHIFT, Quantity::Force).unwrap());
+        let ratio = -force_n(j.shear_force)
+            / force_n(
+                mul_shift(j.normal_stiffness, j.normal_disp, K_SHIFT, Quantity::Force).unwrap(),
+            );
         // Sliding along -t_j here, so the shear force is positive: |F_s| = mu_j F_n.
         assert!((ratio.abs() - 0.3).abs() < 1e-4, "mu_j = {ratio}");
     }
@@ -134,7 +160,11 @@ mod tests {
     fn separation_clears_history_and_no_tension() {
         let mut j = JointState::new([0, UNIT_ONE], false, 100e9, 100e9, 1e-3);
         // b is the lower particle; b having moved down relative to the upper a opens the joint.
-        let open = Kinematics { overlap: 10, rel_displacement: [0, -length(1e-7).unwrap()], ..Default::default() };
+        let open = Kinematics {
+            overlap: 10,
+            rel_displacement: [0, -length(1e-7).unwrap()],
+            ..Default::default()
+        };
         let f = j.update(&open, 0).unwrap();
         assert_eq!(f, [0, 0]);
         assert!(j.normal_disp <= 0);

@@ -17,7 +17,10 @@
 //! with mu_j = 0.3 then shears at tau/sigma = 0.300, instead of 0.33 with absolute damping. Products are formed in `i128` and rounded to
 //! nearest; every narrowing is checked.
 
-use crate::units::{mul_shift, mul_shift_round, Overflow, Quantity, FORCE_SHIFT, FRACTION_SHIFT, INV_INERTIA_SHIFT, INV_MASS_SHIFT, MOMENT_SHIFT, ANGLE_SHIFT, LENGTH_SHIFT};
+use crate::units::{
+    mul_shift, mul_shift_round, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, FRACTION_SHIFT,
+    INV_INERTIA_SHIFT, INV_MASS_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
+};
 use crate::world::Particle;
 
 /// Shift from (force units x `dt^2/m` units) to velocity units.
@@ -31,23 +34,46 @@ pub fn damp(f: i64, v: i64, alpha: i64) -> Result<i64, Overflow> {
     if v == 0 || alpha == 0 {
         return Ok(f);
     }
-    let cut = mul_shift(f.checked_abs().ok_or(Overflow(Quantity::Force))?, alpha, FRACTION_SHIFT, Quantity::Force)?;
+    let cut = mul_shift(
+        f.checked_abs().ok_or(Overflow(Quantity::Force))?,
+        alpha,
+        FRACTION_SHIFT,
+        Quantity::Force,
+    )?;
     Ok(if v > 0 { f - cut } else { f + cut })
 }
 
 /// Advances a free particle under force `f` and moment `m`. Returns the squared distance
 /// from its anchor (for the neighbour-search trigger).
 #[inline]
-pub fn advance(p: &mut Particle, f: [i64; 2], m: i64, alpha: i64, reference: [i64; 2]) -> Result<u128, Overflow> {
+pub fn advance(
+    p: &mut Particle,
+    f: [i64; 2],
+    m: i64,
+    alpha: i64,
+    reference: [i64; 2],
+) -> Result<u128, Overflow> {
     for d in 0..2 {
         let fd = damp(f[d], p.vel[d].wrapping_sub(reference[d]), alpha)?;
         let dv = mul_shift_round(fd, p.inv_mass, FORCE_TO_VELOCITY_SHIFT, Quantity::Velocity)?;
-        p.vel[d] = p.vel[d].checked_add(dv).ok_or(Overflow(Quantity::Velocity))?;
-        p.pos[d] = p.pos[d].checked_add(p.vel[d]).ok_or(Overflow(Quantity::Length))?;
+        p.vel[d] = p.vel[d]
+            .checked_add(dv)
+            .ok_or(Overflow(Quantity::Velocity))?;
+        p.pos[d] = p.pos[d]
+            .checked_add(p.vel[d])
+            .ok_or(Overflow(Quantity::Length))?;
     }
     let md = damp(m, p.spin, alpha)?;
-    let dw = mul_shift_round(md, p.inv_inertia, MOMENT_TO_SPIN_SHIFT, Quantity::AngularVelocity)?;
-    p.spin = p.spin.checked_add(dw).ok_or(Overflow(Quantity::AngularVelocity))?;
+    let dw = mul_shift_round(
+        md,
+        p.inv_inertia,
+        MOMENT_TO_SPIN_SHIFT,
+        Quantity::AngularVelocity,
+    )?;
+    p.spin = p
+        .spin
+        .checked_add(dw)
+        .ok_or(Overflow(Quantity::AngularVelocity))?;
     p.angle = p.angle.wrapping_add(p.spin);
     let dx = (p.pos[0] - p.anchor[0]) as i128;
     let dy = (p.pos[1] - p.anchor[1]) as i128;
@@ -78,8 +104,14 @@ mod tests {
     #[test]
     fn damping_opposes_motion() {
         assert_eq!(damp(1000, 5, crate::units::FRACTION_ONE / 2).unwrap(), 500);
-        assert_eq!(damp(1000, -5, crate::units::FRACTION_ONE / 2).unwrap(), 1500);
-        assert_eq!(damp(-1000, 5, crate::units::FRACTION_ONE / 2).unwrap(), -1500);
+        assert_eq!(
+            damp(1000, -5, crate::units::FRACTION_ONE / 2).unwrap(),
+            1500
+        );
+        assert_eq!(
+            damp(-1000, 5, crate::units::FRACTION_ONE / 2).unwrap(),
+            -1500
+        );
         assert_eq!(damp(1000, 0, crate::units::FRACTION_ONE / 2).unwrap(), 1000);
     }
 
@@ -90,12 +122,26 @@ mod tests {
         p.inv_mass = 1 << 40;
         p.vel = [1000, 0];
         let before = p.vel;
-        advance(&mut p, [1 << 20, 0], 0, crate::units::FRACTION_ONE / 2, [1000, 0]).unwrap();
+        advance(
+            &mut p,
+            [1 << 20, 0],
+            0,
+            crate::units::FRACTION_ONE / 2,
+            [1000, 0],
+        )
+        .unwrap();
         let with_ref = p.vel[0] - before[0];
         let mut q = Particle::at([0, 0], 1);
         q.inv_mass = 1 << 40;
         q.vel = [1000, 0];
-        advance(&mut q, [1 << 20, 0], 0, crate::units::FRACTION_ONE / 2, [0, 0]).unwrap();
+        advance(
+            &mut q,
+            [1 << 20, 0],
+            0,
+            crate::units::FRACTION_ONE / 2,
+            [0, 0],
+        )
+        .unwrap();
         let without = q.vel[0] - before[0];
         assert!(with_ref > without, "{with_ref} vs {without}");
     }
@@ -105,6 +151,9 @@ mod tests {
         let mut p = Particle::at([i64::MAX - 10, 0], 1);
         p.vel = [100, 0];
         p.inv_mass = 1;
-        assert_eq!(advance(&mut p, [0, 0], 0, 0, [0, 0]), Err(Overflow(Quantity::Length)));
+        assert_eq!(
+            advance(&mut p, [0, 0], 0, 0, [0, 0]),
+            Err(Overflow(Quantity::Length))
+        );
     }
 }

@@ -40,7 +40,10 @@ pub struct JointProfile {
 }
 
 fn len(m: f64, name: &'static str) -> Result<i64, Error> {
-    convert::length(m).ok_or(Error::InvalidParameter { name, reason: "length out of range" })
+    convert::length(m).ok_or(Error::InvalidParameter {
+        name,
+        reason: "length out of range",
+    })
 }
 
 impl JointProfile {
@@ -50,7 +53,11 @@ impl JointProfile {
         let lambda = s.wavelength_m;
         let iw = s.angle_deg * deg;
         let y0 = 0.5 * s.height_m;
-        let hp = if s.angle_deg > 0.0 { 0.5 * lambda * libm::tan(iw) } else { 0.0 };
+        let hp = if s.angle_deg > 0.0 {
+            0.5 * lambda * libm::tan(iw)
+        } else {
+            0.0
+        };
         let mut pts: Vec<[f64; 2], MAX_VERTICES> = Vec::new();
         let push = |pts: &mut Vec<[f64; 2], MAX_VERTICES>, p: [f64; 2]| {
             pts.push(p).map_err(|_| Error::CapacityExceeded {
@@ -59,7 +66,11 @@ impl JointProfile {
                 needed: MAX_VERTICES + 1,
             })
         };
-        let n_s = if s.angle_deg > 0.0 { s.secondary_teeth } else { 0 };
+        let n_s = if s.angle_deg > 0.0 {
+            s.secondary_teeth
+        } else {
+            0
+        };
         let mut hs = 0.0;
         if s.angle_deg == 0.0 {
             push(&mut pts, [0.0, y0])?;
@@ -94,13 +105,19 @@ impl JointProfile {
         let mut normals = Vec::new();
         for p in &pts {
             // Capacities are equal to `pts`'s, so these pushes cannot fail.
-            let _ = vertices.push([len(p[0], "specimen.wavelength_m")?, len(p[1], "specimen.height_m")?]);
+            let _ = vertices.push([
+                len(p[0], "specimen.wavelength_m")?,
+                len(p[1], "specimen.height_m")?,
+            ]);
         }
         for w in pts.windows(2) {
             let dx = w[1][0] - w[0][0];
             let dy = w[1][1] - w[0][1];
             let l = libm::sqrt(dx * dx + dy * dy);
-            let n = [convert::unit(-dy / l).unwrap_or(0), convert::unit(dx / l).unwrap_or(0)];
+            let n = [
+                convert::unit(-dy / l).unwrap_or(0),
+                convert::unit(dx / l).unwrap_or(0),
+            ];
             let _ = normals.push(n);
         }
         Ok(JointProfile {
@@ -202,7 +219,11 @@ mod tests {
     use crate::units::convert::{length, length_m};
 
     fn spec(angle: f64, teeth: u32) -> SpecimenParams {
-        SpecimenParams { angle_deg: angle, secondary_teeth: teeth, ..SpecimenParams::default() }
+        SpecimenParams {
+            angle_deg: angle,
+            secondary_teeth: teeth,
+            ..SpecimenParams::default()
+        }
     }
 
     fn p(x_mm: f64, y_mm: f64) -> [i64; 2] {

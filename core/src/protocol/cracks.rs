@@ -51,7 +51,15 @@ pub struct CrackEvent {
 
 impl Default for CrackEvent {
     fn default() -> Self {
-        CrackEvent { step: 0, pos: [0; 2], normal: [0; 2], kind: BreakKind::Tensile, region: Region::Bulk, a: 0, b: 0 }
+        CrackEvent {
+            step: 0,
+            pos: [0; 2],
+            normal: [0; 2],
+            kind: BreakKind::Tensile,
+            region: Region::Bulk,
+            a: 0,
+            b: 0,
+        }
     }
 }
 
@@ -98,10 +106,24 @@ pub fn collect(
         st.cracks.by_region[region as usize] += 1;
         let slot = st.pending_cracks as usize;
         if slot >= buffer.len() {
-            return Err(Error::CapacityExceeded { what: "crack events (drain more often)", capacity: buffer.len(), needed: slot + 1 });
+            return Err(Error::CapacityExceeded {
+                what: "crack events (drain more often)",
+                capacity: buffer.len(),
+                needed: slot + 1,
+            });
         }
-        let dist = crate::units::isqrt_u128((d[0] as i128 * d[0] as i128 + d[1] as i128 * d[1] as i128) as u128) as u64;
-        buffer[slot] = CrackEvent { step: st.step, pos, normal: unit_vector(d, dist), kind, region, a: c.a, b: c.b };
+        let dist = crate::units::isqrt_u128(
+            (d[0] as i128 * d[0] as i128 + d[1] as i128 * d[1] as i128) as u128,
+        ) as u64;
+        buffer[slot] = CrackEvent {
+            step: st.step,
+            pos,
+            normal: unit_vector(d, dist),
+            kind,
+            region,
+            a: c.a,
+            b: c.b,
+        };
         st.pending_cracks += 1;
     }
     Ok(())

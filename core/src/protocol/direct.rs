@@ -84,12 +84,18 @@ impl DirectShear {
     /// A protocol for these parameters, on a world whose timestep is `dt_s`.
     pub fn new(p: &RunParams, dt_s: f64) -> Result<Self, Error> {
         let l = &p.loading;
-        let bad = |name| Error::InvalidParameter { name, reason: "out of the fixed-point range" };
+        let bad = |name| Error::InvalidParameter {
+            name,
+            reason: "out of the fixed-point range",
+        };
         Ok(DirectShear {
             stage: Stage::Consolidating,
-            shear_velocity: convert::length(l.shear_velocity_m_s * dt_s).ok_or(bad("loading.shear_velocity_m_s"))?,
+            shear_velocity: convert::length(l.shear_velocity_m_s * dt_s)
+                .ok_or(bad("loading.shear_velocity_m_s"))?,
             max_disp: convert::length(l.max_disp_m).ok_or(bad("loading.max_disp_m"))?,
-            record_interval: convert::length(l.record_interval_m).ok_or(bad("loading.record_interval_m"))?.max(1),
+            record_interval: convert::length(l.record_interval_m)
+                .ok_or(bad("loading.record_interval_m"))?
+                .max(1),
             ramp_steps: l.ramp_steps as u64,
             max_consolidation_steps: l.max_consolidation_steps as u64,
             origin: [0, 0],
@@ -108,7 +114,11 @@ impl DirectShear {
     }
 
     /// Runs until the next [`Event`].
-    pub fn advance<S: Store, E: Executor>(&mut self, world: &mut World<S>, exec: &E) -> Result<Event, Error> {
+    pub fn advance<S: Store, E: Executor>(
+        &mut self,
+        world: &mut World<S>,
+        exec: &E,
+    ) -> Result<Event, Error> {
         match self.stage {
             Stage::Consolidating => self.consolidate(world, exec),
             Stage::Shearing => self.shear(world, exec),
@@ -116,7 +126,11 @@ impl DirectShear {
         }
     }
 
-    fn consolidate<S: Store, E: Executor>(&mut self, world: &mut World<S>, exec: &E) -> Result<Event, Error> {
+    fn consolidate<S: Store, E: Executor>(
+        &mut self,
+        world: &mut World<S>,
+        exec: &E,
+    ) -> Result<Event, Error> {
         world.state.frame.shear_velocity = 0;
         world.state.frame.normal_load_on = true;
         let load = world.state.frame.normal_load as f64;
@@ -132,24 +146,33 @@ impl DirectShear {
             windows += 1;
             let mean = sum as f64 / CONSOLIDATION_WINDOW as f64;
             let settle = (world.state.frame.offset[1] - y0).abs();
-            let converged =
-                windows >= 5 && (mean - load).abs() <= CONSOLIDATION_FORCE_TOLERANCE * load && settle <= self.settle_tolerance;
+            let converged = windows >= 5
+                && (mean - load).abs() <= CONSOLIDATION_FORCE_TOLERANCE * load
+                && settle <= self.settle_tolerance;
             if converged || self.consolidation_steps >= self.max_consolidation_steps {
                 self.stage = Stage::Shearing;
                 self.origin = world.state.frame.offset;
                 self.next_record = self.record_interval;
-                return Ok(Event::Consolidated { steps: self.consolidation_steps, converged });
+                return Ok(Event::Consolidated {
+                    steps: self.consolidation_steps,
+                    converged,
+                });
             }
         }
     }
 
-    fn shear<S: Store, E: Executor>(&mut self, world: &mut World<S>, exec: &E) -> Result<Event, Error> {
+    fn shear<S: Store, E: Executor>(
+        &mut self,
+        world: &mut World<S>,
+        exec: &E,
+    ) -> Result<Event, Error> {
         loop {
             let ramp = self.ramp_steps.max(1);
             let v = if self.shear_steps >= ramp {
                 self.shear_velocity
             } else {
-                ((self.shear_velocity as i128 * (self.shear_steps + 1) as i128) / ramp as i128) as i64
+                ((self.shear_velocity as i128 * (self.shear_steps + 1) as i128) / ramp as i128)
+                    as i64
             };
             world.state.frame.shear_velocity = v;
             world.step(exec)?;

@@ -44,7 +44,16 @@ mod tests {
     fn peak_and_residual_rule() {
         let curve: [(f64, f64); 11] = core::array::from_fn(|i| {
             let x = i as f64;
-            (x, if i == 3 { 5.0 } else if i >= 8 { 2.0 } else { 1.0 })
+            (
+                x,
+                if i == 3 {
+                    5.0
+                } else if i >= 8 {
+                    2.0
+                } else {
+                    1.0
+                },
+            )
         });
         let (peak, residual) = peak_and_residual(&curve).unwrap();
         assert_eq!(peak, 5.0);

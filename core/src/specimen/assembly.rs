@@ -43,7 +43,10 @@ pub struct AssemblyReport {
 }
 
 fn len(x: f64, name: &'static str) -> Result<i64, Error> {
-    convert::length(x).ok_or(Error::InvalidParameter { name, reason: "length out of range" })
+    convert::length(x).ok_or(Error::InvalidParameter {
+        name,
+        reason: "length out of range",
+    })
 }
 
 /// Integer constants of the shear test.
@@ -51,9 +54,15 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
     let m = &p.material;
     let t = p.specimen.thickness_m;
     let kn = 2.0 * t * m.particle_modulus_pa;
-    let frac = |x: f64, name| convert::fraction(x).ok_or(Error::InvalidParameter { name, reason: "out of range" });
+    let frac = |x: f64, name| {
+        convert::fraction(x).ok_or(Error::InvalidParameter {
+            name,
+            reason: "out of range",
+        })
+    };
     let coef = |k: f64| libm::round(k * 2.0 * m.bond_radius_multiplier * t) as i64;
-    let tol = (m.bond_gap_ratio * convert::length_m(max_radius) * 1.5).max(0.1 * convert::length_m(min_radius));
+    let tol = (m.bond_gap_ratio * convert::length_m(max_radius) * 1.5)
+        .max(0.1 * convert::length_m(min_radius));
     Ok(Constants {
         linear: LinearParams {
             normal_stiffness: libm::round(kn) as i64,
@@ -92,7 +101,11 @@ fn bond_spec(m: &MaterialParams, t: f64, ra: f64, rb: f64, rng: &mut Rng) -> Bon
         (f64::INFINITY, f64::INFINITY)
     } else {
         (
-            draw_strength(rng, m.bond_tensile_strength_pa, m.bond_tensile_strength_sd_pa),
+            draw_strength(
+                rng,
+                m.bond_tensile_strength_pa,
+                m.bond_tensile_strength_sd_pa,
+            ),
             draw_strength(rng, m.bond_shear_strength_pa, m.bond_shear_strength_sd_pa),
         )
     };
@@ -113,7 +126,9 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<Assembl
     p.validate()?;
     let n = world.state.particles as usize;
     if n == 0 {
-        return Err(Error::InvalidState { reason: "assemble needs a packing" });
+        return Err(Error::InvalidState {
+            reason: "assemble needs a packing",
+        });
     }
     let profile = JointProfile::new(&p.specimen)?;
     let (mut r_min, mut r_max) = (i64::MAX, 0i64);
@@ -146,7 +161,11 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<Assembl
         let sl = world.store.slices();
         let parts = &mut sl.particles[..n];
         for q in parts.iter_mut() {
-            q.side = if profile.is_upper(q.pos) { Side::Upper } else { Side::Lower };
+            q.side = if profile.is_upper(q.pos) {
+                Side::Upper
+            } else {
+                Side::Lower
+            };
             q.role = role_of(q, &geometry);
             q.vel = [0, 0];
             q.spin = 0;
@@ -154,14 +173,24 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<Assembl
             q.origin = q.pos;
             let r = convert::length_m(q.radius);
             let (im, ii) = timestep::coefficients(p, r, dt);
-            let bad = Error::Overflow { quantity: Quantity::Coefficient, step: 0, index: 0, at: Site::Assembly };
+            let bad = Error::Overflow {
+                quantity: Quantity::Coefficient,
+                step: 0,
+                index: 0,
+                at: Site::Assembly,
+            };
             q.inv_mass = convert::scaled(im, INV_MASS_SHIFT).ok_or(bad)?;
             q.inv_inertia = convert::scaled(ii, INV_INERTIA_SHIFT).ok_or(bad)?;
             match q.role {
                 Role::Free => free += 1,
                 Role::UpperFrame => {
                     upper += 1;
-                    frame_mass += p.material.density_kg_m3 * p.loading.density_scale * core::f64::consts::PI * r * r * sp.thickness_m;
+                    frame_mass += p.material.density_kg_m3
+                        * p.loading.density_scale
+                        * core::f64::consts::PI
+                        * r
+                        * r
+                        * sp.thickness_m;
                 }
                 Role::LowerFrame => {}
             }
@@ -173,22 +202,39 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<Assembl
     world.constants = run_constants(p, r_max, r_min)?;
     world.profile = Some(profile);
     let st = &mut world.state;
+    // The specimen's clock starts at assembly, whether its packing was generated or cached.
+    st.step = 0;
+    st.rebuilds = 0;
+    st.cracks = Default::default();
+    st.pending_cracks = 0;
     st.free = free;
     st.upper_frame = upper;
     st.contacts = 0;
     st.needs_rebuild = true;
     st.frame = FrameState {
         normal_load: convert::force(p.loading.normal_stress_pa * sp.width_m * sp.thickness_m)
-            .ok_or(Error::InvalidParameter { name: "loading.normal_stress_pa", reason: "out of range" })?,
+            .ok_or(Error::InvalidParameter {
+                name: "loading.normal_stress_pa",
+                reason: "out of range",
+            })?,
         normal_load_on: true,
-        inv_mass: if frame_mass > 0.0 { convert::scaled(dt * dt / frame_mass, INV_MASS_SHIFT).unwrap_or(0) } else { 0 },
+        inv_mass: if frame_mass > 0.0 {
+            convert::scaled(dt * dt / frame_mass, INV_MASS_SHIFT).unwrap_or(0)
+        } else {
+            0
+        },
         ..FrameState::default()
     };
 
     // Contacts, then bonds on the same-side pairs close enough.
     {
         let mut sl = world.store.slices();
-        detect::rebuild(&mut sl, &mut world.state, &world.constants, world.profile.as_ref())?;
+        detect::rebuild(
+            &mut sl,
+            &mut world.state,
+            &world.constants,
+            world.profile.as_ref(),
+        )?;
     }
     let mut rng = Rng::new(sp.seed).fork(0xB0D5);
     let gap_ratio = p.material.bond_gap_ratio;

@@ -46,7 +46,10 @@ pub struct PackingReport {
 }
 
 fn len(x: f64, name: &'static str) -> Result<i64, Error> {
-    convert::length(x).ok_or(Error::InvalidParameter { name, reason: "length out of range" })
+    convert::length(x).ok_or(Error::InvalidParameter {
+        name,
+        reason: "length out of range",
+    })
 }
 
 /// Number of discs the specimen will hold.
@@ -55,7 +58,8 @@ pub fn particle_count(p: &RunParams) -> usize {
     let a = p.material.radius_min_m * s.radius_factor;
     let b = p.material.radius_max_m * s.radius_factor;
     let mean_r2 = (a * a + a * b + b * b) / 3.0;
-    libm::round((1.0 - s.porosity) * s.width_m * s.height_m / (core::f64::consts::PI * mean_r2)) as usize
+    libm::round((1.0 - s.porosity) * s.width_m * s.height_m / (core::f64::consts::PI * mean_r2))
+        as usize
 }
 
 /// Integer constants of the packing stage (frictionless, periodic).
@@ -64,14 +68,24 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
     let kn = 2.0 * s.thickness_m * p.material.particle_modulus_pa;
     let r_min = p.material.radius_min_m * s.radius_factor;
     Ok(Constants {
-        linear: LinearParams { normal_stiffness: libm::round(kn) as i64, shear_stiffness: 0, friction: 0 },
+        linear: LinearParams {
+            normal_stiffness: libm::round(kn) as i64,
+            shear_stiffness: 0,
+            friction: 0,
+        },
         joint_friction: 0,
         joint_normal_coef: 0,
         joint_shear_coef: 0,
         damping: convert::fraction(p.material.damping).unwrap_or(0),
         skin: len(0.3 * r_min, "material.radius_min_m")?,
-        max_radius: len(p.material.radius_max_m * s.radius_factor, "material.radius_max_m")?,
-        periodic: Some([len(s.width_m, "specimen.width_m")?, len(s.height_m, "specimen.height_m")?]),
+        max_radius: len(
+            p.material.radius_max_m * s.radius_factor,
+            "material.radius_max_m",
+        )?,
+        periodic: Some([
+            len(s.width_m, "specimen.width_m")?,
+            len(s.height_m, "specimen.height_m")?,
+        ]),
     })
 }
 
@@ -85,7 +99,11 @@ fn pressure<S: Store>(world: &mut World<S>, p: &RunParams) -> (f64, u32, f64) {
         if c.force == [0, 0] {
             continue;
         }
-        let d = separation(s.particles[c.a as usize].pos, s.particles[c.b as usize].pos, periodic);
+        let d = separation(
+            s.particles[c.a as usize].pos,
+            s.particles[c.b as usize].pos,
+            periodic,
+        );
         let f = [convert::force_n(c.force[0]), convert::force_n(c.force[1])];
         let dm = [convert::length_m(d[0]), convert::length_m(d[1])];
         sum += f[0] * dm[0] + f[1] * dm[1];
@@ -93,24 +111,43 @@ fn pressure<S: Store>(world: &mut World<S>, p: &RunParams) -> (f64, u32, f64) {
         active += 1;
     }
     let area = p.specimen.width_m * p.specimen.height_m * p.specimen.thickness_m;
-    (sum / (2.0 * area), active, if active > 0 { dsum / active as f64 } else { 0.0 })
+    (
+        sum / (2.0 * area),
+        active,
+        if active > 0 {
+            dsum / active as f64
+        } else {
+            0.0
+        },
+    )
 }
 
 /// Generates the packing into `world` (its particles `[0, N)`; roles and sides unset).
-pub fn generate<S: Store, E: Executor>(world: &mut World<S>, p: &RunParams, exec: &E) -> Result<PackingReport, Error> {
+pub fn generate<S: Store, E: Executor>(
+    world: &mut World<S>,
+    p: &RunParams,
+    exec: &E,
+) -> Result<PackingReport, Error> {
     p.validate()?;
     let s = &p.specimen;
     let n = particle_count(p);
     let capacity = world.store.slices().particles.len();
     if n > capacity {
-        return Err(Error::CapacityExceeded { what: "particles", capacity, needed: n });
+        return Err(Error::CapacityExceeded {
+            what: "particles",
+            capacity,
+            needed: n,
+        });
     }
     world.constants = packing_constants(p)?;
     world.profile = None;
     let [w, h] = world.constants.periodic.unwrap_or([0, 0]);
     let a = p.material.radius_min_m * s.radius_factor;
     let b = p.material.radius_max_m * s.radius_factor;
-    let (ra, rb) = (len(a, "material.radius_min_m")?, len(b, "material.radius_max_m")?);
+    let (ra, rb) = (
+        len(a, "material.radius_min_m")?,
+        len(b, "material.radius_max_m")?,
+    );
     let dt = timestep::stable_timestep(p, a);
 
     let mut root = Rng::new(s.seed);
@@ -146,7 +183,8 @@ pub fn generate<S: Store, E: Executor>(world: &mut World<S>, p: &RunParams, exec
             let mut radius = target_radii();
             for q in sl.particles[..n].iter_mut() {
                 let r = radius() as i128;
-                q.radius = (r * (GROWTH_STAGES + stage) as i128 / (2 * GROWTH_STAGES) as i128) as i64;
+                q.radius =
+                    (r * (GROWTH_STAGES + stage) as i128 / (2 * GROWTH_STAGES) as i128) as i64;
             }
         }
         world.state.needs_rebuild = true;

@@ -18,7 +18,8 @@ use std::path::Path;
 
 /// Reads a TOML configuration file.
 pub fn load(path: &Path) -> Result<RunParams, UsageError> {
-    let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("{}: cannot read: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| UsageError(format!("{}: cannot read: {e}", path.display())))?;
     parse(&text).map_err(|e| UsageError(format!("{}: {e}", path.display())))
 }
 

@@ -19,7 +19,10 @@ impl OutputDir {
     pub fn check(path: &Path, force: bool) -> Result<Self, UsageError> {
         if path.exists() {
             if !path.is_dir() {
-                return Err(UsageError(format!("--out {}: exists and is not a directory", path.display())));
+                return Err(UsageError(format!(
+                    "--out {}: exists and is not a directory",
+                    path.display()
+                )));
             }
             let non_empty = std::fs::read_dir(path)
                 .map_err(|e| UsageError(format!("--out {}: {e}", path.display())))?
@@ -32,7 +35,9 @@ impl OutputDir {
                 )));
             }
         }
-        Ok(OutputDir { path: path.to_path_buf() })
+        Ok(OutputDir {
+            path: path.to_path_buf(),
+        })
     }
 
     /// Creates the directory (and parents).

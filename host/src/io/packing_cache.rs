@@ -29,10 +29,23 @@ pub fn key(p: &RunParams) -> u64 {
     let mut h = StateHasher::default();
     h.u64(GENESIS_VERSION);
     for v in [
-        s.width_m, s.height_m, s.thickness_m, s.porosity, s.isotropic_stress_pa, s.radius_factor,
-        m.radius_min_m, m.radius_max_m, m.particle_modulus_pa, m.damping, m.density_kg_m3,
-        m.particle_stiffness_ratio, m.bond_modulus_pa, m.bond_stiffness_ratio, m.bond_radius_multiplier,
-        l.density_scale, l.timestep_safety,
+        s.width_m,
+        s.height_m,
+        s.thickness_m,
+        s.porosity,
+        s.isotropic_stress_pa,
+        s.radius_factor,
+        m.radius_min_m,
+        m.radius_max_m,
+        m.particle_modulus_pa,
+        m.damping,
+        m.density_kg_m3,
+        m.particle_stiffness_ratio,
+        m.bond_modulus_pa,
+        m.bond_stiffness_ratio,
+        m.bond_radius_multiplier,
+        l.density_scale,
+        l.timestep_safety,
     ] {
         h.u64(v.to_bits());
     }
@@ -65,19 +78,29 @@ impl PackingCache {
     }
 
     /// Loads the packing into `world` if cached. `Ok(None)` when absent.
-    pub fn load(&self, p: &RunParams, world: &mut World<VecStore>) -> anyhow::Result<Option<PackingReport>> {
+    pub fn load(
+        &self,
+        p: &RunParams,
+        world: &mut World<VecStore>,
+    ) -> anyhow::Result<Option<PackingReport>> {
         let path = self.path(p);
         let bytes = match std::fs::read(&path) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(e).with_context(|| format!("{}", path.display())),
         };
-        let report = decode(&bytes, key(p), world).with_context(|| format!("{}", path.display()))?;
+        let report =
+            decode(&bytes, key(p), world).with_context(|| format!("{}", path.display()))?;
         Ok(Some(report))
     }
 
     /// Stores the packing in `world`.
-    pub fn store(&self, p: &RunParams, world: &mut World<VecStore>, report: &PackingReport) -> anyhow::Result<()> {
+    pub fn store(
+        &self,
+        p: &RunParams,
+        world: &mut World<VecStore>,
+        report: &PackingReport,
+    ) -> anyhow::Result<()> {
         std::fs::create_dir_all(&self.dir).with_context(|| format!("{}", self.dir.display()))?;
         let n = world.state.particles as usize;
         let s = world.store.slices();
@@ -111,7 +134,11 @@ fn take<const N: usize>(b: &[u8], at: &mut usize) -> anyhow::Result<[u8; N]> {
     Ok(a)
 }
 
-fn decode(bytes: &[u8], expected_key: u64, world: &mut World<VecStore>) -> anyhow::Result<PackingReport> {
+fn decode(
+    bytes: &[u8],
+    expected_key: u64,
+    world: &mut World<VecStore>,
+) -> anyhow::Result<PackingReport> {
     if bytes.len() < 8 + 8 + 4 + 24 + 8 {
         bail!("file too short");
     }
@@ -137,7 +164,10 @@ fn decode(bytes: &[u8], expected_key: u64, world: &mut World<VecStore>) -> anyho
     }
     let s = world.store.slices();
     if n > s.particles.len() {
-        bail!("{n} particles exceed the store's capacity {}", s.particles.len());
+        bail!(
+            "{n} particles exceed the store's capacity {}",
+            s.particles.len()
+        );
     }
     for slot in s.particles[..n].iter_mut() {
         let x = i64::from_le_bytes(take(body, &mut at)?);
@@ -152,5 +182,10 @@ fn decode(bytes: &[u8], expected_key: u64, world: &mut World<VecStore>) -> anyho
     world.state.free = n as u32;
     world.state.contacts = 0;
     world.state.needs_rebuild = true;
-    Ok(PackingReport { particles: n as u32, porosity, pressure_pa, steps })
+    Ok(PackingReport {
+        particles: n as u32,
+        porosity,
+        pressure_pa,
+        steps,
+    })
 }

@@ -38,12 +38,23 @@ pub fn stacked(title: &str, x_label: &str, panels: &[Panel<'_>]) -> anyhow::Resu
         let height = 320 * panels.len() as u32 + 40;
         let root = SVGBackend::with_string(&mut svg, (820, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let root = root.titled(title, ("sans-serif", 20)).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let root = root
+            .titled(title, ("sans-serif", 20))
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
         let areas = root.split_evenly((panels.len(), 1));
-        let all_x = || panels.iter().flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)));
+        let all_x = || {
+            panels
+                .iter()
+                .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)))
+        };
         let (x0, x1) = range(all_x());
         for (panel, area) in panels.iter().zip(areas.iter()) {
-            let (y0, y1) = range(panel.series.iter().flat_map(|s| s.points.iter().map(|q| q.1)));
+            let (y0, y1) = range(
+                panel
+                    .series
+                    .iter()
+                    .flat_map(|s| s.points.iter().map(|q| q.1)),
+            );
             let mut chart = ChartBuilder::on(area)
                 .margin(12)
                 .x_label_area_size(40)
@@ -60,10 +71,15 @@ pub fn stacked(title: &str, x_label: &str, panels: &[Panel<'_>]) -> anyhow::Resu
             for s in &panel.series {
                 let color = s.color;
                 chart
-                    .draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2)))
+                    .draw_series(LineSeries::new(
+                        s.points.iter().copied(),
+                        color.stroke_width(2),
+                    ))
                     .map_err(|e| anyhow::anyhow!("{e}"))?
                     .label(s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                    });
             }
             chart
                 .configure_series_labels()

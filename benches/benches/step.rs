@@ -1,0 +1,28 @@
+//! One DEM timestep (contact pass, crack collection, particle pass, frame) of a loaded
+//! specimen, at coarse / medium / paper resolution, on one and two threads.
+//! Report: median time per step / particle count = ns per particle-step.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rockjoint::exec::Rayon;
+use rockjoint_benches::loaded_specimen;
+use rockjoint_core::params::Resolution;
+
+fn step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step");
+    group.sample_size(20);
+    for resolution in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+        for threads in [1usize, 2] {
+            let exec = Rayon::new(threads).expect("pool");
+            let (mut spec, _) = loaded_specimen(resolution, &exec);
+            let n = spec.world.state.particles as u64;
+            group.throughput(Throughput::Elements(n));
+            group.bench_function(format!("{}/{}t/{}p", resolution.name(), threads, n), |b| {
+                b.iter(|| spec.world.step(&exec).expect("step"))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);
