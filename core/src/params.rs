@@ -108,6 +108,9 @@ pub struct SpecimenParams {
     pub secondary_teeth: u32,
     /// Secondary tooth base angle (section 2: 45 deg).
     pub secondary_angle_deg: f64,
+    /// Cut by the joint (the shear specimen). `false` gives an intact bonded block loaded
+    /// by top and bottom platens only (uniaxial compression, for calibrating the material).
+    pub jointed: bool,
 }
 
 impl Default for SpecimenParams {
@@ -124,6 +127,7 @@ impl Default for SpecimenParams {
             wavelength_m: 0.040,
             secondary_teeth: 5,
             secondary_angle_deg: 45.0,
+            jointed: true,
         }
     }
 }

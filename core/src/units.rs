@@ -94,7 +94,7 @@ pub fn mul_shift_round(a: i64, b: i64, shift: u32, q: Quantity) -> Result<i64, O
 
 /// Floor of the square root of a `u128`, exact, bit by bit (no floating point).
 ///
-/// Used when no good first guess exists; see [`isqrt_near`] for the per-step path.
+/// Used when no good first guess exists; see [`distance_and_reciprocal`] for the per-step path.
 pub fn isqrt_u128(n: u128) -> u128 {
     if n < 2 {
         return n;
@@ -112,41 +112,38 @@ pub fn isqrt_u128(n: u128) -> u128 {
     }
 }
 
-/// Floor of the square root of `n`, starting from `guess` (e.g. last step's distance).
+/// Binary scale of the stored reciprocal distance: `recip = 2^RECIP_SHIFT / d`.
+pub const RECIP_SHIFT: u32 = 92;
+
+/// Distance `d = sqrt(d2)` and the reciprocal `2^92 / d`, from last step's reciprocal.
 ///
-/// The result is exactly `floor(sqrt(n))` whatever the guess, so it is bit-identical to
-/// [`isqrt_u128`]; the guess only makes it fast: one `i64` division and a one-unit
-/// correction when the distance changed little since the guess was taken.
+/// The fast path refines the guess by one Newton step for the inverse square root,
+/// `R' = R (3 - d^2 R^2) / 2`, with multiplications only (no division, no square root):
+/// the relative error of the guess squares at every step, and a contact's distance changes
+/// by ~1e-5 per step, so the reciprocal stays at the resolution of its 42-47 bits. When
+/// there is no usable guess (a new contact, a jump of more than 1.6 %) the exact integer
+/// root and one division are used instead. Either way the result is a pure function of
+/// integer inputs, identical on every target. Valid for `2^30 <= d < 2^60` length units
+/// (15 nm to 16 m); outside, `recip = 0` and only the exact root is returned.
 #[inline]
-pub fn isqrt_near(n: u128, guess: u64) -> u64 {
-    // Roots of squared lengths below 2^124 are below 2^62, so the fast path never needs
-    // more and all its products stay inside u128.
-    if guess > 0 && guess < (1 << 62) && n < (1u128 << 124) {
-        let g = guess as u128;
-        // Linearised correction r ~ g + (n - g^2) / (2g), estimated in i64 after dropping
-        // low bits that cannot change the estimate by a unit; the loops make it exact.
-        let diff = n as i128 - (g * g) as i128;
-        let s = (128 - diff.unsigned_abs().leading_zeros()).saturating_sub(62);
-        let den = ((2 * g) >> s) as i64;
-        if den > 0 {
-            let q = ((diff >> s) as i64) / den;
-            let mut r = (g as i128 + q as i128).clamp(0, 1 << 62) as u128;
-            let mut iterations = 0;
-            while r * r > n && iterations < 8 {
-                r -= 1;
-                iterations += 1;
-            }
-            while (r + 1) * (r + 1) <= n && iterations < 8 {
-                r += 1;
-                iterations += 1;
-            }
-            if r * r <= n && (r + 1) * (r + 1) > n {
-                return r as u64;
-            }
+pub fn distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
+    const ONE: u128 = 1 << 62;
+    if guess != 0 && d2 >= 1 << 60 && d2 < 1 << 120 {
+        let r = guess as u128;
+        let a = d2 >> 32;
+        let q = (a * r) >> 44;
+        let e = (q * r) >> 46;
+        if e.abs_diff(ONE) < 1 << 56 {
+            let r1 = (r * (3 * ONE - e)) >> 63;
+            let dist = ((a * r1) >> 60) as u64;
+            return (dist, r1 as u64);
         }
     }
-    // Root of a u128 always fits u64.
-    isqrt_u128(n) as u64
+    let dist = isqrt_u128(d2) as u64;
+    if dist < 1 << 30 || dist >= 1 << 60 {
+        return (dist, 0);
+    }
+    (dist, ((1u128 << RECIP_SHIFT) / dist as u128) as u64)
 }
 
 /// Conversions between SI floats and the fixed units. Only for set-up and output,
@@ -214,26 +211,36 @@ mod tests {
     }
 
     #[test]
-    fn isqrt_near_matches_exact_for_any_guess() {
-        let mut x = 0x1234_5678_9abc_def0u64;
-        for _ in 0..20_000 {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            let n = (x as u128) * ((x >> 20) as u128 + 1);
-            let exact = isqrt_u128(n) as u64;
-            for guess in [
-                0,
-                1,
-                exact,
-                exact.saturating_sub(3),
-                exact + 5,
-                exact / 2 + 1,
-                x,
-            ] {
-                assert_eq!(isqrt_near(n, guess), exact, "n={n} guess={guess}");
+    fn reciprocal_distance_tracks_the_exact_root() {
+        // A contact whose length drifts by ~1e-5 per step for 10,000 steps.
+        let mut d: u128 = 1 << 46;
+        let mut recip = 0u64;
+        for k in 0..10_000u128 {
+            d += (d >> 17) * ((k % 7) + 1) / 4;
+            if k % 3 == 0 {
+                d -= d >> 18;
             }
+            let (dist, r) = distance_and_reciprocal(d * d, recip);
+            recip = r;
+            // One Newton step leaves 1.5 x (relative change)^2 ~ 2.5e-10 of error.
+            assert!(
+                (dist.abs_diff(d as u64) as f64) < 1e-9 * d as f64,
+                "step {k}: {dist} vs {d}"
+            );
         }
+        // At rest it converges to the resolution of the reciprocal.
+        for _ in 0..3 {
+            recip = distance_and_reciprocal(d * d, recip).1;
+        }
+        let (dist, r) = distance_and_reciprocal(d * d, recip);
+        assert!(dist.abs_diff(d as u64) <= 4, "{dist} vs {d}");
+        let exact = (1u128 << RECIP_SHIFT) / d;
+        assert!((r as u128).abs_diff(exact) <= 4, "recip {r} vs {exact}");
+        // A bad guess falls back to the exact path.
+        let (dist, r) = distance_and_reciprocal(1u128 << 100, 12345);
+        assert_eq!(dist, 1 << 50);
+        assert_eq!(r as u128, (1u128 << RECIP_SHIFT) >> 50);
+        assert_eq!(distance_and_reciprocal(4, 0), (2, 0));
     }
 
     #[test]

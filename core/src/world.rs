@@ -26,8 +26,8 @@ use crate::geometry::JointProfile;
 use crate::protocol::cracks::{CrackEvent, CrackTally};
 use crate::state_hash::StateHasher;
 use crate::units::{
-    isqrt_near, mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT,
-    MOMENT_SHIFT, UNIT_ONE,
+    distance_and_reciprocal, mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT,
+    LENGTH_SHIFT, MOMENT_SHIFT, RECIP_SHIFT, UNIT_ONE, UNIT_SHIFT,
 };
 
 /// What a particle belongs to in the shear box.
@@ -250,9 +250,18 @@ pub fn contact_step(
         c.moment = [0, 0];
         return Ok(false);
     }
-    let dist = isqrt_near(dist2, c.last_distance);
-    c.last_distance = dist;
-    let normal = unit_vector(d, dist);
+    let (dist, recip) = distance_and_reciprocal(dist2, c.reciprocal_distance);
+    c.reciprocal_distance = recip;
+    let normal = if recip != 0 {
+        // n = d / |d| = d * (2^92/|d|) / 2^62, in unit scale (2^30).
+        let r = recip as i128;
+        [
+            ((d[0] as i128 * r) >> (RECIP_SHIFT - UNIT_SHIFT)) as i64,
+            ((d[1] as i128 * r) >> (RECIP_SHIFT - UNIT_SHIFT)) as i64,
+        ]
+    } else {
+        unit_vector(d, dist)
+    };
     let rel_velocity = [
         sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?,
         sub(pb.vel[1], pa.vel[1], Quantity::Velocity)?,
@@ -352,15 +361,12 @@ pub fn gather(
     let (s, e) = (adjacency_start[i] as usize, adjacency_start[i + 1] as usize);
     for &entry in &adjacency[s..e] {
         let c = &contacts[(entry >> 1) as usize];
-        if entry & 1 == 1 {
-            f[0] = f[0].wrapping_add(c.force[0]);
-            f[1] = f[1].wrapping_add(c.force[1]);
-            m = m.wrapping_add(c.moment[1]);
-        } else {
-            f[0] = f[0].wrapping_sub(c.force[0]);
-            f[1] = f[1].wrapping_sub(c.force[1]);
-            m = m.wrapping_add(c.moment[0]);
-        }
+        // Branch-free: +force for `b`, -force for `a` (the side bit is unpredictable).
+        let is_b = (entry & 1) as i64;
+        let sign = 2 * is_b - 1;
+        f[0] = f[0].wrapping_add(sign.wrapping_mul(c.force[0]));
+        f[1] = f[1].wrapping_add(sign.wrapping_mul(c.force[1]));
+        m = m.wrapping_add(c.moment[is_b as usize]);
     }
     (f, m)
 }

@@ -14,7 +14,7 @@ use rockjoint_core::specimen::{assembly, packing};
 use rockjoint_core::world::World;
 
 /// Golden state hash (see module docs).
-const GOLDEN: u64 = 0x0c12_35dc_c0d3_576f;
+const GOLDEN: u64 = 0xa367_f45c_e55f_7664;
 
 fn params() -> RunParams {
     let mut p = RunParams::default();

@@ -21,7 +21,7 @@ use crate::units::{mul_shift_round, Overflow, Quantity};
 #[inline]
 pub fn update_vertical(frame: &mut FrameState, alpha: i64) -> Result<(), Overflow> {
     if !frame.normal_load_on {
-        frame.velocity[1] = 0;
+        frame.velocity[1] = frame.imposed_vertical_velocity;
         return Ok(());
     }
     let net = frame.reaction[1]

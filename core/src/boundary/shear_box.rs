@@ -29,8 +29,11 @@ pub struct FrameState {
     pub shear_velocity: i64,
     /// Target normal force `sigma_n W t` (force units).
     pub normal_load: i64,
-    /// Normal load applied (the frame is a dead weight) or the frame held vertically.
+    /// Normal load applied (the frame is a dead weight); otherwise the frame moves
+    /// vertically at `imposed_vertical_velocity` (a displacement-controlled platen).
     pub normal_load_on: bool,
+    /// Vertical velocity when the normal load is off (length per step).
+    pub imposed_vertical_velocity: i64,
     /// `dt^2 / M` of the frame (2^-72 m/N).
     pub inv_mass: i64,
     /// Force of the specimen on the frame at the last step (force units).
@@ -55,6 +58,7 @@ impl FrameState {
             self.reaction[0],
             self.reaction[1],
             self.smoothed_vertical_velocity,
+            self.imposed_vertical_velocity,
         ] {
             h.i64(v);
         }
@@ -67,6 +71,8 @@ pub struct FrameGeometry {
     pub width: i64,
     pub height: i64,
     pub layer: i64,
+    /// Side frames present (shear box); absent for unconfined compression.
+    pub sides: bool,
     /// Side frames only beyond this distance from the mean plane.
     pub side_clearance: i64,
     pub mean_y: i64,
@@ -81,7 +87,7 @@ pub fn role_of(p: &Particle, g: &FrameGeometry) -> Role {
     if y <= g.layer {
         return Role::LowerFrame;
     }
-    let at_side = x <= g.layer || x >= g.width - g.layer;
+    let at_side = g.sides && (x <= g.layer || x >= g.width - g.layer);
     if at_side {
         if p.side == Side::Upper && y >= g.mean_y + g.side_clearance {
             return Role::UpperFrame;

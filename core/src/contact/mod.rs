@@ -47,8 +47,9 @@ pub struct Contact {
     pub model: Model,
     /// Linear-contact shear force (force units), along the contact tangent.
     pub shear_force: i64,
-    /// Centre distance at the last step (length units): the guess for the next square root.
-    pub last_distance: u64,
+    /// `2^92 / d` at the last step (0 = none): the guess of the next distance computation
+    /// ([`crate::units::distance_and_reciprocal`]).
+    pub reciprocal_distance: u64,
     /// Force on `b` from this contact this step (force units); `a` receives the negative.
     pub force: [i64; 2],
     /// Moments on `a` and on `b` this step (moment units).
@@ -65,7 +66,7 @@ impl Contact {
             b,
             model,
             shear_force: 0,
-            last_distance: 0,
+            reciprocal_distance: 0,
             force: [0; 2],
             moment: [0; 2],
             broke: None,

@@ -1,7 +1,8 @@
 //! From a packing to a jointed specimen in a shear box (paper section 4.3).
 //!
 //! 1. The joint profile splits the particles: each is in the upper or lower block by the
-//!    side its centre lies on ([`JointProfile::is_upper`]).
+//!    side its centre lies on ([`JointProfile::is_upper`]). An unjointed specimen
+//!    (`jointed = false`) is one bonded block between two platens, without side frames.
 //! 2. The shear-box frames are marked ([`crate::boundary::shear_box`]); particles are
 //!    reordered free / upper frame / lower frame, and spatially (rows) within each group
 //!    for memory locality. The order is a pure function of the packing.
@@ -147,6 +148,7 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<Assembl
         width,
         height,
         layer: 2 * r_max,
+        sides: sp.jointed,
         side_clearance: profile.primary_height / 2
             + profile.secondary_height
             + len((2e-3f64).max(4.0 * r_max_m), "material.radius_max_m")?,

@@ -1,0 +1,140 @@
+//! Unconfined (uniaxial) compression of the intact bonded material.
+//!
+//! The standard calibration test of a bonded-particle model (Potyondy & Cundall 2004; the
+//! paper's sandstone: UCS 60.34 MPa, E 13.63 GPa, section 2). An unjointed specimen
+//! (`SpecimenParams::jointed = false`) sits between a fixed bottom platen and a top platen
+//! that moves down at a constant velocity (ramped up over `ramp_steps`). Every
+//! `record_interval` of platen travel a [`StrainPoint`] is emitted with the axial reaction
+//! averaged since the last point. The test ends at `max_travel`, or once the stress has
+//! fallen below `(1 - POST_PEAK_DROP)` of its peak (the specimen has failed).
+//!
+//! Axial stress `sigma = R_y / (W t)`, axial strain `epsilon = travel / H`.
+
+use crate::error::Error;
+use crate::exec::Executor;
+use crate::units::convert;
+use crate::world::{Store, World};
+
+/// Relative stress drop after the peak that ends the test.
+pub const POST_PEAK_DROP: f64 = 0.3;
+
+/// One row of the stress-strain curve (integer units).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StrainPoint {
+    pub step: u64,
+    /// Platen travel, compression positive (length units).
+    pub travel: i64,
+    /// Mean axial reaction on the top platen over the interval (force units).
+    pub force: i64,
+    pub cracks_tensile: u64,
+    pub cracks_shear: u64,
+}
+
+/// What [`UniaxialCompression::advance`] stopped for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Event {
+    Point(StrainPoint),
+    Finished,
+}
+
+/// The uniaxial compression protocol.
+#[derive(Clone, Copy, Debug)]
+pub struct UniaxialCompression {
+    velocity: i64,
+    ramp_steps: u64,
+    record_interval: i64,
+    max_travel: i64,
+    steps: u64,
+    next_record: i64,
+    sum_force: i64,
+    sum_steps: i64,
+    peak_force: i64,
+    done: bool,
+}
+
+impl UniaxialCompression {
+    /// Platen velocity (m/s), recording interval and maximum travel (m), on a world whose
+    /// timestep is `dt_s`.
+    pub fn new(
+        velocity_m_s: f64,
+        record_interval_m: f64,
+        max_travel_m: f64,
+        ramp_steps: u32,
+        dt_s: f64,
+    ) -> Result<Self, Error> {
+        let bad = |name| Error::InvalidParameter {
+            name,
+            reason: "must be positive and in range",
+        };
+        let velocity = convert::length(velocity_m_s * dt_s)
+            .filter(|v| *v > 0)
+            .ok_or(bad("platen velocity"))?;
+        Ok(UniaxialCompression {
+            velocity,
+            ramp_steps: ramp_steps as u64,
+            record_interval: convert::length(record_interval_m)
+                .filter(|v| *v > 0)
+                .ok_or(bad("record interval"))?,
+            max_travel: convert::length(max_travel_m)
+                .filter(|v| *v > 0)
+                .ok_or(bad("maximum travel"))?,
+            steps: 0,
+            next_record: 0,
+            sum_force: 0,
+            sum_steps: 0,
+            peak_force: 0,
+            done: false,
+        })
+    }
+
+    /// Runs until the next [`Event`].
+    pub fn advance<S: Store, E: Executor>(
+        &mut self,
+        world: &mut World<S>,
+        exec: &E,
+    ) -> Result<Event, Error> {
+        if self.done {
+            return Ok(Event::Finished);
+        }
+        if self.next_record == 0 {
+            self.next_record = self.record_interval;
+        }
+        world.state.frame.normal_load_on = false;
+        world.state.frame.shear_velocity = 0;
+        loop {
+            let ramp = self.ramp_steps.max(1);
+            let v = if self.steps >= ramp {
+                self.velocity
+            } else {
+                ((self.velocity as i128 * (self.steps + 1) as i128) / ramp as i128) as i64
+            };
+            world.state.frame.imposed_vertical_velocity = -v;
+            world.step(exec)?;
+            self.steps += 1;
+            self.sum_force = self.sum_force.wrapping_add(world.state.frame.reaction[1]);
+            self.sum_steps += 1;
+            let travel = -world.state.frame.offset[1];
+            if travel >= self.next_record {
+                let force = self.sum_force / self.sum_steps.max(1);
+                self.sum_force = 0;
+                self.sum_steps = 0;
+                while self.next_record <= travel {
+                    self.next_record += self.record_interval;
+                }
+                self.peak_force = self.peak_force.max(force);
+                let failed = (force as f64) < (1.0 - POST_PEAK_DROP) * self.peak_force as f64;
+                if travel >= self.max_travel || failed {
+                    self.done = true;
+                    world.state.frame.imposed_vertical_velocity = 0;
+                }
+                return Ok(Event::Point(StrainPoint {
+                    step: world.state.step,
+                    travel,
+                    force,
+                    cracks_tensile: world.state.cracks.tensile,
+                    cracks_shear: world.state.cracks.shear,
+                }));
+            }
+        }
+    }
+}

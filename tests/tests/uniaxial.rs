@@ -1,0 +1,108 @@
+//! A bonded specimen in uniaxial compression (issue test 3): its elastic modulus does not
+//! depend on the resolution (within 5 %), and it fails past a peak by bond breakage.
+
+use rockjoint::exec::Rayon;
+use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::protocol::observe::stress_pa;
+use rockjoint_core::protocol::uniaxial::{Event, UniaxialCompression};
+use rockjoint_core::units::convert::length_m;
+use rockjoint_tests::{cache, slope};
+
+const TMP: &str = env!("CARGO_TARGET_TMPDIR");
+
+/// `(strain, stress MPa, cracks tensile, cracks shear)` rows up to `max_strain`.
+fn compress(radius_factor: f64, max_strain: f64) -> Vec<(f64, f64, u64, u64)> {
+    let mut p = RunParams::default();
+    p.specimen.jointed = false;
+    p.specimen.radius_factor = radius_factor;
+    let exec = Rayon::new(1).expect("pool");
+    let mut spec = rockjoint::sim::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
+    let h = p.specimen.height_m;
+    let mut proto = UniaxialCompression::new(
+        0.05,
+        2e-5 * h,
+        max_strain * h,
+        2000,
+        spec.assembly.timestep_s,
+    )
+    .expect("protocol");
+    let mut rows = Vec::new();
+    while let Event::Point(pt) = proto.advance(&mut spec.world, &exec).expect("step") {
+        let stress = stress_pa(pt.force, p.specimen.width_m, p.specimen.thickness_m) * 1e-6;
+        rows.push((
+            length_m(pt.travel) / h,
+            stress,
+            pt.cracks_tensile,
+            pt.cracks_shear,
+        ));
+    }
+    rows
+}
+
+fn modulus_gpa(rows: &[(f64, f64, u64, u64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.0 >= 2e-4 && r.0 <= 8e-4)
+        .map(|r| (r.0, r.1))
+        .collect();
+    assert!(pts.len() > 10);
+    slope(&pts) * 1e-3
+}
+
+#[test]
+fn elastic_modulus_is_independent_of_resolution() {
+    let coarse = modulus_gpa(&compress(Resolution::Coarse.radius_factor(), 1e-3));
+    // Twice the particles of coarse.
+    let finer = modulus_gpa(&compress(
+        Resolution::Coarse.radius_factor() / 2f64.sqrt(),
+        1e-3,
+    ));
+    println!("E = {coarse:.2} GPa (coarse), {finer:.2} GPa (2x particles)");
+    assert!(coarse > 1.0 && coarse < 100.0, "E = {coarse} GPa");
+    assert!(
+        (coarse - finer).abs() / finer < 0.05,
+        "E {coarse:.2} vs {finer:.2} GPa"
+    );
+}
+
+#[test]
+fn fails_past_a_peak_by_bond_breakage() {
+    let rows = compress(Resolution::Coarse.radius_factor(), 0.02);
+    let (ipk, peak) = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (i, r.1))
+        .fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+    let last = rows.last().expect("rows");
+    println!(
+        "UCS {peak:.1} MPa at strain {:.4}; end: {:.1} MPa, cracks {} tensile / {} shear",
+        rows[ipk].0, last.1, last.2, last.3
+    );
+    assert!(ipk + 1 < rows.len(), "no post-peak branch");
+    assert!(
+        last.1 < 0.75 * peak,
+        "stress must fall after the peak: {} vs {peak}",
+        last.1
+    );
+    let cracks_at_peak = rows[ipk].2 + rows[ipk].3;
+    let cracks_end = last.2 + last.3;
+    assert!(
+        cracks_end > cracks_at_peak + 10,
+        "failure is bond breakage: {cracks_at_peak} -> {cracks_end}"
+    );
+    assert!(
+        last.2 > 0 && last.3 > 0,
+        "both tensile and shear cracks form"
+    );
+    // Few cracks in the elastic part: under a third of the stress, almost none.
+    let early = rows
+        .iter()
+        .filter(|r| r.1 < peak / 3.0)
+        .map(|r| r.2 + r.3)
+        .max()
+        .unwrap_or(0);
+    assert!(
+        early * 20 < cracks_end.max(1),
+        "cracks before a third of the peak: {early} of {cracks_end}"
+    );
+}
