@@ -7,10 +7,23 @@ use rockjoint::exec::Rayon;
 use rockjoint_benches::loaded_specimen;
 use rockjoint_core::params::Resolution;
 
+/// Resolutions to bench: `ROCKJOINT_BENCH_RESOLUTIONS=coarse,medium` (default: all three;
+/// the paper-resolution packing takes a minute to generate the first time).
+fn resolutions() -> Vec<Resolution> {
+    let all = [Resolution::Coarse, Resolution::Medium, Resolution::Paper];
+    match std::env::var("ROCKJOINT_BENCH_RESOLUTIONS") {
+        Ok(list) => all
+            .into_iter()
+            .filter(|r| list.split(',').any(|n| n.trim() == r.name()))
+            .collect(),
+        Err(_) => all.to_vec(),
+    }
+}
+
 fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     group.sample_size(20);
-    for resolution in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+    for resolution in resolutions() {
         for threads in [1usize, 2] {
             let exec = Rayon::new(threads).expect("pool");
             let (mut spec, _) = loaded_specimen(resolution, &exec);

@@ -4,7 +4,7 @@
 //! events between drains. Place large stores in a `static` (firmware) or on the heap (host
 //! code uses its own `Vec`-backed store).
 
-use crate::contact::{Contact, Model};
+use crate::contact::{Contact, ContactForce, Model};
 use crate::protocol::cracks::CrackEvent;
 use crate::world::{Particle, Slices, Store};
 
@@ -13,6 +13,7 @@ pub struct ArrayStore<const P: usize, const C: usize, const G: usize, const K: u
     pub particles: [Particle; P],
     pub contacts: [Contact; C],
     pub scratch: [Contact; C],
+    pub forces: [ContactForce; C],
     pub cell_start: [u32; G],
     pub cell_items: [u32; P],
     pub adjacency_start: [u32; P],
@@ -27,6 +28,10 @@ impl<const P: usize, const C: usize, const G: usize, const K: usize> ArrayStore<
             particles: [Particle::at([0, 0], 0); P],
             contacts: [c; C],
             scratch: [c; C],
+            forces: [ContactForce {
+                force: [0; 2],
+                moment: [0; 2],
+            }; C],
             cell_start: [0; G],
             cell_items: [0; P],
             adjacency_start: [0; P],
@@ -54,6 +59,7 @@ impl<const P: usize, const C: usize, const G: usize, const K: usize> Store
             particles: &mut self.particles[..n],
             contacts: &mut self.contacts,
             scratch: &mut self.scratch,
+            forces: &mut self.forces,
             cell_start: &mut self.cell_start,
             cell_items: &mut self.cell_items,
             adjacency_start: &mut self.adjacency_start,

@@ -19,7 +19,9 @@
 //! bytes of adjacency. [`memory_per_particle`] reports the figure for a given contact ratio.
 
 use crate::boundary::FrameState;
-use crate::contact::{self, detect, linear::LinearParams, Contact, Kinematics, Model};
+use crate::contact::{
+    self, detect, linear::LinearParams, Contact, ContactForce, Kinematics, Model,
+};
 use crate::error::{Error, Site};
 use crate::exec::Executor;
 use crate::geometry::JointProfile;
@@ -97,6 +99,8 @@ pub struct Slices<'a> {
     pub contacts: &'a mut [Contact],
     /// Merge target of the neighbour search; same capacity as `contacts`.
     pub scratch: &'a mut [Contact],
+    /// Per contact, what it exerts this step; same capacity as `contacts`.
+    pub forces: &'a mut [ContactForce],
     /// Cell grid: `cells + 1` start offsets.
     pub cell_start: &'a mut [u32],
     /// Cell grid: particle indices sorted by cell; capacity = particles.
@@ -219,6 +223,7 @@ const R_TIMES_F_TO_MOMENT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
 #[inline]
 pub fn contact_step(
     c: &mut Contact,
+    out: &mut ContactForce,
     particles: &[Particle],
     k: &Constants,
 ) -> Result<bool, Overflow> {
@@ -246,8 +251,7 @@ pub fn contact_step(
             j.normal_disp = 0;
             j.shear_force = 0;
         }
-        c.force = [0, 0];
-        c.moment = [0, 0];
+        *out = ContactForce::default();
         return Ok(false);
     }
     let (dist, recip) = distance_and_reciprocal(dist2, c.reciprocal_distance);
@@ -294,8 +298,10 @@ pub fn contact_step(
     let (f_n, f_s, bond_moment) = match &mut c.model {
         Model::Joint(j) => {
             let f = j.update(&kin, k.joint_friction)?;
-            c.force = bounded_force(f)?;
-            c.moment = [0, 0];
+            *out = ContactForce {
+                force: bounded_force(f)?,
+                moment: [0, 0],
+            };
             return Ok(false);
         }
         Model::Linear => {
@@ -321,7 +327,7 @@ pub fn contact_step(
             }
         }
     };
-    c.force = bounded_force(contact::compose(normal, f_n, f_s)?)?;
+    let force = bounded_force(contact::compose(normal, f_n, f_s)?)?;
     let m_a = mul_shift(-pa.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
     let m_b = mul_shift(-pb.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
     let m = [
@@ -331,7 +337,7 @@ pub fn contact_step(
     if m[0].unsigned_abs() >= CONTACT_LIMIT || m[1].unsigned_abs() >= CONTACT_LIMIT {
         return Err(Overflow(Quantity::Moment));
     }
-    c.moment = m;
+    *out = ContactForce { force, moment: m };
     Ok(broke)
 }
 
@@ -352,7 +358,7 @@ fn bounded_force(f: [i64; 2]) -> Result<[i64; 2], Overflow> {
 #[inline(always)]
 pub fn gather(
     i: usize,
-    contacts: &[Contact],
+    forces: &[ContactForce],
     adjacency_start: &[u32],
     adjacency: &[u32],
 ) -> ([i64; 2], i64) {
@@ -360,7 +366,7 @@ pub fn gather(
     let mut m = 0i64;
     let (s, e) = (adjacency_start[i] as usize, adjacency_start[i + 1] as usize);
     for &entry in &adjacency[s..e] {
-        let c = &contacts[(entry >> 1) as usize];
+        let c = &forces[(entry >> 1) as usize];
         // Branch-free: +force for `b`, -force for `a` (the side bit is unpredictable).
         let is_b = (entry & 1) as i64;
         let sign = 2 * is_b - 1;
@@ -412,12 +418,13 @@ impl<S: Store> World<S> {
         let particles: &[Particle] = s.particles;
 
         // 2. Contact pass.
-        let outcome = exec.map_reduce(
+        let outcome = exec.map_reduce_zip(
             &mut s.contacts[..n_contacts],
-            |offset, chunk| {
+            &mut s.forces[..n_contacts],
+            |offset, chunk, forces| {
                 let mut out = ContactOutcome::default();
-                for (j, c) in chunk.iter_mut().enumerate() {
-                    match contact_step(c, particles, &k) {
+                for (j, (c, f)) in chunk.iter_mut().zip(forces.iter_mut()).enumerate() {
+                    match contact_step(c, f, particles, &k) {
                         Ok(true) => out.breaks += 1,
                         Ok(false) => {}
                         Err(Overflow(q)) => {
@@ -455,7 +462,7 @@ impl<S: Store> World<S> {
         }
 
         // 4. Particle pass over the free particles.
-        let contacts: &[Contact] = s.contacts;
+        let contacts: &[ContactForce] = s.forces;
         let (adj_start, adj): (&[u32], &[u32]) = (s.adjacency_start, s.adjacency);
         let damping = k.damping;
         // Damping reference of the upper block: the frame's shear velocity and its steady
@@ -551,14 +558,17 @@ impl<S: Store> World<S> {
             h.u8(p.role as u8);
             h.u8(p.side as u8);
         }
-        for c in &s.contacts[..st.contacts as usize] {
+        for (c, f) in s.contacts[..st.contacts as usize]
+            .iter()
+            .zip(s.forces.iter())
+        {
             h.u32(c.a);
             h.u32(c.b);
             h.i64(c.shear_force);
-            h.i64(c.force[0]);
-            h.i64(c.force[1]);
-            h.i64(c.moment[0]);
-            h.i64(c.moment[1]);
+            h.i64(f.force[0]);
+            h.i64(f.force[1]);
+            h.i64(f.moment[0]);
+            h.i64(f.moment[1]);
             match c.model {
                 Model::Linear => h.u8(0),
                 Model::Bonded(b) => {
@@ -594,7 +604,7 @@ impl<S: Store> World<S> {
         let s = self.store.slices();
         let mut total = [0i64; 2];
         for i in 0..n {
-            let (f, _) = gather(i, s.contacts, s.adjacency_start, s.adjacency);
+            let (f, _) = gather(i, s.forces, s.adjacency_start, s.adjacency);
             total[0] = total[0].wrapping_add(f[0]);
             total[1] = total[1].wrapping_add(f[1]);
         }

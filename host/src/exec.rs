@@ -10,6 +10,9 @@ pub struct Rayon {
     threads: usize,
 }
 
+/// Passes shorter than this run on the calling thread (scheduling would cost more).
+const MIN_PARALLEL: usize = 1024;
+
 impl Rayon {
     /// A pool of `threads` workers (0 = all cores).
     pub fn new(threads: usize) -> anyhow::Result<Self> {
@@ -23,6 +26,11 @@ impl Rayon {
     pub fn threads(&self) -> usize {
         self.threads
     }
+
+    /// A few chunks per thread balance the load without much scheduling overhead.
+    fn chunk(&self, n: usize) -> usize {
+        n.div_ceil(self.threads * 4).max(256)
+    }
 }
 
 impl Executor for Rayon {
@@ -33,16 +41,45 @@ impl Executor for Rayon {
         M: Fn(usize, &mut [T]) -> R + Sync,
         C: Fn(R, R) -> R + Sync,
     {
-        if self.threads <= 1 || items.len() < 1024 {
+        if self.threads <= 1 || items.len() < MIN_PARALLEL {
             return combine(identity, map(0, items));
         }
-        // A few chunks per thread balances load without much scheduling overhead.
-        let chunk = items.len().div_ceil(self.threads * 4).max(256);
+        let chunk = self.chunk(items.len());
         self.pool.install(|| {
             items
                 .par_chunks_mut(chunk)
                 .enumerate()
                 .map(|(i, c)| map(i * chunk, c))
+                .reduce(|| identity, &combine)
+        })
+    }
+
+    fn map_reduce_zip<A, B, R, M, C>(
+        &self,
+        a: &mut [A],
+        b: &mut [B],
+        map: M,
+        combine: C,
+        identity: R,
+    ) -> R
+    where
+        A: Send,
+        B: Send,
+        R: Send + Sync + Copy,
+        M: Fn(usize, &mut [A], &mut [B]) -> R + Sync,
+        C: Fn(R, R) -> R + Sync,
+    {
+        let n = a.len().min(b.len());
+        let (a, b) = (&mut a[..n], &mut b[..n]);
+        if self.threads <= 1 || n < MIN_PARALLEL {
+            return combine(identity, map(0, a, b));
+        }
+        let chunk = self.chunk(n);
+        self.pool.install(|| {
+            a.par_chunks_mut(chunk)
+                .zip(b.par_chunks_mut(chunk))
+                .enumerate()
+                .map(|(i, (ca, cb))| map(i * chunk, ca, cb))
                 .reduce(|| identity, &combine)
         })
     }

@@ -1,6 +1,6 @@
 //! A `Vec`-backed [`Store`] sized for a specimen.
 
-use rockjoint_core::contact::{Contact, Model};
+use rockjoint_core::contact::{Contact, ContactForce, Model};
 use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::world::{Particle, Slices, Store};
 
@@ -9,6 +9,7 @@ pub struct VecStore {
     particles: Vec<Particle>,
     contacts: Vec<Contact>,
     scratch: Vec<Contact>,
+    forces: Vec<ContactForce>,
     cell_start: Vec<u32>,
     cell_items: Vec<u32>,
     adjacency_start: Vec<u32>,
@@ -29,6 +30,7 @@ impl VecStore {
             particles: vec![Particle::at([0, 0], 0); particles],
             contacts: vec![blank; contacts],
             scratch: vec![blank; contacts],
+            forces: vec![ContactForce::default(); contacts],
             cell_start: vec![0; cells + 1],
             cell_items: vec![0; particles],
             adjacency_start: vec![0; particles + 1],
@@ -42,6 +44,7 @@ impl VecStore {
         use std::mem::size_of;
         self.particles.len() * size_of::<Particle>()
             + 2 * self.contacts.len() * size_of::<Contact>()
+            + self.forces.len() * size_of::<ContactForce>()
             + (self.cell_start.len()
                 + self.cell_items.len()
                 + self.adjacency_start.len()
@@ -57,6 +60,7 @@ impl Store for VecStore {
             particles: &mut self.particles,
             contacts: &mut self.contacts,
             scratch: &mut self.scratch,
+            forces: &mut self.forces,
             cell_start: &mut self.cell_start,
             cell_items: &mut self.cell_items,
             adjacency_start: &mut self.adjacency_start,

@@ -11,7 +11,7 @@
 //! the nominal area `W t`; shear displacement and dilation are the frame's horizontal and
 //! vertical displacement (DESIGN.md section 3).
 
-use crate::contact::Contact;
+use crate::contact::ContactForce;
 use crate::state_hash::StateHasher;
 use crate::units::{Overflow, Quantity};
 use crate::world::{gather, Particle, Role, Side};
@@ -105,7 +105,7 @@ pub fn role_of(p: &Particle, g: &FrameGeometry) -> Role {
 pub fn advance_upper_frame(
     particles: &mut [Particle],
     range: core::ops::Range<usize>,
-    contacts: &[Contact],
+    contacts: &[ContactForce],
     adjacency_start: &[u32],
     adjacency: &[u32],
     frame: &mut FrameState,

@@ -50,10 +50,6 @@ pub struct Contact {
     /// `2^92 / d` at the last step (0 = none): the guess of the next distance computation
     /// ([`crate::units::distance_and_reciprocal`]).
     pub reciprocal_distance: u64,
-    /// Force on `b` from this contact this step (force units); `a` receives the negative.
-    pub force: [i64; 2],
-    /// Moments on `a` and on `b` this step (moment units).
-    pub moment: [i64; 2],
     /// A bond of this contact broke this step.
     pub broke: Option<BreakKind>,
 }
@@ -67,8 +63,6 @@ impl Contact {
             model,
             shear_force: 0,
             reciprocal_distance: 0,
-            force: [0; 2],
-            moment: [0; 2],
             broke: None,
         }
     }
@@ -77,6 +71,16 @@ impl Contact {
     pub fn is_bonded(&self) -> bool {
         matches!(self.model, Model::Bonded(_))
     }
+}
+
+/// What a contact exerts this step, kept apart from [`Contact`] so that the particles'
+/// gather reads 32-byte records instead of whole contacts (memory traffic dominates it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ContactForce {
+    /// Force on `b` (force units); `a` receives the negative.
+    pub force: [i64; 2],
+    /// Moments on `a` and on `b` (moment units).
+    pub moment: [i64; 2],
 }
 
 /// Relative motion at a contact during one step, from `a` to `b`.

@@ -21,8 +21,8 @@ use crate::world::{Store, World};
 
 /// Steps per consolidation window.
 pub const CONSOLIDATION_WINDOW: u64 = 200;
-/// Relative normal-force tolerance of consolidation.
-pub const CONSOLIDATION_FORCE_TOLERANCE: f64 = 0.01;
+/// Normal-force tolerance of consolidation: 1 / 100 of the load.
+pub const CONSOLIDATION_FORCE_DIVISOR: i128 = 100;
 /// Vertical settling per window below which consolidation is complete (m).
 pub const CONSOLIDATION_SETTLE_M: f64 = 0.05e-6;
 
@@ -133,7 +133,7 @@ impl DirectShear {
     ) -> Result<Event, Error> {
         world.state.frame.shear_velocity = 0;
         world.state.frame.normal_load_on = true;
-        let load = world.state.frame.normal_load as f64;
+        let load = world.state.frame.normal_load as i128;
         let mut windows = 0u32;
         loop {
             let y0 = world.state.frame.offset[1];
@@ -144,10 +144,11 @@ impl DirectShear {
             }
             self.consolidation_steps += CONSOLIDATION_WINDOW;
             windows += 1;
-            let mean = sum as f64 / CONSOLIDATION_WINDOW as f64;
+            let mean = sum as i128 / CONSOLIDATION_WINDOW as i128;
             let settle = (world.state.frame.offset[1] - y0).abs();
+            // Integer test of |mean - load| <= load / CONSOLIDATION_FORCE_DIVISOR.
             let converged = windows >= 5
-                && (mean - load).abs() <= CONSOLIDATION_FORCE_TOLERANCE * load
+                && (mean - load).abs() * CONSOLIDATION_FORCE_DIVISOR <= load
                 && settle <= self.settle_tolerance;
             if converged || self.consolidation_steps >= self.max_consolidation_steps {
                 self.stage = Stage::Shearing;

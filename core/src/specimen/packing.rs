@@ -95,8 +95,8 @@ fn pressure<S: Store>(world: &mut World<S>, p: &RunParams) -> (f64, u32, f64) {
     let n = world.state.contacts as usize;
     let s = world.store.slices();
     let (mut sum, mut active, mut dsum) = (0.0f64, 0u32, 0.0f64);
-    for c in &s.contacts[..n] {
-        if c.force == [0, 0] {
+    for (c, f) in s.contacts[..n].iter().zip(s.forces.iter()) {
+        if f.force == [0, 0] {
             continue;
         }
         let d = separation(
@@ -104,7 +104,7 @@ fn pressure<S: Store>(world: &mut World<S>, p: &RunParams) -> (f64, u32, f64) {
             s.particles[c.b as usize].pos,
             periodic,
         );
-        let f = [convert::force_n(c.force[0]), convert::force_n(c.force[1])];
+        let f = [convert::force_n(f.force[0]), convert::force_n(f.force[1])];
         let dm = [convert::length_m(d[0]), convert::length_m(d[1])];
         sum += f[0] * dm[0] + f[1] * dm[1];
         dsum += libm::sqrt(dm[0] * dm[0] + dm[1] * dm[1]);
