@@ -136,6 +136,11 @@ pub struct Constants {
     pub max_radius: i64,
     /// Periodic box (packing only).
     pub periodic: Option<[i64; 2]>,
+    /// Limits `[x_min, y_min, x_max, y_max]` of the neighbour-search grid (length units).
+    /// Particles beyond them (fragments thrown far out) are binned into the border cells,
+    /// which keeps the search exact (binning by a clamped coordinate never separates two
+    /// particles closer than a cell) and the grid within its capacity.
+    pub domain: Option<[i64; 4]>,
 }
 
 /// Counters and bookkeeping of a world.
@@ -254,6 +259,30 @@ pub fn contact_step(
         *out = ContactForce::default();
         return Ok(false);
     }
+    let rel_velocity = [
+        sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?,
+        sub(pb.vel[1], pa.vel[1], Quantity::Velocity)?,
+    ];
+    if let Model::Joint(j) = &mut c.model {
+        // The smooth joint acts along its own plane: it needs neither the distance (the
+        // discs touch, from the test above) nor the contact normal or rotations.
+        let disp = |p: &Particle, k: usize| sub(p.pos[k], p.origin[k], Quantity::Length);
+        let kin = Kinematics {
+            overlap: 1,
+            rel_velocity,
+            rel_displacement: [
+                sub(disp(pb, 0)?, disp(pa, 0)?, Quantity::Length)?,
+                sub(disp(pb, 1)?, disp(pa, 1)?, Quantity::Length)?,
+            ],
+            ..Kinematics::default()
+        };
+        let f = j.update(&kin, k.joint_friction)?;
+        *out = ContactForce {
+            force: bounded_force(f)?,
+            moment: [0, 0],
+        };
+        return Ok(false);
+    }
     let (dist, recip) = distance_and_reciprocal(dist2, c.reciprocal_distance);
     c.reciprocal_distance = recip;
     let normal = if recip != 0 {
@@ -266,10 +295,6 @@ pub fn contact_step(
     } else {
         unit_vector(d, dist)
     };
-    let rel_velocity = [
-        sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?,
-        sub(pb.vel[1], pa.vel[1], Quantity::Velocity)?,
-    ];
     let t = [-normal[1], normal[0]];
     let roll = mul_shift(pa.spin, pa.radius, ANGLE_SHIFT, Quantity::Velocity)?
         .checked_add(mul_shift(
@@ -279,15 +304,11 @@ pub fn contact_step(
             Quantity::Velocity,
         )?)
         .ok_or(ovf(Quantity::Velocity))?;
-    let disp = |p: &Particle, k: usize| sub(p.pos[k], p.origin[k], Quantity::Length);
     let kin = Kinematics {
         normal,
         overlap: r_sum - dist as i64,
         rel_velocity,
-        rel_displacement: [
-            sub(disp(pb, 0)?, disp(pa, 0)?, Quantity::Length)?,
-            sub(disp(pb, 1)?, disp(pa, 1)?, Quantity::Length)?,
-        ],
+        rel_displacement: [0, 0],
         d_normal: -contact::dot_unit(rel_velocity, normal),
         d_shear: sub(contact::dot_unit(rel_velocity, t), roll, Quantity::Velocity)?,
         d_rotation: sub(pb.spin, pa.spin, Quantity::AngularVelocity)?,
@@ -296,12 +317,9 @@ pub fn contact_step(
     };
     let mut broke = false;
     let (f_n, f_s, bond_moment) = match &mut c.model {
-        Model::Joint(j) => {
-            let f = j.update(&kin, k.joint_friction)?;
-            *out = ContactForce {
-                force: bounded_force(f)?,
-                moment: [0, 0],
-            };
+        // Joints returned above; keep the match total without a panic path.
+        Model::Joint(_) => {
+            *out = ContactForce::default();
             return Ok(false);
         }
         Model::Linear => {

@@ -146,6 +146,8 @@ pub struct ShearResult {
     pub steps: u64,
     pub peak_mpa: f64,
     pub residual_mpa: f64,
+    /// Why the run stopped early (the curve and cracks up to then are kept).
+    pub error: Option<String>,
 }
 
 /// Runs the direct shear protocol on a specimen, reporting progress in mm.
@@ -160,8 +162,17 @@ pub fn run_direct(
     let mut curve = Vec::new();
     let mut cracks = Vec::new();
     let (mut consolidation_steps, mut consolidation_converged) = (0, false);
+    let mut error = None;
     loop {
-        let event = protocol.advance(world, exec)?;
+        let event = match protocol.advance(world, exec) {
+            Ok(e) => e,
+            Err(e) => {
+                // Keep what was computed: the caller writes it and reports the failure.
+                world.drain_cracks(|e| cracks.push(*e));
+                error = Some(format!("stopped at step {}: {e}", world.state.step));
+                break;
+            }
+        };
         world.drain_cracks(|e| cracks.push(*e));
         match event {
             Event::Consolidated { steps, converged } => {
@@ -190,12 +201,15 @@ pub fn run_direct(
         steps: world.state.step,
         peak_mpa,
         residual_mpa,
+        error,
     })
 }
 
 /// The summary written to `summary.json`.
 #[derive(serde::Serialize, serde::Deserialize, Debug)]
 pub struct Summary {
+    /// `complete`, or `failed: <why>` when the run stopped early (results up to then).
+    pub status: String,
     pub angle_deg: f64,
     pub normal_stress_mpa: f64,
     pub peak_mpa: f64,
@@ -350,6 +364,10 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
 
     let tally = spec.world.state.cracks;
     let summary = Summary {
+        status: match &result.error {
+            None => "complete".into(),
+            Some(e) => format!("failed: {e}"),
+        },
         angle_deg: p.specimen.angle_deg,
         normal_stress_mpa: p.loading.normal_stress_pa * 1e-6,
         peak_mpa: result.peak_mpa,
@@ -408,5 +426,10 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
         summary.state_hash
     );
     println!("results in {}", out.path().display());
-    Ok(())
+    match result.error {
+        None => Ok(()),
+        Some(e) => Err(anyhow::anyhow!(
+            "the simulation {e} (partial results written)"
+        )),
+    }
 }

@@ -18,17 +18,6 @@ pub struct Specimen {
     pub store_bytes: usize,
 }
 
-/// Grid cells needed for the specimen plus `margin_m` of travel in every direction.
-pub fn grid_cells(p: &RunParams, margin_m: f64) -> usize {
-    let s = &p.specimen;
-    let r_max = p.material.radius_max_m * s.radius_factor;
-    // Cell side is at least 2 R_max (plus the skin); a smaller divisor is conservative.
-    let cell = 2.0 * r_max;
-    let nx = ((s.width_m + 2.0 * margin_m) / cell).ceil() as usize + 3;
-    let ny = ((s.height_m + 2.0 * margin_m) / cell).ceil() as usize + 3;
-    nx * ny
-}
-
 /// Builds the jointed specimen: the packing (from the cache when there), then assembly.
 pub fn build_specimen(
     p: &RunParams,
@@ -37,9 +26,7 @@ pub fn build_specimen(
 ) -> anyhow::Result<Specimen> {
     p.validate().map_err(|e| crate::UsageError(e.to_string()))?;
     let n = packing::particle_count(p);
-    // Room for the packing's neighbour list and the travel of a 10+ mm shear.
-    let margin = p.loading.max_disp_m + 0.02;
-    let store = VecStore::new(n + 1, grid_cells(p, margin));
+    let store = VecStore::new(n + 1, rockjoint_core::specimen::assembly::grid_cells(p));
     let store_bytes = store.bytes();
     let blank = packing::packing_constants(p)?;
     let mut world = World::new(store, blank);

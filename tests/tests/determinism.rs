@@ -29,7 +29,7 @@ fn params() -> RunParams {
 fn run<E: Executor>(exec: &E) -> (u64, u64, u64) {
     let p = params();
     let n = packing::particle_count(&p);
-    let store = rockjoint::store::VecStore::new(n + 1, rockjoint::sim::grid_cells(&p, 0.03));
+    let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(&p));
     let mut world = World::new(store, packing::packing_constants(&p).expect("constants"));
     packing::generate(&mut world, &p, exec).expect("packing");
     let report = assembly::assemble(&mut world, &p).expect("assembly");

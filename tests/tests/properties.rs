@@ -59,6 +59,7 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
         skin: convert::length(0.1 * MM).unwrap(),
         max_radius: convert::length(1.5 * MM).unwrap(),
         periodic: None,
+        domain: None,
     };
     let mut w = World::new(VecStore::new(discs.len() + 1, 4096), constants);
     let profile = JointProfile::new(&SpecimenParams {

@@ -85,6 +85,10 @@ pub fn rebuild(
                 lo = [0, 0];
                 hi = [0, 0];
             }
+            if let Some(dm) = k.domain {
+                lo = [lo[0].max(dm[0]), lo[1].max(dm[1])];
+                hi = [hi[0].min(dm[2]).max(lo[0]), hi[1].min(dm[3]).max(lo[1])];
+            }
             let nx = (hi[0] - lo[0]) / cell + 1;
             let ny = (hi[1] - lo[1]) / cell + 1;
             (lo, [nx, ny], [cell, cell])

@@ -77,7 +77,28 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
         skin: len(tol, "material.bond_gap_ratio")?,
         max_radius,
         periodic: None,
+        domain: Some(grid_domain(p)?),
     })
+}
+
+/// Grid limits: the specimen box with half its width and height of margin on every side.
+pub fn grid_domain(p: &RunParams) -> Result<[i64; 4], Error> {
+    let (w, h) = (p.specimen.width_m, p.specimen.height_m);
+    Ok([
+        len(-0.5 * w, "specimen.width_m")?,
+        len(-0.5 * h, "specimen.height_m")?,
+        len(1.5 * w, "specimen.width_m")?,
+        len(1.5 * h, "specimen.height_m")?,
+    ])
+}
+
+/// Grid cells a store needs for this specimen (packing and test): the grid domain in
+/// cells of at least `2 R_max`, plus a border.
+pub fn grid_cells(p: &RunParams) -> usize {
+    let cell = 2.0 * p.material.radius_max_m * p.specimen.radius_factor;
+    let nx = libm::ceil(2.0 * p.specimen.width_m / cell) as usize + 2;
+    let ny = libm::ceil(2.0 * p.specimen.height_m / cell) as usize + 2;
+    nx * ny
 }
 
 /// A strength drawn from N(mean, sd) truncated at +-2 sd and at 10 % of the mean.

@@ -82,6 +82,7 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
             p.material.radius_max_m * s.radius_factor,
             "material.radius_max_m",
         )?,
+        domain: None,
         periodic: Some([
             len(s.width_m, "specimen.width_m")?,
             len(s.height_m, "specimen.height_m")?,
