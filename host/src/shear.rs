@@ -226,6 +226,8 @@ pub struct Summary {
     pub steps: u64,
     pub consolidation_steps: u64,
     pub consolidation_converged: bool,
+    /// Neighbour searches (contact-list rebuilds) during the test.
+    pub neighbour_searches: u64,
     pub timestep_s: f64,
     pub density_scale: f64,
     pub shear_velocity_m_s: f64,
@@ -384,6 +386,7 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
         steps: result.steps,
         consolidation_steps: result.consolidation_steps,
         consolidation_converged: result.consolidation_converged,
+        neighbour_searches: spec.world.state.rebuilds,
         timestep_s: spec.assembly.timestep_s,
         density_scale: spec.assembly.density_scale,
         shear_velocity_m_s: p.loading.shear_velocity_m_s,
