@@ -164,6 +164,14 @@ pub mod convert {
     pub fn length(m: f64) -> Option<i64> {
         to_raw(m, LENGTH_SHIFT)
     }
+    /// Metres to length units for a named parameter, with an error naming it.
+    pub fn length_param(m: f64, name: &'static str) -> Result<i64, crate::Error> {
+        length(m).ok_or(crate::Error::InvalidParameter {
+            name,
+            reason: "length out of range",
+        })
+    }
+
     /// Length units to metres.
     pub fn length_m(raw: i64) -> f64 {
         raw as f64 / libm::ldexp(1.0, LENGTH_SHIFT as i32)

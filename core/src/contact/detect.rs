@@ -182,34 +182,24 @@ pub fn rebuild(
                 None
             };
             let cand = candidates.get(ci).copied();
+            // The smaller of the two heads goes first; equal heads are the same pair (the
+            // old contact keeps its history). An old contact no longer within reach
+            // survives only as an intact bond.
             let next = match (old_b, cand) {
                 (None, None) => break,
-                (Some(b), Some(j)) if b == j => {
-                    ci += 1;
+                (Some(b), j) if j.is_none_or(|j| b <= j) => {
+                    let c = s.contacts[old];
                     old += 1;
-                    Some(s.contacts[old - 1])
-                }
-                (Some(b), Some(j)) if b < j => {
-                    old += 1;
-                    let c = s.contacts[old - 1];
-                    if c.is_bonded() {
+                    if j == Some(b) {
+                        ci += 1;
                         Some(c)
                     } else {
-                        None
+                        Some(c).filter(Contact::is_bonded)
                     }
                 }
-                (Some(_), None) => {
-                    old += 1;
-                    let c = s.contacts[old - 1];
-                    if c.is_bonded() {
-                        Some(c)
-                    } else {
-                        None
-                    }
-                }
-                (_, Some(j)) => {
+                (_, j) => {
                     ci += 1;
-                    Some(new_contact(i as u32, j, particles, k, profile))
+                    j.map(|j| new_contact(i as u32, j, particles, k, profile))
                 }
             };
             if let Some(c) = next {

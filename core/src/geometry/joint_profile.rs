@@ -39,12 +39,7 @@ pub struct JointProfile {
     pub mean_y: i64,
 }
 
-fn len(m: f64, name: &'static str) -> Result<i64, Error> {
-    convert::length(m).ok_or(Error::InvalidParameter {
-        name,
-        reason: "length out of range",
-    })
-}
+use crate::units::convert::length_param as len;
 
 impl JointProfile {
     /// Builds the profile of a specimen.

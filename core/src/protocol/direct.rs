@@ -168,13 +168,7 @@ impl DirectShear {
         exec: &E,
     ) -> Result<Event, Error> {
         loop {
-            let ramp = self.ramp_steps.max(1);
-            let v = if self.shear_steps >= ramp {
-                self.shear_velocity
-            } else {
-                ((self.shear_velocity as i128 * (self.shear_steps + 1) as i128) / ramp as i128)
-                    as i64
-            };
+            let v = super::ramped(self.shear_velocity, self.shear_steps, self.ramp_steps);
             world.state.frame.shear_velocity = v;
             world.step(exec)?;
             self.shear_steps += 1;

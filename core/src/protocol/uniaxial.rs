@@ -102,12 +102,7 @@ impl UniaxialCompression {
         world.state.frame.normal_load_on = false;
         world.state.frame.shear_velocity = 0;
         loop {
-            let ramp = self.ramp_steps.max(1);
-            let v = if self.steps >= ramp {
-                self.velocity
-            } else {
-                ((self.velocity as i128 * (self.steps + 1) as i128) / ramp as i128) as i64
-            };
+            let v = super::ramped(self.velocity, self.steps, self.ramp_steps);
             world.state.frame.imposed_vertical_velocity = -v;
             world.step(exec)?;
             self.steps += 1;

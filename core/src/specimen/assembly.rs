@@ -43,12 +43,7 @@ pub struct AssemblyReport {
     pub max_radius_m: f64,
 }
 
-fn len(x: f64, name: &'static str) -> Result<i64, Error> {
-    convert::length(x).ok_or(Error::InvalidParameter {
-        name,
-        reason: "length out of range",
-    })
-}
+use crate::units::convert::length_param as len;
 
 /// Integer constants of the shear test.
 pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<Constants, Error> {

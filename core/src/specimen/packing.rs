@@ -45,12 +45,7 @@ pub struct PackingReport {
     pub steps: u64,
 }
 
-fn len(x: f64, name: &'static str) -> Result<i64, Error> {
-    convert::length(x).ok_or(Error::InvalidParameter {
-        name,
-        reason: "length out of range",
-    })
-}
+use crate::units::convert::length_param as len;
 
 /// Number of discs the specimen will hold.
 pub fn particle_count(p: &RunParams) -> usize {
