@@ -73,7 +73,14 @@ pub enum Quantity {
 /// Narrows an `i128` intermediate to `i64`, reporting overflow instead of wrapping.
 #[inline(always)]
 pub fn narrow(x: i128, q: Quantity) -> Result<i64, Overflow> {
-    i64::try_from(x).map_err(|_| Overflow(q))
+    // Fits iff the high half is the sign extension of the low half (cheaper than the
+    // two 128-bit range comparisons of `i64::try_from`).
+    let lo = x as i64;
+    if ((x >> 64) as i64) == (lo >> 63) {
+        Ok(lo)
+    } else {
+        Err(Overflow(q))
+    }
 }
 
 /// `(a * b) >> shift` with the product formed in `i128`; arithmetic shift (floor).
@@ -249,6 +256,29 @@ mod tests {
         assert_eq!(dist, 1 << 50);
         assert_eq!(r as u128, (1u128 << RECIP_SHIFT) >> 50);
         assert_eq!(distance_and_reciprocal(4, 0), (2, 0));
+    }
+
+    #[test]
+    fn narrow_agrees_with_try_from() {
+        for x in [
+            0i128,
+            1,
+            -1,
+            i64::MAX as i128,
+            i64::MIN as i128,
+            i64::MAX as i128 + 1,
+            i64::MIN as i128 - 1,
+            i128::MAX,
+            i128::MIN,
+            1 << 64,
+            -(1 << 64),
+        ] {
+            assert_eq!(
+                narrow(x, Quantity::Force).ok(),
+                i64::try_from(x).ok(),
+                "{x}"
+            );
+        }
     }
 
     #[test]
