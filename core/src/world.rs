@@ -14,9 +14,12 @@
 //!    horizontal one.
 //!
 //! Storage is provided by the caller through a [`Store`] (no allocation in the core).
-//! Memory: a [`Particle`] is 112 bytes plus 12 bytes of index buffers; a [`Contact`] is
-//! `size_of::<Contact>()` (136 bytes on x86_64) twice (current + merge scratch) plus 8
-//! bytes of adjacency. [`memory_per_particle`] reports the figure for a given contact ratio.
+//! Memory (x86_64 and thumbv7em alike, all fields are fixed-width integers): a [`Particle`]
+//! is 112 bytes plus 12 bytes of index buffers (grid, adjacency start); a [`Contact`] is
+//! 112 bytes twice (current list + merge scratch), plus a 32-byte [`ContactForce`] and
+//! 8 bytes of adjacency. With the ~3.5 contact records per particle of a bonded packing that
+//! is about 1.05 kB per particle ([`memory_per_particle`]); the host reserves 8 records
+//! per particle.
 
 use crate::boundary::FrameState;
 use crate::contact::{
@@ -660,6 +663,8 @@ impl<S: Store> World<S> {
 /// Bytes of storage per particle for a given contacts-per-particle ratio.
 pub fn memory_per_particle(contacts_per_particle: f64) -> f64 {
     let particle = core::mem::size_of::<Particle>() + 3 * core::mem::size_of::<u32>();
-    let contact = 2 * core::mem::size_of::<Contact>() + 2 * core::mem::size_of::<u32>();
+    let contact = 2 * core::mem::size_of::<Contact>()
+        + core::mem::size_of::<ContactForce>()
+        + 2 * core::mem::size_of::<u32>();
     particle as f64 + contacts_per_particle * contact as f64
 }
