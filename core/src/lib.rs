@@ -12,7 +12,8 @@
 //!
 //! Table of contents (one concept per module):
 //!
-//! - [`units`]: fixed-point scales, exact integer square root; [`rng`]; [`state_hash`]
+//! - [`units`]: fixed-point scales, integer distances (Newton reciprocal square root with an
+//!   exact integer-root fallback); [`rng`]; [`state_hash`]
 //! - [`params`]: the physical parameters and their paper sources
 //! - [`geometry::joint_profile`]: the two-order triangular profile
 //! - [`specimen::packing`], [`specimen::assembly`]: genesis of the jointed specimen

@@ -6,10 +6,11 @@
 //! - [`smooth_joint`]: the unbonded smooth joint across the profile (paper eqs. 6-12).
 //!
 //! Per step, the contact pass computes the [`Kinematics`] of every contact from the
-//! particle state (integer geometry, one square root with a good guess, one reciprocal),
-//! updates the model, and stores the resulting force on `b` (and `-force` on `a`) and the
-//! two moments in the contact. Particles gather those afterwards, so this pass writes
-//! only to its own contact and any executor may run it in any order.
+//! particle state (integer geometry; the distance and normal from a reciprocal refined by
+//! one Newton step, no division), updates the model, and stores the resulting force on `b`
+//! (and `-force` on `a`) and the two moments in its [`ContactForce`]. Particles gather those
+//! afterwards, so this pass writes only to its own contact and any executor may run it in
+//! any order.
 
 pub mod detect;
 pub mod linear;
