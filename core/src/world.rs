@@ -23,7 +23,7 @@
 
 use crate::boundary::FrameState;
 use crate::contact::{
-    self, detect, linear::LinearParams, Contact, ContactForce, Kinematics, Model,
+    self, detect, linear::LinearParams, Contact, ContactForce, Kinematics, Model, CONTACT_LIMIT,
 };
 use crate::error::{Error, Site};
 use crate::exec::Executor;
@@ -31,8 +31,8 @@ use crate::geometry::JointProfile;
 use crate::protocol::cracks::{CrackEvent, CrackTally};
 use crate::state_hash::StateHasher;
 use crate::units::{
-    distance_and_reciprocal, mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT,
-    LENGTH_SHIFT, MOMENT_SHIFT, RECIP_SHIFT, UNIT_ONE, UNIT_SHIFT,
+    distance_and_reciprocal, mul_shift, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT,
+    MOMENT_SHIFT, RECIP_SHIFT, UNIT_ONE, UNIT_SHIFT,
 };
 
 /// What a particle belongs to in the shear box.
@@ -281,7 +281,7 @@ pub fn contact_step(
         };
         let f = j.update(&kin, k.joint_friction)?;
         *out = ContactForce {
-            force: bounded_force(f)?,
+            force: f,
             moment: [0, 0],
         };
         return Ok(false);
@@ -335,8 +335,8 @@ pub fn contact_step(
             let (f_n, f_s) = contact::linear::update(&mut c.shear_force, &kin, &k.linear)?;
             match outcome {
                 None => (
-                    narrow(f_n as i128 + bn as i128, Quantity::Force)?,
-                    narrow(f_s as i128 + bs as i128, Quantity::Force)?,
+                    f_n.checked_add(bn).ok_or(Overflow(Quantity::Force))?,
+                    f_s.checked_add(bs).ok_or(Overflow(Quantity::Force))?,
                     bm,
                 ),
                 Some(kind) => {
@@ -348,7 +348,7 @@ pub fn contact_step(
             }
         }
     };
-    let force = bounded_force(contact::compose(normal, f_n, f_s)?)?;
+    let force = contact::compose(normal, f_n, f_s)?;
     let m_a = mul_shift(-pa.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
     let m_b = mul_shift(-pb.radius, f_s, R_TIMES_F_TO_MOMENT, Quantity::Moment)?;
     let m = [
@@ -360,19 +360,6 @@ pub fn contact_step(
     }
     *out = ContactForce { force, moment: m };
     Ok(broke)
-}
-
-/// Largest force or moment one contact may carry (2^56 units: 4.3e9 N, 6.6e4 N m). With
-/// fewer than 2^6 contacts per particle the per-particle sums then stay below 2^62, so the
-/// wrapping (order-free) accumulation in [`gather`] can never actually wrap.
-pub const CONTACT_LIMIT: u64 = 1 << 56;
-
-#[inline(always)]
-fn bounded_force(f: [i64; 2]) -> Result<[i64; 2], Overflow> {
-    if f[0].unsigned_abs() >= CONTACT_LIMIT || f[1].unsigned_abs() >= CONTACT_LIMIT {
-        return Err(Overflow(Quantity::Force));
-    }
-    Ok(f)
 }
 
 /// Sum of contact forces and moments on particle `i` (wrapping: order-free, exact).

@@ -115,16 +115,23 @@ impl Kinematics {
     }
 }
 
-/// Force vector `f_n n + f_s t` from normal and tangential magnitudes (force units).
+/// Largest force or moment component one contact may carry (2^56 units: 4.3e9 N,
+/// 6.6e4 N m). With fewer than 2^6 contacts per particle the per-particle sums then stay
+/// below 2^62, so the wrapping (order-free) accumulation of the gather can never wrap.
+pub const CONTACT_LIMIT: u64 = 1 << 56;
+
+/// Force vector `f_n n + f_s t` from normal and tangential magnitudes (force units),
+/// checked against [`CONTACT_LIMIT`].
 #[inline(always)]
 pub fn compose(normal: [i64; 2], f_n: i64, f_s: i64) -> Result<[i64; 2], Overflow> {
     let t = [-normal[1], normal[0]];
     let fx = (f_n as i128 * normal[0] as i128 + f_s as i128 * t[0] as i128) >> UNIT_SHIFT;
     let fy = (f_n as i128 * normal[1] as i128 + f_s as i128 * t[1] as i128) >> UNIT_SHIFT;
-    Ok([
-        crate::units::narrow(fx, Quantity::Force)?,
-        crate::units::narrow(fy, Quantity::Force)?,
-    ])
+    // One bound check per component: a contact force is capped well inside i64.
+    if fx.unsigned_abs() >= CONTACT_LIMIT as u128 || fy.unsigned_abs() >= CONTACT_LIMIT as u128 {
+        return Err(Overflow(Quantity::Force));
+    }
+    Ok([fx as i64, fy as i64])
 }
 
 /// Dot product of a length-scale vector with a unit vector, in length units.

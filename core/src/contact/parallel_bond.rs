@@ -23,7 +23,7 @@
 
 use super::{BreakKind, Kinematics};
 use crate::units::{
-    mul_shift, narrow, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
+    mul_shift, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
     ROT_STIFFNESS_SHIFT,
 };
 
@@ -129,9 +129,18 @@ impl BondState {
             KR_SHIFT,
             Quantity::Moment,
         )?;
-        self.normal_force = narrow(self.normal_force as i128 + d_fn as i128, Quantity::Force)?;
-        self.shear_force = narrow(self.shear_force as i128 - d_fs as i128, Quantity::Force)?;
-        self.moment = narrow(self.moment as i128 - d_m as i128, Quantity::Moment)?;
+        self.normal_force = self
+            .normal_force
+            .checked_add(d_fn)
+            .ok_or(Overflow(Quantity::Force))?;
+        self.shear_force = self
+            .shear_force
+            .checked_sub(d_fs)
+            .ok_or(Overflow(Quantity::Force))?;
+        self.moment = self
+            .moment
+            .checked_sub(d_m)
+            .ok_or(Overflow(Quantity::Moment))?;
         if self.tensile_load() >= self.tensile_capacity {
             return Ok(Some(BreakKind::Tensile));
         }

@@ -27,7 +27,7 @@
 //! through the particle centres (no moment), so the joint resists no relative rotation.
 
 use super::{compose, coulomb, dot_unit, Kinematics};
-use crate::units::{mul_shift, narrow, Overflow, Quantity, FORCE_SHIFT, LENGTH_SHIFT};
+use crate::units::{mul_shift, Overflow, Quantity, FORCE_SHIFT, LENGTH_SHIFT};
 
 /// State and constants of one smooth joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -92,7 +92,10 @@ impl JointState {
             Quantity::Force,
         )?;
         let d_fs = mul_shift(self.shear_stiffness, d_us, K_SHIFT, Quantity::Force)?;
-        let trial = narrow(self.shear_force as i128 - d_fs as i128, Quantity::Force)?;
+        let trial = self
+            .shear_force
+            .checked_sub(d_fs)
+            .ok_or(Overflow(Quantity::Force))?;
         let (f_s, _) = coulomb(trial, f_n, friction);
         self.shear_force = f_s;
         let on_upper = compose(self.normal, f_n, f_s)?;
