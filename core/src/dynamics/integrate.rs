@@ -18,7 +18,7 @@
 //! nearest; every narrowing is checked.
 
 use crate::units::{
-    mul_shift, mul_shift_round, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, FRACTION_SHIFT,
+    mul_shift_round, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, FRACTION_SHIFT,
     INV_INERTIA_SHIFT, INV_MASS_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
 };
 use crate::world::Particle;
@@ -34,13 +34,17 @@ pub fn damp(f: i64, v: i64, alpha: i64) -> Result<i64, Overflow> {
     if v == 0 || alpha == 0 {
         return Ok(f);
     }
-    let cut = mul_shift(
-        f.checked_abs().ok_or(Overflow(Quantity::Force))?,
-        alpha,
-        FRACTION_SHIFT,
-        Quantity::Force,
-    )?;
-    Ok(if v > 0 { f - cut } else { f + cut })
+    // cut = |f| alpha <= |f| for alpha in [0, 1], so it fits; f -+ cut is at most 2|f| in
+    // magnitude, which fits for the gathered forces (< 2^62, see CONTACT_LIMIT).
+    let alpha = alpha.clamp(0, crate::units::FRACTION_ONE);
+    let abs = f.checked_abs().ok_or(Overflow(Quantity::Force))?;
+    let cut = ((abs as i128 * alpha as i128) >> FRACTION_SHIFT) as i64;
+    let damped = if v > 0 {
+        f.checked_sub(cut)
+    } else {
+        f.checked_add(cut)
+    };
+    damped.ok_or(Overflow(Quantity::Force))
 }
 
 /// Advances a free particle under force `f` and moment `m`. Returns the squared distance
