@@ -163,16 +163,17 @@ pub const RECIP_SHIFT: u32 = 92;
 /// (15 nm to 16 m); outside, `recip = 0` and only the exact root is returned.
 #[inline]
 pub fn distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
-    const ONE: u128 = 1 << 62;
-    if guess != 0 && d2 >= 1 << 60 && d2 < 1 << 120 {
-        let r = guess as u128;
+    // `2^60 <= d2 < 2^120` without two 128-bit comparisons.
+    if guess != 0 && (d2 >> 60) != 0 && (d2 >> 120) == 0 {
         let a = d2 >> 32;
-        let q = (a * r) >> 44;
-        let e = (q * r) >> 46;
-        if e.abs_diff(ONE) < 1 << 56 {
-            let r1 = (r * (3 * ONE - e)) >> 63;
-            let dist = ((a * r1) >> 60) as u64;
-            return (dist, r1 as u64);
+        // The u64 form where its operands fit (nearly always at medium and paper
+        // resolution); the u128 form, same values, where they do not.
+        let refined = u64::try_from(a)
+            .ok()
+            .and_then(|a| newton_step_u64(a, guess))
+            .or_else(|| newton_step_u128(a, guess));
+        if let Some(result) = refined {
+            return result;
         }
     }
     let dist = isqrt_u128(d2) as u64;
@@ -180,6 +181,65 @@ pub fn distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
         return (dist, 0);
     }
     (dist, ((1u128 << RECIP_SHIFT) / dist as u128) as u64)
+}
+
+/// `1.0` of the Newton step's error term `e = d^2 R^2` (2^62).
+const NEWTON_ONE: u64 = 1 << 62;
+/// A guess is usable when `|e - 1| < 2^-6` (the 1.6 % of [`distance_and_reciprocal`]).
+const NEWTON_TOLERANCE: u64 = 1 << 56;
+
+/// One Newton step with `a = d2 >> 32` and the guess `r`, for `a < 2^64` (distances below
+/// 2^48 units, 3.9 mm). Every product is of two `u64` operands, one 64x64->128 multiply
+/// each, where the general form needs two or three. Returns `None` when it rejects the
+/// guess or an intermediate does not fit `u64` (near d = 2^48 with a guess on the high
+/// side); where it returns a value, it is that of [`newton_step_u128`].
+#[inline(always)]
+fn newton_step_u64(a: u64, r: u64) -> Option<(u64, u64)> {
+    let mul = |x: u64, y: u64| x as u128 * y as u128;
+    let q = u64::try_from(mul(a, r) >> 44).ok()?;
+    let e = u64::try_from(mul(q, r) >> 46).ok()?;
+    if e.abs_diff(NEWTON_ONE) >= NEWTON_TOLERANCE {
+        return None;
+    }
+    // e < 2^62 + 2^56, so 3 * 2^62 - e is positive and below 2^64.
+    let r1 = u64::try_from(mul(r, 3 * NEWTON_ONE - e) >> 63).ok()?;
+    let dist = u64::try_from(mul(a, r1) >> 60).ok()?;
+    Some((dist, r1))
+}
+
+/// The same step for `a >= 2^64` (coarse resolution and larger discs), in `u128`.
+/// A guess so far off that a product would leave `u128` is rejected (exact root instead).
+#[inline(never)]
+fn newton_step_u128(a: u128, r: u64) -> Option<(u64, u64)> {
+    let r = r as u128;
+    let one = NEWTON_ONE as u128;
+    let q = a.checked_mul(r)? >> 44;
+    let e = q.checked_mul(r)? >> 46;
+    if e.abs_diff(one) >= NEWTON_TOLERANCE as u128 {
+        return None;
+    }
+    let r1 = (r * (3 * one - e)) >> 63;
+    let dist = (a.checked_mul(r1)? >> 60) as u64;
+    Some((dist, r1 as u64))
+}
+
+/// `|x| < 2^log2`, without forming the 128-bit absolute value: `x` is inside
+/// `(-2^log2, 2^log2)` exactly when `x + 2^log2 - 1` is inside `[0, 2^(log2+1) - 2]`.
+/// For `|x| < 2^126` (products of two `i64` and their sums).
+#[inline(always)]
+pub fn abs_below(x: i128, log2: u32) -> bool {
+    let bound = 1i128 << log2;
+    (x + (bound - 1)) as u128 <= (2 * bound - 2) as u128
+}
+
+/// `x` saturated to the range of `i64` (the cheap fit test of [`narrow`]).
+#[inline(always)]
+pub fn saturate_i64(x: i128) -> i64 {
+    match narrow(x, Quantity::Force) {
+        Ok(v) => v,
+        Err(_) if x < 0 => i64::MIN,
+        Err(_) => i64::MAX,
+    }
 }
 
 /// Conversions between SI floats and the fixed units. Only for set-up and output,
@@ -285,6 +345,102 @@ mod tests {
         assert_eq!(dist, 1 << 50);
         assert_eq!(r as u128, (1u128 << RECIP_SHIFT) >> 50);
         assert_eq!(distance_and_reciprocal(4, 0), (2, 0));
+    }
+
+    #[test]
+    fn both_newton_forms_agree_where_both_apply() {
+        // Distances just below and above 2^48 units, guesses good and poor.
+        for d in [1u128 << 40, (1 << 48) - 12_345, 1 << 47, 3 << 45] {
+            let d2 = d * d;
+            let exact = ((1u128 << RECIP_SHIFT) / d) as u64;
+            for guess in [exact, exact + exact / 100, exact - exact / 1000, exact / 2] {
+                let a = d2 >> 32;
+                if let Some(fast) = newton_step_u64(a as u64, guess) {
+                    assert_eq!(
+                        Some(fast),
+                        newton_step_u128(a, guess),
+                        "d {d} guess {guess}"
+                    );
+                }
+            }
+        }
+        // A guess far off overflows neither form (no wrap, no panic): it is rejected.
+        assert_eq!(newton_step_u128(1u128 << 88, u64::MAX), None);
+        assert_eq!(newton_step_u64(u64::MAX, u64::MAX), None);
+    }
+
+    /// The Newton step as first written (all in u128), the reference of the split forms.
+    fn reference_distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
+        const ONE: u128 = 1 << 62;
+        if guess != 0 && d2 >= 1 << 60 && d2 < 1 << 120 {
+            let r = guess as u128;
+            let a = d2 >> 32;
+            let q = (a * r) >> 44;
+            let e = (q * r) >> 46;
+            if e.abs_diff(ONE) < 1 << 56 {
+                let r1 = (r * (3 * ONE - e)) >> 63;
+                let dist = ((a * r1) >> 60) as u64;
+                return (dist, r1 as u64);
+            }
+        }
+        let dist = isqrt_u128(d2) as u64;
+        if dist < 1 << 30 || dist >= 1 << 60 {
+            return (dist, 0);
+        }
+        (dist, ((1u128 << RECIP_SHIFT) / dist as u128) as u64)
+    }
+
+    #[test]
+    fn split_newton_forms_give_the_bits_of_the_reference() {
+        // Distances from 2^30 to 2^54 units (15 nm to 0.25 m; both sides of the u64 limit
+        // at 2^48), guesses exact or off by up to half, on either side.
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for _ in 0..200_000 {
+            let d = (next() >> (next() % 34 + 10)) as u128 | (1 << 30);
+            let d2 = d * d + (next() % 4096) as u128;
+            let exact = ((1u128 << RECIP_SHIFT) / d) as u64;
+            let off = exact >> (next() % 24 + 1);
+            for guess in [exact, exact + off, exact - off] {
+                assert_eq!(
+                    distance_and_reciprocal(d2, guess),
+                    reference_distance_and_reciprocal(d2, guess),
+                    "d {d} guess {guess}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn abs_below_and_saturate_match_their_definitions() {
+        for log2 in [1u32, 30, 56, 100] {
+            let b = 1i128 << log2;
+            for x in [0, 1, -1, b - 1, b, b + 1, -b + 1, -b, -b - 1, 3 * b, -3 * b] {
+                assert_eq!(
+                    abs_below(x, log2),
+                    x.unsigned_abs() < b as u128,
+                    "{x} {log2}"
+                );
+            }
+        }
+        for x in [
+            0i128,
+            -5,
+            i64::MAX as i128,
+            i64::MIN as i128,
+            1 << 70,
+            -(1 << 70),
+        ] {
+            assert_eq!(
+                saturate_i64(x),
+                x.clamp(i64::MIN as i128, i64::MAX as i128) as i64
+            );
+        }
     }
 
     #[test]

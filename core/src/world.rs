@@ -25,7 +25,6 @@
 use crate::boundary::{Containment, FrameState};
 use crate::contact::{
     self, detect, linear::LinearParams, smooth_joint, Contact, ContactForce, Kinematics, Model,
-    CONTACT_LIMIT,
 };
 use crate::error::{Error, Site};
 use crate::exec::Executor;
@@ -33,7 +32,7 @@ use crate::geometry::JointProfile;
 use crate::protocol::cracks::{CrackEvent, CrackTally};
 use crate::state_hash::StateHasher;
 use crate::units::{
-    distance_and_reciprocal, isqrt_u128, Checked, Narrowing, Overflow, Proven, Quantity,
+    abs_below, distance_and_reciprocal, isqrt_u128, Checked, Narrowing, Overflow, Proven, Quantity,
     ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT, RECIP_SHIFT, UNIT_ONE, UNIT_SHIFT,
 };
 
@@ -463,7 +462,7 @@ fn touching<N: Narrowing>(
     // positive (assembly), so `-r` cannot wrap and the product is one 64x64 multiply.
     let moment = |r: i64, bm: i128| -> Result<i64, Overflow> {
         let m = ((r.wrapping_neg() as i128 * f_s as i128) >> R_TIMES_F_TO_MOMENT) + bm;
-        if m.unsigned_abs() >= CONTACT_LIMIT as u128 {
+        if !abs_below(m, contact::CONTACT_LIMIT_LOG2) {
             return Err(Overflow(Quantity::Moment));
         }
         Ok(m as i64)

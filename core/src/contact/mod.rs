@@ -17,7 +17,7 @@ pub mod linear;
 pub mod parallel_bond;
 pub mod smooth_joint;
 
-use crate::units::{Overflow, Quantity, UNIT_SHIFT};
+use crate::units::{abs_below, Overflow, Quantity, UNIT_SHIFT};
 pub use parallel_bond::BondState;
 pub use smooth_joint::JointState;
 
@@ -156,7 +156,9 @@ pub fn proven_range(
 /// Largest force or moment component one contact may carry (2^56 units: 4.3e9 N,
 /// 6.6e4 N m). With fewer than 2^6 contacts per particle the per-particle sums then stay
 /// below 2^62, so the wrapping (order-free) accumulation of the gather can never wrap.
-pub const CONTACT_LIMIT: u64 = 1 << 56;
+pub const CONTACT_LIMIT: u64 = 1 << CONTACT_LIMIT_LOG2;
+/// log2 of [`CONTACT_LIMIT`].
+pub const CONTACT_LIMIT_LOG2: u32 = 56;
 
 /// Force vector `f_n n + f_s t` from normal and tangential magnitudes (force units),
 /// checked against [`CONTACT_LIMIT`].
@@ -166,7 +168,7 @@ pub fn compose(normal: [i64; 2], f_n: i64, f_s: i64) -> Result<[i64; 2], Overflo
     let fx = (f_n as i128 * normal[0] as i128 + f_s as i128 * t[0] as i128) >> UNIT_SHIFT;
     let fy = (f_n as i128 * normal[1] as i128 + f_s as i128 * t[1] as i128) >> UNIT_SHIFT;
     // One bound check per component: a contact force is capped well inside i64.
-    if fx.unsigned_abs() >= CONTACT_LIMIT as u128 || fy.unsigned_abs() >= CONTACT_LIMIT as u128 {
+    if !(abs_below(fx, CONTACT_LIMIT_LOG2) && abs_below(fy, CONTACT_LIMIT_LOG2)) {
         return Err(Overflow(Quantity::Force));
     }
     Ok([fx as i64, fy as i64])

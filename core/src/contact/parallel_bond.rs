@@ -109,7 +109,7 @@ impl BondState {
         let m = self.moment.unsigned_abs() as i128;
         let from_moment = (m * self.moment_to_force as i128) >> MOMENT_TO_FORCE_SHIFT;
         // Both terms are bounded by the capacities checked each step; saturate anyway.
-        (from_moment - self.normal_force as i128).clamp(i64::MIN as i128, i64::MAX as i128) as i64
+        crate::units::saturate_i64(from_moment - self.normal_force as i128)
     }
 
     /// Advances the bond by one step. Returns `Some(kind)` when it breaks (its forces are
