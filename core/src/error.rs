@@ -25,6 +25,8 @@ pub enum Error {
     },
     /// An operation was asked of a world in the wrong state.
     InvalidState { reason: &'static str },
+    /// A protocol's load target was never reached (`what` says which and why).
+    TargetNotReached { what: &'static str, step: u64 },
 }
 
 /// Where an overflow was detected.
@@ -64,6 +66,9 @@ impl core::fmt::Display for Error {
                  excessive load?)"
             ),
             Error::InvalidState { reason } => write!(f, "invalid state: {reason}"),
+            Error::TargetNotReached { what, step } => {
+                write!(f, "{what} (step {step})")
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 //!
 //! - [`sim`]: building specimens (with the packing cache) and driving protocols;
 //! - [`shear`]: the `shear` subcommand (direct shear under CNL);
+//! - [`cyclic`]: the `cyclic` subcommand (pre-peak cyclic shear under CNL);
 //! - model vs measurement, one subcommand per file: [`effects`], [`compare`],
 //!   [`diagnose`], [`ledger`], [`fit`], [`predict`]; [`model_choice`] says which model they
 //!   score (calibrated, or a saved ROM) and computes the residual trends;
@@ -10,6 +11,7 @@
 //! - [`store`], [`exec`]: heap storage and the rayon executor for the core.
 
 pub mod compare;
+pub mod cyclic;
 pub mod diagnose;
 pub mod effects;
 pub mod exec;

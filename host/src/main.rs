@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// CNL direct shear test of a two-order asperity joint (paper section 4.3).
     Shear(rockjoint::shear::ShearArgs),
+    /// Pre-peak cyclic shear under CNL, then monotonic shear (paper section 4.4).
+    Cyclic(rockjoint::cyclic::CyclicArgs),
     /// The catalogue of ROM effects, each explained.
     Effects,
     /// Model vs measurement: where does the model fail?
@@ -36,6 +38,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Shear(args) => rockjoint::shear::run(args),
+        Command::Cyclic(args) => rockjoint::cyclic::run(args),
         Command::Effects => rockjoint::effects::run(),
         Command::Compare(args) => rockjoint::compare::run(args),
         Command::Diagnose(args) => rockjoint::diagnose::run(args),

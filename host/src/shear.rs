@@ -244,6 +244,75 @@ pub struct Summary {
     pub state_hash: String,
     pub elapsed_s: f64,
     pub params: RunParams,
+    /// The cyclic stage, for `rockjoint cyclic` (then `peak_mpa` and `residual_mpa` are
+    /// those of the monotonic shear after cycling).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cyclic: Option<crate::cyclic::CyclicSummary>,
+}
+
+/// The summary of a run on `spec` (cyclic part left empty).
+pub fn summary(
+    spec: &Specimen,
+    p: &RunParams,
+    resolution: String,
+    threads: usize,
+    result: &ShearResult,
+    elapsed_s: f64,
+) -> Summary {
+    let tally = spec.world.state.cracks;
+    Summary {
+        status: match &result.error {
+            None => "complete".into(),
+            Some(e) => format!("failed: {e}"),
+        },
+        angle_deg: p.specimen.angle_deg,
+        normal_stress_mpa: p.loading.normal_stress_pa * 1e-6,
+        peak_mpa: result.peak_mpa,
+        residual_mpa: result.residual_mpa,
+        residual_rule: "mean shear stress over the last 20% of the shear displacement".into(),
+        cracks_tensile: tally.tensile,
+        cracks_shear: tally.shear,
+        cracks_subordinate: tally.by_region[0],
+        cracks_primary: tally.by_region[1],
+        cracks_bulk: tally.by_region[2],
+        particles: spec.assembly.particles,
+        bonds: spec.assembly.bonds,
+        joint_contacts: spec.assembly.joint_contacts,
+        steps: result.steps,
+        consolidation_steps: result.consolidation_steps,
+        consolidation_converged: result.consolidation_converged,
+        neighbour_searches: spec.world.state.rebuilds,
+        escaped_particles: spec.world.state.escaped,
+        timestep_s: spec.assembly.timestep_s,
+        density_scale: spec.assembly.density_scale,
+        shear_velocity_m_s: p.loading.shear_velocity_m_s,
+        resolution,
+        radius_factor: p.specimen.radius_factor,
+        porosity: spec.packing.porosity,
+        packing_cached: spec.cached,
+        seed: p.specimen.seed,
+        threads,
+        memory_bytes: spec.store_bytes,
+        state_hash: format!("{:016x}", result.state_hash),
+        elapsed_s,
+        params: *p,
+        cyclic: None,
+    }
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{msg:>12}} [{{bar:40}}] {{pos}}/{{len}} {unit}  {{elapsed_precise}} eta {{eta}}"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 fn kind_name(k: BreakKind) -> &'static str {
@@ -333,32 +402,29 @@ pub fn curve_svg(curve: &[CurvePoint], p: &RunParams, title: &str) -> anyhow::Re
     )
 }
 
-/// The `shear` subcommand.
-pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
-    let (mut p, resolution) = args.specimen.params()?;
-    if let Some(d) = args.max_disp_mm {
+/// Applies `--max-disp-mm`.
+pub fn set_max_disp(p: &mut RunParams, max_disp_mm: Option<f64>) -> Result<(), UsageError> {
+    if let Some(d) = max_disp_mm {
         if !(d.is_finite() && d > 0.0 && d <= 50.0) {
-            return Err(
-                UsageError(format!("--max-disp-mm: must be in (0, 50] mm, got {d}")).into(),
-            );
+            return Err(UsageError(format!(
+                "--max-disp-mm: must be in (0, 50] mm, got {d}"
+            )));
         }
         p.loading.max_disp_m = d * 1e-3;
     }
+    Ok(())
+}
+
+/// The `shear` subcommand.
+pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
+    let (mut p, resolution) = args.specimen.params()?;
+    set_max_disp(&mut p, args.max_disp_mm)?;
     p.validate().map_err(|e| UsageError(e.to_string()))?;
     let out = OutputDir::check(&args.out, args.force)?;
     let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;
     let started = Instant::now();
 
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some((p.loading.max_disp_m * 1e6) as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg:>12} [{bar:40}] {pos}/{len} um  {elapsed_precise} eta {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar((p.loading.max_disp_m * 1e6) as u64, "um");
     bar.set_message("packing");
     let cache = args.specimen.cache();
     // The stepping loop runs on a pool thread: each pass then forks inside the pool
@@ -372,44 +438,7 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
-    let tally = spec.world.state.cracks;
-    let summary = Summary {
-        status: match &result.error {
-            None => "complete".into(),
-            Some(e) => format!("failed: {e}"),
-        },
-        angle_deg: p.specimen.angle_deg,
-        normal_stress_mpa: p.loading.normal_stress_pa * 1e-6,
-        peak_mpa: result.peak_mpa,
-        residual_mpa: result.residual_mpa,
-        residual_rule: "mean shear stress over the last 20% of the shear displacement".into(),
-        cracks_tensile: tally.tensile,
-        cracks_shear: tally.shear,
-        cracks_subordinate: tally.by_region[0],
-        cracks_primary: tally.by_region[1],
-        cracks_bulk: tally.by_region[2],
-        particles: spec.assembly.particles,
-        bonds: spec.assembly.bonds,
-        joint_contacts: spec.assembly.joint_contacts,
-        steps: result.steps,
-        consolidation_steps: result.consolidation_steps,
-        consolidation_converged: result.consolidation_converged,
-        neighbour_searches: spec.world.state.rebuilds,
-        escaped_particles: spec.world.state.escaped,
-        timestep_s: spec.assembly.timestep_s,
-        density_scale: spec.assembly.density_scale,
-        shear_velocity_m_s: p.loading.shear_velocity_m_s,
-        resolution,
-        radius_factor: p.specimen.radius_factor,
-        porosity: spec.packing.porosity,
-        packing_cached: spec.cached,
-        seed: p.specimen.seed,
-        threads: exec.threads(),
-        memory_bytes: spec.store_bytes,
-        state_hash: format!("{:016x}", result.state_hash),
-        elapsed_s: elapsed,
-        params: p,
-    };
+    let summary = summary(&spec, &p, resolution, exec.threads(), &result, elapsed);
     out.create()?;
     out.write("curve.csv", &curve_csv(&result.curve, &p)?)?;
     out.write("cracks.csv", &cracks_csv(&result.cracks)?)?;

@@ -60,6 +60,40 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
     fails_with(&["shear", "--threads", "0", "--out", o], "--threads");
     fails_with(&["shear", "--angle", "15"], "--out");
     fails_with(&["shear", "--bogus", "--out", o], "--bogus");
+    let cyclic = |extra: &[&'static str]| -> Vec<&str> {
+        let mut a = vec!["cyclic", "--out", o];
+        a.extend_from_slice(extra);
+        a
+    };
+    for amp in ["0", "1", "1.5", "-0.5", "nan"] {
+        fails_with(
+            &cyclic(&["--amplitude", amp, "--cycles", "5"]),
+            "--amplitude",
+        );
+    }
+    fails_with(
+        &cyclic(&["--amplitude", "0.5", "--cycles", "-1"]),
+        "--cycles",
+    );
+    fails_with(
+        &cyclic(&["--amplitude", "0.5", "--cycles", "x"]),
+        "--cycles",
+    );
+    fails_with(
+        &cyclic(&["--amplitude", "0.5", "--cycles", "5", "--peak-mpa", "-2"]),
+        "--peak-mpa",
+    );
+    fails_with(
+        &cyclic(&[
+            "--amplitude",
+            "0.5",
+            "--cycles",
+            "5",
+            "--lower-bound",
+            "half",
+        ]),
+        "--lower-bound",
+    );
     assert!(!out.exists(), "nothing may be written on bad input");
 }
 

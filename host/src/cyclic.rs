@@ -1,0 +1,414 @@
+//! `rockjoint cyclic`: pre-peak cyclic shear under CNL (DESIGN.md section 3, paper 4.4).
+//!
+//! The direct peak strength that sets the cyclic bounds comes from a direct shear run of
+//! the same specimen (same parameters and seed), or from `--peak-mpa`. Writes into
+//! `--out DIR` what `shear` writes (`curve.csv` with a `stage` column, `cracks.csv`,
+//! `curve.svg`, `summary.json` whose `peak_mpa`/`residual_mpa` are the post-cycling
+//! strengths, plus a `cyclic` section), and `cycles.csv`: one row per cycle.
+
+use crate::exec::Rayon;
+use crate::io::output::OutputDir;
+use crate::io::plot::{self, Panel, Series};
+use crate::shear::{self, ShearResult, SpecimenArgs};
+use crate::sim::{build_specimen, Specimen};
+use crate::UsageError;
+use clap::{Args, ValueEnum};
+use plotters::style::RGBColor;
+use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicShear, CyclicSpec, Event, LowerBound};
+use rockjoint_core::protocol::direct::CurvePoint;
+use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LowerBoundArg {
+    /// Unload to zero shear stress (the paper's scheme).
+    Zero,
+    /// Unload to -A x peak (fully reversed cycles).
+    Reverse,
+}
+
+#[derive(Args, Debug)]
+pub struct CyclicArgs {
+    #[command(flatten)]
+    pub specimen: SpecimenArgs,
+    /// Cyclic amplitude A, a fraction of the direct peak strength in (0, 1) (paper: 0.5).
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude: f64,
+    /// Number of cycles N >= 0 (paper: 20, 50, 100, 200, 500).
+    #[arg(long, allow_negative_numbers = true)]
+    pub cycles: i64,
+    /// Where each reversal stops unloading.
+    #[arg(long = "lower-bound", value_enum, default_value = "zero")]
+    pub lower_bound: LowerBoundArg,
+    /// Direct peak strength in MPa; without it a direct shear run of the same specimen
+    /// measures it first.
+    #[arg(long = "peak-mpa", allow_negative_numbers = true)]
+    pub peak_mpa: Option<f64>,
+    /// Shear displacement at which the test stops, in mm (default 10).
+    #[arg(long = "max-disp-mm", allow_negative_numbers = true)]
+    pub max_disp_mm: Option<f64>,
+    /// Output directory (must be new or empty unless --force).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace the results in an existing non-empty --out directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The `cyclic` section of `summary.json`.
+#[derive(serde::Serialize, serde::Deserialize, Debug, Clone)]
+pub struct CyclicSummary {
+    pub amplitude: f64,
+    pub cycles: u32,
+    pub cycles_completed: u32,
+    pub lower_bound: String,
+    pub direct_peak_mpa: f64,
+    /// `direct run` or `--peak-mpa`.
+    pub direct_peak_source: String,
+    /// Shear displacement when the first reversal happened (mm): the displacement before
+    /// cycling (paper Fig. 18b).
+    pub disp_before_cycling_mm: Option<f64>,
+    /// Displacement range of the last cycle (mm).
+    pub last_cycle_disp_min_mm: Option<f64>,
+    pub last_cycle_disp_max_mm: Option<f64>,
+    pub cracks_tensile_after_cycling: Option<u64>,
+    pub cracks_shear_after_cycling: Option<u64>,
+    /// State hash when cycling ended (before the monotonic stage).
+    pub state_hash_after_cycling: Option<String>,
+}
+
+/// Everything a cyclic run produced.
+pub struct CyclicResult {
+    pub run: ShearResult,
+    /// Curve rows with `true` for the monotonic stage.
+    pub stages: Vec<bool>,
+    pub cycles: Vec<CycleRecord>,
+    pub hash_after_cycling: Option<u64>,
+}
+
+/// Checks the cyclic options (exit code 2 on a bad one).
+fn cyclic_spec(args: &CyclicArgs, peak_mpa: f64) -> Result<CyclicSpec, UsageError> {
+    if !(args.amplitude.is_finite() && args.amplitude > 0.0 && args.amplitude < 1.0) {
+        return Err(UsageError(format!(
+            "--amplitude: must be a fraction in (0, 1) of the direct peak, got {}",
+            args.amplitude
+        )));
+    }
+    let cycles = u32::try_from(args.cycles).map_err(|_| {
+        UsageError(format!(
+            "--cycles: must be a whole number >= 0, got {}",
+            args.cycles
+        ))
+    })?;
+    let spec = CyclicSpec {
+        amplitude: args.amplitude,
+        direct_peak_pa: peak_mpa * 1e6,
+        cycles,
+        lower_bound: match args.lower_bound {
+            LowerBoundArg::Zero => LowerBound::Zero,
+            LowerBoundArg::Reverse => LowerBound::Reverse,
+        },
+    };
+    spec.validate()
+        .map_err(|e| UsageError(format!("--peak-mpa / --amplitude: {e}")))?;
+    Ok(spec)
+}
+
+/// Runs the cyclic protocol on a specimen; `progress` gets (completed cycles, shear
+/// displacement in mm).
+pub fn run_cyclic(
+    spec: &mut Specimen,
+    p: &RunParams,
+    cyclic: &CyclicSpec,
+    exec: &Rayon,
+    mut progress: impl FnMut(u32, f64),
+) -> anyhow::Result<CyclicResult> {
+    let mut protocol = CyclicShear::new(p, cyclic, spec.assembly.timestep_s)?;
+    let world = &mut spec.world;
+    let (mut curve, mut stages, mut cycles, mut cracks) = (vec![], vec![], vec![], vec![]);
+    let (mut consolidation_steps, mut consolidation_converged) = (0, false);
+    let (mut error, mut hash_after_cycling) = (None, None);
+    loop {
+        let event = match protocol.advance(world, exec) {
+            Ok(e) => e,
+            Err(e) => {
+                world.drain_cracks(|e| cracks.push(*e));
+                error = Some(format!("stopped at step {}: {e}", world.state.step));
+                break;
+            }
+        };
+        world.drain_cracks(|e| cracks.push(*e));
+        match event {
+            Event::Consolidated { steps, converged } => {
+                consolidation_steps = steps;
+                consolidation_converged = converged;
+            }
+            Event::Point { point, monotonic } => {
+                progress(cycles.len() as u32, mm(point.shear_disp));
+                curve.push(point);
+                stages.push(monotonic);
+            }
+            Event::Cycle(record) => {
+                cycles.push(record);
+                progress(cycles.len() as u32, mm(world.state.frame.offset[0]));
+            }
+            Event::CyclingDone => hash_after_cycling = Some(world.state_hash()),
+            Event::Finished => break,
+        }
+    }
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    let monotonic: Vec<(f64, f64)> = curve
+        .iter()
+        .zip(&stages)
+        .filter(|(_, &m)| m)
+        .map(|(c, _)| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6))
+        .collect();
+    let (peak_mpa, residual_mpa) = peak_and_residual(&monotonic).unwrap_or((f64::NAN, f64::NAN));
+    Ok(CyclicResult {
+        run: ShearResult {
+            curve,
+            cracks,
+            consolidation_steps,
+            consolidation_converged,
+            state_hash: world.state_hash(),
+            steps: world.state.step,
+            peak_mpa,
+            residual_mpa,
+            error,
+        },
+        stages,
+        cycles,
+        hash_after_cycling,
+    })
+}
+
+/// `curve.csv` of a cyclic run: the `shear` columns and `stage` (cycling|monotonic).
+fn curve_csv(curve: &[CurvePoint], stages: &[bool], p: &RunParams) -> anyhow::Result<Vec<u8>> {
+    let base = shear::curve_csv(curve, p)?;
+    let mut out = Vec::with_capacity(base.len() + 12 * curve.len());
+    for (i, line) in base.split_inclusive(|&b| b == b'\n').enumerate() {
+        let body = line.strip_suffix(b"\n").unwrap_or(line);
+        out.extend_from_slice(body);
+        let tag: &[u8] = match i {
+            0 => b",stage",
+            _ if stages.get(i - 1) == Some(&true) => b",monotonic",
+            _ => b",cycling",
+        };
+        out.extend_from_slice(tag);
+        out.push(b'\n');
+    }
+    Ok(out)
+}
+
+/// `cycles.csv`: one row per cycle.
+pub fn cycles_csv(cycles: &[CycleRecord], p: &RunParams) -> anyhow::Result<Vec<u8>> {
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    let mut out = csv::Writer::from_writer(Vec::new());
+    out.write_record([
+        "cycle",
+        "disp_min_mm",
+        "disp_max_mm",
+        "normal_disp_mm",
+        "cracks_tensile",
+        "cracks_shear",
+        "stress_max_mpa",
+        "stress_min_mpa",
+        "step",
+    ])?;
+    for c in cycles {
+        out.write_record([
+            c.cycle.to_string(),
+            format!("{:.6}", mm(c.disp_min)),
+            format!("{:.6}", mm(c.disp_max)),
+            format!("{:.6}", mm(c.normal_disp)),
+            c.cracks_tensile.to_string(),
+            c.cracks_shear.to_string(),
+            format!("{:.6}", stress_pa(c.force_max, w, t) * 1e-6),
+            format!("{:.6}", stress_pa(c.force_min, w, t) * 1e-6),
+            c.step.to_string(),
+        ])?;
+    }
+    Ok(out.into_inner()?)
+}
+
+/// SVG: shear stress and dilation against shear displacement, cycling and monotonic
+/// stages in two colours.
+fn curve_svg(
+    curve: &[CurvePoint],
+    stages: &[bool],
+    p: &RunParams,
+    title: &str,
+) -> anyhow::Result<String> {
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    let pick = |monotonic: bool, f: &dyn Fn(&CurvePoint) -> f64| -> Vec<(f64, f64)> {
+        curve
+            .iter()
+            .zip(stages)
+            .filter(|(_, &m)| m == monotonic)
+            .map(|(c, _)| (mm(c.shear_disp), f(c)))
+            .collect()
+    };
+    let tau = |c: &CurvePoint| stress_pa(c.shear_force, w, t) * 1e-6;
+    let dil = |c: &CurvePoint| mm(c.normal_disp);
+    let (tau_c, tau_m) = (pick(false, &tau), pick(true, &tau));
+    let (dil_c, dil_m) = (pick(false, &dil), pick(true, &dil));
+    let cycling = RGBColor(230, 140, 20);
+    let monotonic = RGBColor(200, 40, 40);
+    plot::stacked(
+        title,
+        "shear displacement (mm)",
+        &[
+            Panel {
+                y_label: "shear stress (MPa)",
+                series: vec![
+                    Series {
+                        label: "cycling",
+                        points: &tau_c,
+                        color: cycling,
+                    },
+                    Series {
+                        label: "after cycling",
+                        points: &tau_m,
+                        color: monotonic,
+                    },
+                ],
+            },
+            Panel {
+                y_label: "dilation (mm)",
+                series: vec![
+                    Series {
+                        label: "cycling",
+                        points: &dil_c,
+                        color: cycling,
+                    },
+                    Series {
+                        label: "after cycling",
+                        points: &dil_m,
+                        color: RGBColor(30, 90, 200),
+                    },
+                ],
+            },
+        ],
+    )
+}
+
+/// The `cyclic` subcommand.
+pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
+    let (mut p, resolution) = args.specimen.params()?;
+    shear::set_max_disp(&mut p, args.max_disp_mm)?;
+    p.validate().map_err(|e| UsageError(e.to_string()))?;
+    // Check every option before any work: a placeholder peak when it is to be measured.
+    let mut spec = cyclic_spec(args, args.peak_mpa.unwrap_or(1.0))?;
+    let out = OutputDir::check(&args.out, args.force)?;
+    let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;
+    let started = Instant::now();
+    let cache = args.specimen.cache();
+
+    let (specimen, result, peak_source) = exec.install(|| -> anyhow::Result<_> {
+        let peak_source = match args.peak_mpa {
+            Some(_) => "--peak-mpa",
+            None => {
+                let bar = shear::progress_bar((p.loading.max_disp_m * 1e6) as u64, "um");
+                bar.set_message("direct peak");
+                let mut direct = build_specimen(&p, &exec, cache.as_ref())?;
+                let r = shear::run_direct(&mut direct, &p, &exec, |d| {
+                    bar.set_position((d * 1e3) as u64)
+                })?;
+                bar.finish_and_clear();
+                if let Some(e) = r.error {
+                    anyhow::bail!("the direct run for the peak strength {e}");
+                }
+                eprintln!("direct peak strength {:.3} MPa", r.peak_mpa);
+                spec = cyclic_spec(args, r.peak_mpa)?;
+                "direct run"
+            }
+        };
+        let mut specimen = build_specimen(&p, &exec, cache.as_ref())?;
+        let bar = shear::progress_bar(spec.cycles as u64, "cycles");
+        bar.set_message("cycling");
+        let mut monotonic = false;
+        let result = run_cyclic(&mut specimen, &p, &spec, &exec, |n, d| {
+            if n < spec.cycles {
+                bar.set_position(n as u64);
+            } else {
+                if !monotonic {
+                    monotonic = true;
+                    bar.set_length((p.loading.max_disp_m * 1e6) as u64);
+                    bar.set_message("after cycles");
+                    bar.set_style(shear::progress_bar(0, "um").style());
+                }
+                bar.set_position((d * 1e3).max(0.0) as u64);
+            }
+        })?;
+        bar.finish_and_clear();
+        Ok((specimen, result, peak_source))
+    })?;
+    let elapsed = started.elapsed().as_secs_f64();
+
+    let mut summary = shear::summary(
+        &specimen,
+        &p,
+        resolution,
+        exec.threads(),
+        &result.run,
+        elapsed,
+    );
+    let last = result.cycles.last();
+    summary.cyclic = Some(CyclicSummary {
+        amplitude: spec.amplitude,
+        cycles: spec.cycles,
+        cycles_completed: result.cycles.len() as u32,
+        lower_bound: spec.lower_bound.name().into(),
+        direct_peak_mpa: spec.direct_peak_pa * 1e-6,
+        direct_peak_source: peak_source.into(),
+        disp_before_cycling_mm: result.cycles.first().map(|c| mm(c.disp_max)),
+        last_cycle_disp_min_mm: last.map(|c| mm(c.disp_min)),
+        last_cycle_disp_max_mm: last.map(|c| mm(c.disp_max)),
+        cracks_tensile_after_cycling: last.map(|c| c.cracks_tensile),
+        cracks_shear_after_cycling: last.map(|c| c.cracks_shear),
+        state_hash_after_cycling: result.hash_after_cycling.map(|h| format!("{h:016x}")),
+    });
+    out.create()?;
+    let run = &result.run;
+    out.write("curve.csv", &curve_csv(&run.curve, &result.stages, &p)?)?;
+    out.write("cycles.csv", &cycles_csv(&result.cycles, &p)?)?;
+    out.write("cracks.csv", &shear::cracks_csv(&run.cracks)?)?;
+    let title = format!(
+        "CNL pre-peak cyclic shear: i_w = {} deg, sigma_n = {} MPa, A = {}, N = {}",
+        p.specimen.angle_deg,
+        p.loading.normal_stress_pa * 1e-6,
+        spec.amplitude,
+        spec.cycles
+    );
+    out.write(
+        "curve.svg",
+        curve_svg(&run.curve, &result.stages, &p, &title)?.as_bytes(),
+    )?;
+    out.write(
+        "summary.json",
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    println!(
+        "{} of {} cycles at A = {} of {:.3} MPa; after cycling peak {:.3} MPa, residual {:.3} MPa; cracks {} tensile / {} shear; {} steps, {:.1} s, state {}",
+        result.cycles.len(),
+        spec.cycles,
+        spec.amplitude,
+        spec.direct_peak_pa * 1e-6,
+        summary.peak_mpa,
+        summary.residual_mpa,
+        summary.cracks_tensile,
+        summary.cracks_shear,
+        summary.steps,
+        summary.elapsed_s,
+        summary.state_hash
+    );
+    println!("results in {}", out.path().display());
+    match &run.error {
+        None => Ok(()),
+        Some(e) => Err(anyhow::anyhow!(
+            "the simulation {e} (partial results written)"
+        )),
+    }
+}

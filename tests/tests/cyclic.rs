@@ -1,0 +1,130 @@
+//! Pre-peak cyclic shear (DESIGN.md section 3): the frame reverses at the bounds, the
+//! cycles are counted and recorded, the monotonic stage follows, an unreachable bound is
+//! an error, and the bits do not depend on the thread count.
+
+use rockjoint::cyclic::run_cyclic;
+use rockjoint::exec::Rayon;
+use rockjoint::sim::build_specimen;
+use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
+use rockjoint_core::protocol::observe::{mm, stress_pa};
+use rockjoint_tests::cache;
+
+const TMP: &str = env!("CARGO_TARGET_TMPDIR");
+
+fn params(max_disp_mm: f64) -> RunParams {
+    let mut p = RunParams::default();
+    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    p.specimen.angle_deg = 15.0;
+    p.loading.normal_stress_pa = 1.0e6;
+    p.loading.max_disp_m = max_disp_mm * 1e-3;
+    p
+}
+
+fn spec(peak_mpa: f64, cycles: u32, lower_bound: LowerBound) -> CyclicSpec {
+    CyclicSpec {
+        amplitude: 0.5,
+        direct_peak_pa: peak_mpa * 1e6,
+        cycles,
+        lower_bound,
+    }
+}
+
+fn run(p: &RunParams, s: &CyclicSpec, threads: usize) -> rockjoint::cyclic::CyclicResult {
+    let exec = Rayon::new(threads).expect("pool");
+    let mut specimen = build_specimen(p, &exec, Some(&cache(TMP))).expect("specimen");
+    run_cyclic(&mut specimen, p, s, &exec, |_, _| {}).expect("cyclic run")
+}
+
+#[test]
+fn cycles_reverse_at_their_bounds_then_shear_monotonically() {
+    // Coarse direct peak at 15 deg / 1 MPa is ~3.4-4 MPa; the bounds are 1.7 and 0 MPa.
+    let p = params(0.6);
+    let s = spec(3.4, 4, LowerBound::Zero);
+    let r = run(&p, &s, 2);
+    assert!(r.run.error.is_none(), "{:?}", r.run.error);
+    assert_eq!(r.cycles.len(), 4);
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    let upper_mpa = 0.5 * 3.4;
+    for c in &r.cycles {
+        let max = stress_pa(c.force_max, w, t) * 1e-6;
+        let min = stress_pa(c.force_min, w, t) * 1e-6;
+        // Reversal at the bound, with the small overshoot of a frame that cannot stop at
+        // once (slowed approach, see protocol::cyclic).
+        assert!(
+            max >= upper_mpa && max < 1.03 * upper_mpa,
+            "cycle {}: upper extreme {max} MPa for a bound of {upper_mpa}",
+            c.cycle
+        );
+        assert!(
+            min <= 0.0 && min > -0.1 * upper_mpa,
+            "cycle {}: lower extreme {min}",
+            c.cycle
+        );
+        // Pre-peak: the frame moves a fraction of a millimetre and comes back.
+        let (lo, hi) = (mm(c.disp_min), mm(c.disp_max));
+        assert!(hi > 0.02 && hi < 0.3, "cycle {}: max disp {hi} mm", c.cycle);
+        assert!(
+            lo < hi - 0.02,
+            "cycle {}: no unloading ({lo}..{hi})",
+            c.cycle
+        );
+    }
+    assert!(r.cycles.windows(2).all(|w| w[0].step < w[1].step));
+    // The monotonic stage starts after the last cycle and reaches max_disp.
+    let first_mono = r.stages.iter().position(|&m| m).expect("monotonic rows");
+    assert!(r.stages[first_mono..].iter().all(|&m| m));
+    assert!(r.run.curve[first_mono].step > r.cycles[3].step);
+    let last = r.run.curve.last().expect("rows");
+    assert!(
+        mm(last.shear_disp) > 0.55,
+        "ends at {} mm",
+        mm(last.shear_disp)
+    );
+    assert!(
+        r.run.peak_mpa > upper_mpa,
+        "post-cycling peak {}",
+        r.run.peak_mpa
+    );
+    // Reversed cycles go below zero to -A x peak.
+    let rev = run(&params(0.3), &spec(3.4, 2, LowerBound::Reverse), 2);
+    assert!(rev.run.error.is_none(), "{:?}", rev.run.error);
+    for c in &rev.cycles {
+        let min = stress_pa(c.force_min, w, t) * 1e-6;
+        assert!(min <= -upper_mpa, "reversed cycle {}: min {min}", c.cycle);
+    }
+}
+
+#[test]
+fn same_bits_on_one_and_two_threads() {
+    let p = params(0.2);
+    let s = spec(3.4, 2, LowerBound::Zero);
+    let one = run(&p, &s, 1);
+    let two = run(&p, &s, 2);
+    assert_eq!(one.run.state_hash, two.run.state_hash);
+    assert_eq!(one.hash_after_cycling, two.hash_after_cycling);
+    assert_eq!(one.cycles, two.cycles);
+}
+
+#[test]
+fn an_upper_bound_above_the_strength_is_an_error_not_a_hang() {
+    // A x peak = 10 MPa on a joint that fails near 3.5 MPa: the frame reaches max_disp.
+    let r = run(&params(1.0), &spec(20.0, 3, LowerBound::Zero), 2);
+    let err = r.run.error.expect("must stop with an error");
+    assert!(err.contains("upper bound"), "{err}");
+    assert!(r.cycles.is_empty());
+}
+
+#[test]
+fn bad_specs_are_refused() {
+    let mut s = spec(3.4, 1, LowerBound::Zero);
+    for a in [0.0, 1.0, -0.2, f64::NAN] {
+        s.amplitude = a;
+        assert!(s.validate().is_err(), "amplitude {a}");
+    }
+    s.amplitude = 0.5;
+    for peak in [0.0, -1e6, f64::INFINITY] {
+        s.direct_peak_pa = peak;
+        assert!(s.validate().is_err(), "peak {peak}");
+    }
+}
