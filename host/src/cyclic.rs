@@ -7,17 +7,21 @@
 //! strengths, plus a `cyclic` section), and `cycles.csv`: one row per cycle.
 
 use crate::exec::Rayon;
+use crate::io::checkpoint::Checkpoint;
 use crate::io::output::OutputDir;
 use crate::io::plot::{self, Panel, Series};
 use crate::shear::{self, ShearResult, SpecimenArgs};
 use crate::sim::{build_specimen, Specimen};
+use crate::store::VecStore;
 use crate::UsageError;
 use clap::{Args, ValueEnum};
 use plotters::style::RGBColor;
 use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicShear, CyclicSpec, Event, LowerBound};
 use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
+use rockjoint_core::world::World;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -34,14 +38,27 @@ pub struct CyclicArgs {
     #[command(flatten)]
     pub specimen: SpecimenArgs,
     /// Cyclic amplitude A, a fraction of the direct peak strength in (0, 1) (paper: 0.5).
-    #[arg(long, allow_negative_numbers = true)]
-    pub amplitude: f64,
-    /// Number of cycles N >= 0 (paper: 20, 50, 100, 200, 500).
-    #[arg(long, allow_negative_numbers = true)]
-    pub cycles: i64,
-    /// Where each reversal stops unloading.
-    #[arg(long = "lower-bound", value_enum, default_value = "zero")]
-    pub lower_bound: LowerBoundArg,
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        required_unless_present = "resume"
+    )]
+    pub amplitude: Option<f64>,
+    /// Number of cycles N >= 0 (paper: 20, 50, 100, 200, 500). With --resume: continue
+    /// cycling to this total before the monotonic stage.
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        required_unless_present = "resume"
+    )]
+    pub cycles: Option<i64>,
+    /// Where each reversal stops unloading: zero (default) or reverse.
+    #[arg(long = "lower-bound", value_enum)]
+    pub lower_bound: Option<LowerBoundArg>,
+    /// Continue the test saved in this checkpoint (a run's `checkpoint.rjck`, written when
+    /// cycling ends).
+    #[arg(long)]
+    pub resume: Option<PathBuf>,
     /// Direct peak strength in MPa; without it a direct shear run of the same specimen
     /// measures it first.
     #[arg(long = "peak-mpa", allow_negative_numbers = true)]
@@ -79,6 +96,125 @@ pub struct CyclicSummary {
     pub state_hash_after_cycling: Option<String>,
 }
 
+/// A cyclic run in progress: the protocol and what it has produced so far. Saved whole in
+/// a checkpoint ([`crate::io::checkpoint`]).
+#[derive(serde::Serialize, serde::Deserialize, Clone, Debug)]
+pub struct CyclicRun {
+    pub protocol: CyclicShear,
+    pub curve: Vec<CurvePoint>,
+    /// Per curve row: `true` in the monotonic stage.
+    pub stages: Vec<bool>,
+    pub cycles: Vec<CycleRecord>,
+    pub cracks: Vec<CrackEvent>,
+    pub consolidation_steps: u64,
+    pub consolidation_converged: bool,
+    /// State hash when cycling ended.
+    pub hash_after_cycling: Option<u64>,
+}
+
+/// Why [`CyclicRun::drive`] returned.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// The cycles are done, the monotonic stage not begun: the point to checkpoint.
+    CyclingDone,
+    Finished,
+    /// The simulation failed (what was computed is kept).
+    Failed(String),
+}
+
+impl CyclicRun {
+    /// A fresh run of `cyclic` on a specimen whose timestep is `dt_s`.
+    pub fn new(p: &RunParams, cyclic: &CyclicSpec, dt_s: f64) -> anyhow::Result<Self> {
+        Ok(CyclicRun {
+            protocol: CyclicShear::new(p, cyclic, dt_s)?,
+            curve: vec![],
+            stages: vec![],
+            cycles: vec![],
+            cracks: vec![],
+            consolidation_steps: 0,
+            consolidation_converged: false,
+            hash_after_cycling: None,
+        })
+    }
+
+    /// Steps the protocol until cycling ends (when `pause_after_cycling`), the test
+    /// finishes, or the simulation fails. `progress` gets (completed cycles, displacement
+    /// in mm).
+    pub fn drive(
+        &mut self,
+        world: &mut World<VecStore>,
+        exec: &Rayon,
+        pause_after_cycling: bool,
+        mut progress: impl FnMut(u32, f64),
+    ) -> Stop {
+        loop {
+            let event = match self.protocol.advance(world, exec) {
+                Ok(e) => e,
+                Err(e) => {
+                    world.drain_cracks(|e| self.cracks.push(*e));
+                    return Stop::Failed(format!("stopped at step {}: {e}", world.state.step));
+                }
+            };
+            world.drain_cracks(|e| self.cracks.push(*e));
+            match event {
+                Event::Consolidated { steps, converged } => {
+                    self.consolidation_steps = steps;
+                    self.consolidation_converged = converged;
+                }
+                Event::Point { point, monotonic } => {
+                    progress(self.cycles.len() as u32, mm(point.shear_disp));
+                    self.curve.push(point);
+                    self.stages.push(monotonic);
+                }
+                Event::Cycle(record) => {
+                    self.cycles.push(record);
+                    progress(self.cycles.len() as u32, mm(world.state.frame.offset[0]));
+                }
+                Event::CyclingDone => {
+                    self.hash_after_cycling = Some(world.state_hash());
+                    if pause_after_cycling {
+                        return Stop::CyclingDone;
+                    }
+                }
+                Event::Finished => return Stop::Finished,
+            }
+        }
+    }
+
+    /// The result once driven to the end (or failure).
+    pub fn finish(self, world: &mut World<VecStore>, p: &RunParams, stop: Stop) -> CyclicResult {
+        let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+        let monotonic: Vec<(f64, f64)> = self
+            .curve
+            .iter()
+            .zip(&self.stages)
+            .filter(|(_, &m)| m)
+            .map(|(c, _)| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6))
+            .collect();
+        let (peak_mpa, residual_mpa) =
+            peak_and_residual(&monotonic).unwrap_or((f64::NAN, f64::NAN));
+        CyclicResult {
+            run: ShearResult {
+                curve: self.curve,
+                cracks: self.cracks,
+                consolidation_steps: self.consolidation_steps,
+                consolidation_converged: self.consolidation_converged,
+                state_hash: world.state_hash(),
+                steps: world.state.step,
+                peak_mpa,
+                residual_mpa,
+                error: match stop {
+                    Stop::Failed(e) => Some(e),
+                    _ => None,
+                },
+            },
+            stages: self.stages,
+            cycles: self.cycles,
+            hash_after_cycling: self.hash_after_cycling,
+        }
+    }
+}
+
 /// Everything a cyclic run produced.
 pub struct CyclicResult {
     pub run: ShearResult,
@@ -90,23 +226,24 @@ pub struct CyclicResult {
 
 /// Checks the cyclic options (exit code 2 on a bad one).
 fn cyclic_spec(args: &CyclicArgs, peak_mpa: f64) -> Result<CyclicSpec, UsageError> {
-    if !(args.amplitude.is_finite() && args.amplitude > 0.0 && args.amplitude < 1.0) {
+    let amplitude = args
+        .amplitude
+        .ok_or_else(|| UsageError("--amplitude: required (a fraction in (0, 1))".into()))?;
+    if !(amplitude.is_finite() && amplitude > 0.0 && amplitude < 1.0) {
         return Err(UsageError(format!(
-            "--amplitude: must be a fraction in (0, 1) of the direct peak, got {}",
-            args.amplitude
+            "--amplitude: must be a fraction in (0, 1) of the direct peak, got {amplitude}"
         )));
     }
-    let cycles = u32::try_from(args.cycles).map_err(|_| {
-        UsageError(format!(
-            "--cycles: must be a whole number >= 0, got {}",
-            args.cycles
-        ))
-    })?;
+    let n = args
+        .cycles
+        .ok_or_else(|| UsageError("--cycles: required (a whole number >= 0)".into()))?;
+    let cycles = u32::try_from(n)
+        .map_err(|_| UsageError(format!("--cycles: must be a whole number >= 0, got {n}")))?;
     let spec = CyclicSpec {
-        amplitude: args.amplitude,
+        amplitude,
         direct_peak_pa: peak_mpa * 1e6,
         cycles,
-        lower_bound: match args.lower_bound {
+        lower_bound: match args.lower_bound.unwrap_or(LowerBoundArg::Zero) {
             LowerBoundArg::Zero => LowerBound::Zero,
             LowerBoundArg::Reverse => LowerBound::Reverse,
         },
@@ -116,72 +253,17 @@ fn cyclic_spec(args: &CyclicArgs, peak_mpa: f64) -> Result<CyclicSpec, UsageErro
     Ok(spec)
 }
 
-/// Runs the cyclic protocol on a specimen; `progress` gets (completed cycles, shear
-/// displacement in mm).
+/// Runs the whole cyclic protocol on a specimen (no checkpoint).
 pub fn run_cyclic(
     spec: &mut Specimen,
     p: &RunParams,
     cyclic: &CyclicSpec,
     exec: &Rayon,
-    mut progress: impl FnMut(u32, f64),
+    progress: impl FnMut(u32, f64),
 ) -> anyhow::Result<CyclicResult> {
-    let mut protocol = CyclicShear::new(p, cyclic, spec.assembly.timestep_s)?;
-    let world = &mut spec.world;
-    let (mut curve, mut stages, mut cycles, mut cracks) = (vec![], vec![], vec![], vec![]);
-    let (mut consolidation_steps, mut consolidation_converged) = (0, false);
-    let (mut error, mut hash_after_cycling) = (None, None);
-    loop {
-        let event = match protocol.advance(world, exec) {
-            Ok(e) => e,
-            Err(e) => {
-                world.drain_cracks(|e| cracks.push(*e));
-                error = Some(format!("stopped at step {}: {e}", world.state.step));
-                break;
-            }
-        };
-        world.drain_cracks(|e| cracks.push(*e));
-        match event {
-            Event::Consolidated { steps, converged } => {
-                consolidation_steps = steps;
-                consolidation_converged = converged;
-            }
-            Event::Point { point, monotonic } => {
-                progress(cycles.len() as u32, mm(point.shear_disp));
-                curve.push(point);
-                stages.push(monotonic);
-            }
-            Event::Cycle(record) => {
-                cycles.push(record);
-                progress(cycles.len() as u32, mm(world.state.frame.offset[0]));
-            }
-            Event::CyclingDone => hash_after_cycling = Some(world.state_hash()),
-            Event::Finished => break,
-        }
-    }
-    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
-    let monotonic: Vec<(f64, f64)> = curve
-        .iter()
-        .zip(&stages)
-        .filter(|(_, &m)| m)
-        .map(|(c, _)| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6))
-        .collect();
-    let (peak_mpa, residual_mpa) = peak_and_residual(&monotonic).unwrap_or((f64::NAN, f64::NAN));
-    Ok(CyclicResult {
-        run: ShearResult {
-            curve,
-            cracks,
-            consolidation_steps,
-            consolidation_converged,
-            state_hash: world.state_hash(),
-            steps: world.state.step,
-            peak_mpa,
-            residual_mpa,
-            error,
-        },
-        stages,
-        cycles,
-        hash_after_cycling,
-    })
+    let mut run = CyclicRun::new(p, cyclic, spec.assembly.timestep_s)?;
+    let stop = run.drive(&mut spec.world, exec, false, progress);
+    Ok(run.finish(&mut spec.world, p, stop))
 }
 
 /// `curve.csv` of a cyclic run: the `shear` columns and `stage` (cycling|monotonic).
@@ -294,8 +376,14 @@ fn curve_svg(
     )
 }
 
+/// Name of the checkpoint written when cycling ends.
+pub const CHECKPOINT_FILE: &str = "checkpoint.rjck";
+
 /// The `cyclic` subcommand.
 pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
+    if let Some(path) = &args.resume {
+        return resume(args, path);
+    }
     let (mut p, resolution) = args.specimen.params()?;
     shear::set_max_disp(&mut p, args.max_disp_mm)?;
     p.validate().map_err(|e| UsageError(e.to_string()))?;
@@ -326,35 +414,143 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
             }
         };
         let mut specimen = build_specimen(&p, &exec, cache.as_ref())?;
-        let bar = shear::progress_bar(spec.cycles as u64, "cycles");
-        bar.set_message("cycling");
-        let mut monotonic = false;
-        let result = run_cyclic(&mut specimen, &p, &spec, &exec, |n, d| {
-            if n < spec.cycles {
-                bar.set_position(n as u64);
-            } else {
-                if !monotonic {
-                    monotonic = true;
-                    bar.set_length((p.loading.max_disp_m * 1e6) as u64);
-                    bar.set_message("after cycles");
-                    bar.set_style(shear::progress_bar(0, "um").style());
-                }
-                bar.set_position((d * 1e3).max(0.0) as u64);
-            }
-        })?;
-        bar.finish_and_clear();
+        let run = CyclicRun::new(&p, &spec, specimen.assembly.timestep_s)?;
+        let context = CheckpointContext {
+            params: &p,
+            resolution: &resolution,
+            spec: &spec,
+            peak_source,
+        };
+        let result = drive_with_checkpoint(&mut specimen, run, &exec, &out, &context)?;
         Ok((specimen, result, peak_source))
     })?;
     let elapsed = started.elapsed().as_secs_f64();
-
-    let mut summary = shear::summary(
+    write_results(
+        &out,
         &specimen,
         &p,
         resolution,
+        &spec,
+        peak_source,
+        &result,
         exec.threads(),
-        &result.run,
         elapsed,
-    );
+    )
+}
+
+/// What a checkpoint records besides the simulation.
+struct CheckpointContext<'a> {
+    params: &'a RunParams,
+    resolution: &'a str,
+    spec: &'a CyclicSpec,
+    peak_source: &'a str,
+}
+
+/// Drives `run` to the end, writing `checkpoint.rjck` into `out` when cycling ends.
+fn drive_with_checkpoint(
+    specimen: &mut Specimen,
+    mut run: CyclicRun,
+    exec: &Rayon,
+    out: &OutputDir,
+    ck: &CheckpointContext,
+) -> anyhow::Result<CyclicResult> {
+    let p = ck.params;
+    let total = run.protocol.cycles();
+    let bar = shear::progress_bar(total as u64, "cycles");
+    bar.set_message("cycling");
+    let mut stop = Stop::CyclingDone;
+    if run.protocol.completed_cycles() < total || run.hash_after_cycling.is_none() {
+        stop = run.drive(&mut specimen.world, exec, true, |n, _| {
+            bar.set_position(n as u64)
+        });
+    }
+    if stop == Stop::CyclingDone {
+        out.create()?;
+        Checkpoint::capture(specimen, p, ck.resolution, ck.spec, ck.peak_source, &run)
+            .save(&out.path().join(CHECKPOINT_FILE))?;
+        bar.set_length((p.loading.max_disp_m * 1e6) as u64);
+        bar.set_style(shear::progress_bar(0, "um").style());
+        bar.set_message("after cycles");
+        stop = run.drive(&mut specimen.world, exec, false, |_, d| {
+            bar.set_position((d * 1e3).max(0.0) as u64)
+        });
+    }
+    bar.finish_and_clear();
+    Ok(run.finish(&mut specimen.world, p, stop))
+}
+
+/// `--resume FILE`: continue a saved cyclic test (monotonic stage, or more cycles first).
+fn resume(args: &CyclicArgs, path: &std::path::Path) -> anyhow::Result<()> {
+    let sa = &args.specimen;
+    let given = [
+        (sa.angle.is_some(), "--angle"),
+        (sa.normal_stress.is_some(), "--normal-stress"),
+        (sa.resolution.is_some(), "--resolution"),
+        (sa.seed.is_some(), "--seed"),
+        (sa.config.is_some(), "--config"),
+        (args.amplitude.is_some(), "--amplitude"),
+        (args.peak_mpa.is_some(), "--peak-mpa"),
+        (args.max_disp_mm.is_some(), "--max-disp-mm"),
+        (args.lower_bound.is_some(), "--lower-bound"),
+    ];
+    if let Some((_, flag)) = given.iter().find(|(g, _)| *g) {
+        return Err(UsageError(format!(
+            "{flag}: not allowed with --resume (the test's parameters come from the checkpoint; \
+             only --cycles, --threads and --out apply)"
+        ))
+        .into());
+    }
+    let ck = Checkpoint::load(path).map_err(|e| UsageError(format!("--resume: {e:#}")))?;
+    let out = OutputDir::check(&args.out, args.force)?;
+    let exec = Rayon::new(sa.threads.unwrap_or(0))?;
+    let started = Instant::now();
+    let mut specimen = ck
+        .restore()
+        .map_err(|e| UsageError(format!("--resume {}: {e:#}", path.display())))?;
+    let (p, mut spec, mut run) = (ck.params, ck.cyclic, ck.run);
+    if let Some(c) = args.cycles {
+        let total = u32::try_from(c)
+            .map_err(|_| UsageError(format!("--cycles: must be a whole number >= 0, got {c}")))?;
+        run.protocol
+            .extend_cycles(total, &specimen.world)
+            .map_err(|e| UsageError(format!("--cycles {total} with --resume: {e}")))?;
+        spec.cycles = total;
+    }
+    let context = CheckpointContext {
+        params: &p,
+        resolution: &ck.resolution,
+        spec: &spec,
+        peak_source: &ck.peak_source,
+    };
+    let result =
+        exec.install(|| drive_with_checkpoint(&mut specimen, run, &exec, &out, &context))?;
+    write_results(
+        &out,
+        &specimen,
+        &p,
+        ck.resolution.clone(),
+        &spec,
+        &ck.peak_source,
+        &result,
+        exec.threads(),
+        started.elapsed().as_secs_f64(),
+    )
+}
+
+/// Writes the result files and prints the one-line report.
+#[allow(clippy::too_many_arguments)]
+fn write_results(
+    out: &OutputDir,
+    specimen: &Specimen,
+    p: &RunParams,
+    resolution: String,
+    spec: &CyclicSpec,
+    peak_source: &str,
+    result: &CyclicResult,
+    threads: usize,
+    elapsed: f64,
+) -> anyhow::Result<()> {
+    let mut summary = shear::summary(specimen, p, resolution, threads, &result.run, elapsed);
     let last = result.cycles.last();
     summary.cyclic = Some(CyclicSummary {
         amplitude: spec.amplitude,
@@ -372,8 +568,8 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
     });
     out.create()?;
     let run = &result.run;
-    out.write("curve.csv", &curve_csv(&run.curve, &result.stages, &p)?)?;
-    out.write("cycles.csv", &cycles_csv(&result.cycles, &p)?)?;
+    out.write("curve.csv", &curve_csv(&run.curve, &result.stages, p)?)?;
+    out.write("cycles.csv", &cycles_csv(&result.cycles, p)?)?;
     out.write("cracks.csv", &shear::cracks_csv(&run.cracks)?)?;
     let title = format!(
         "CNL pre-peak cyclic shear: i_w = {} deg, sigma_n = {} MPa, A = {}, N = {}",
@@ -384,7 +580,7 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
     );
     out.write(
         "curve.svg",
-        curve_svg(&run.curve, &result.stages, &p, &title)?.as_bytes(),
+        curve_svg(&run.curve, &result.stages, p, &title)?.as_bytes(),
     )?;
     out.write(
         "summary.json",

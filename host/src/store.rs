@@ -39,6 +39,11 @@ impl VecStore {
         }
     }
 
+    /// Contact records it holds.
+    pub fn contact_capacity(&self) -> usize {
+        self.contacts.len()
+    }
+
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         use std::mem::size_of;

@@ -60,40 +60,52 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
     fails_with(&["shear", "--threads", "0", "--out", o], "--threads");
     fails_with(&["shear", "--angle", "15"], "--out");
     fails_with(&["shear", "--bogus", "--out", o], "--bogus");
-    let cyclic = |extra: &[&'static str]| -> Vec<&str> {
+    fn cyclic<'a>(o: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
         let mut a = vec!["cyclic", "--out", o];
         a.extend_from_slice(extra);
         a
-    };
+    }
     for amp in ["0", "1", "1.5", "-0.5", "nan"] {
         fails_with(
-            &cyclic(&["--amplitude", amp, "--cycles", "5"]),
+            &cyclic(o, &["--amplitude", amp, "--cycles", "5"]),
             "--amplitude",
         );
     }
     fails_with(
-        &cyclic(&["--amplitude", "0.5", "--cycles", "-1"]),
+        &cyclic(o, &["--amplitude", "0.5", "--cycles", "-1"]),
         "--cycles",
     );
     fails_with(
-        &cyclic(&["--amplitude", "0.5", "--cycles", "x"]),
+        &cyclic(o, &["--amplitude", "0.5", "--cycles", "x"]),
         "--cycles",
     );
     fails_with(
-        &cyclic(&["--amplitude", "0.5", "--cycles", "5", "--peak-mpa", "-2"]),
+        &cyclic(
+            o,
+            &["--amplitude", "0.5", "--cycles", "5", "--peak-mpa", "-2"],
+        ),
         "--peak-mpa",
     );
     fails_with(
-        &cyclic(&[
-            "--amplitude",
-            "0.5",
-            "--cycles",
-            "5",
-            "--lower-bound",
-            "half",
-        ]),
+        &cyclic(
+            o,
+            &[
+                "--amplitude",
+                "0.5",
+                "--cycles",
+                "5",
+                "--lower-bound",
+                "half",
+            ],
+        ),
         "--lower-bound",
     );
+    let garbage = Path::new(TMP).join("cli-garbage.rjck");
+    std::fs::write(&garbage, b"RJCKPT01 but not really").unwrap();
+    let g = garbage.to_str().unwrap();
+    fails_with(&cyclic(o, &["--resume", g]), "cli-garbage.rjck");
+    fails_with(&cyclic(o, &["--resume", g, "--angle", "30"]), "--angle");
+    fails_with(&cyclic(o, &["--resume", "/nonexistent/ck.rjck"]), "ck.rjck");
     assert!(!out.exists(), "nothing may be written on bad input");
 }
 

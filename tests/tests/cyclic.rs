@@ -2,8 +2,9 @@
 //! cycles are counted and recorded, the monotonic stage follows, an unreachable bound is
 //! an error, and the bits do not depend on the thread count.
 
-use rockjoint::cyclic::run_cyclic;
+use rockjoint::cyclic::{run_cyclic, CyclicRun, Stop};
 use rockjoint::exec::Rayon;
+use rockjoint::io::checkpoint::Checkpoint;
 use rockjoint::sim::build_specimen;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
@@ -127,4 +128,100 @@ fn bad_specs_are_refused() {
         s.direct_peak_pa = peak;
         assert!(s.validate().is_err(), "peak {peak}");
     }
+}
+
+/// Runs `cycles` cycles and stops where the checkpoint is taken.
+fn to_cycling_done(
+    p: &RunParams,
+    s: &CyclicSpec,
+) -> (rockjoint::sim::Specimen, rockjoint::cyclic::CyclicRun) {
+    let exec = Rayon::new(2).expect("pool");
+    let mut specimen = build_specimen(p, &exec, Some(&cache(TMP))).expect("specimen");
+    let mut run = CyclicRun::new(p, s, specimen.assembly.timestep_s).expect("protocol");
+    let stop = run.drive(&mut specimen.world, &exec, true, |_, _| {});
+    assert_eq!(stop, Stop::CyclingDone);
+    (specimen, run)
+}
+
+fn finish(
+    specimen: &mut rockjoint::sim::Specimen,
+    mut run: rockjoint::cyclic::CyclicRun,
+    p: &RunParams,
+) -> u64 {
+    let exec = Rayon::new(2).expect("pool");
+    let stop = run.drive(&mut specimen.world, &exec, false, |_, _| {});
+    assert_eq!(stop, Stop::Finished);
+    run.finish(&mut specimen.world, p, stop).run.state_hash
+}
+
+#[test]
+fn a_checkpoint_resumes_bit_for_bit_and_grows_into_more_cycles() {
+    let p = params(0.2);
+    let s2 = spec(3.4, 2, LowerBound::Zero);
+    let s3 = spec(3.4, 3, LowerBound::Zero);
+    let uninterrupted_2 = run(&p, &s2, 2).run.state_hash;
+    let uninterrupted_3 = run(&p, &s3, 2).run.state_hash;
+
+    let (mut specimen, cycled) = to_cycling_done(&p, &s2);
+    let bytes = Checkpoint::capture(&mut specimen, &p, "coarse", &s2, "--peak-mpa", &cycled)
+        .encode()
+        .expect("encode");
+    // Resumed as saved: the monotonic stage gives the uninterrupted bits.
+    let ck = Checkpoint::decode(&bytes).expect("decode");
+    let mut restored = ck.restore().expect("restore");
+    assert_eq!(finish(&mut restored, ck.run, &p), uninterrupted_2);
+    // Grown by one cycle: the bits of a run asked for three cycles from the start.
+    let ck = Checkpoint::decode(&bytes).expect("decode");
+    let mut restored = ck.restore().expect("restore");
+    let mut grown = ck.run;
+    grown
+        .protocol
+        .extend_cycles(3, &restored.world)
+        .expect("extend");
+    let exec = Rayon::new(2).expect("pool");
+    assert_eq!(
+        grown.drive(&mut restored.world, &exec, true, |_, _| {}),
+        Stop::CyclingDone
+    );
+    assert_eq!(finish(&mut restored, grown, &p), uninterrupted_3);
+    assert_ne!(uninterrupted_2, uninterrupted_3);
+    // Fewer cycles than done, or after the monotonic stage began: refused.
+    let ck = Checkpoint::decode(&bytes).expect("decode");
+    let restored = ck.restore().expect("restore");
+    let mut r = ck.run;
+    assert!(r.protocol.extend_cycles(2, &restored.world).is_err());
+}
+
+#[test]
+fn corrupt_checkpoints_are_refused_with_the_reason() {
+    let p = params(0.2);
+    let s = spec(3.4, 1, LowerBound::Zero);
+    let (mut specimen, cycled) = to_cycling_done(&p, &s);
+    let bytes = Checkpoint::capture(&mut specimen, &p, "coarse", &s, "--peak-mpa", &cycled)
+        .encode()
+        .expect("encode");
+    let refused = |b: &[u8], why: &str| {
+        let err = format!(
+            "{:#}",
+            Checkpoint::decode(b).err().expect("must be refused")
+        );
+        assert!(err.contains(why), "expected `{why}`, got `{err}`");
+    };
+    refused(&bytes[..bytes.len() / 2], "truncated");
+    refused(&bytes[..10], "not a rockjoint checkpoint");
+    refused(
+        b"RJPACK01 something else entirely",
+        "not a rockjoint checkpoint",
+    );
+    let mut v = bytes.clone();
+    v[8] = 99;
+    refused(&v, "version 99");
+    // A flipped bit anywhere in the payload or checksum.
+    for k in 0..200 {
+        let at = 20 + (k * 7919) % (bytes.len() - 20);
+        let mut v = bytes.clone();
+        v[at] ^= 1 << (k % 8);
+        refused(&v, "corrupt");
+    }
+    assert!(Checkpoint::decode(&bytes).is_ok());
 }

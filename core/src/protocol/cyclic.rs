@@ -189,6 +189,10 @@ pub struct CyclicShear {
     cycle_max: i64,
     cycle_force_min: i64,
     cycle_force_max: i64,
+    /// Cycles completed.
+    completed: u32,
+    /// Steps taken in the monotonic stage.
+    monotonic_steps: u64,
 }
 
 impl CyclicShear {
@@ -244,7 +248,46 @@ impl CyclicShear {
             cycle_max: 0,
             cycle_force_min: 0,
             cycle_force_max: 0,
+            completed: 0,
+            monotonic_steps: 0,
         })
+    }
+
+    /// Cycles completed so far.
+    pub fn completed_cycles(&self) -> u32 {
+        self.completed
+    }
+
+    /// Cycles asked for.
+    pub fn cycles(&self) -> u32 {
+        self.cycles
+    }
+
+    /// Continues cycling to `total` cycles from where cycling ended ([`Event::CyclingDone`],
+    /// before the monotonic stage took a step): the same bits as a run asked for `total`
+    /// cycles from the start. This is how a saved state at `N` cycles grows into `N' > N`.
+    pub fn extend_cycles<S: Store>(&mut self, total: u32, world: &World<S>) -> Result<(), Error> {
+        if self.stage != Stage::Monotonic
+            || self.monotonic_steps != 0
+            || self.completed != self.cycles
+        {
+            return Err(Error::InvalidState {
+                reason: "more cycles can only follow the end of cycling, before monotonic shear",
+            });
+        }
+        if total <= self.completed {
+            return Err(Error::InvalidParameter {
+                name: "cycles",
+                reason: "must be more than the cycles already done",
+            });
+        }
+        self.cycles = total;
+        self.start_cycle(world.state.frame.offset[0] - self.origin[0]);
+        self.stage = Stage::Cycling {
+            cycle: self.completed + 1,
+            loading: true,
+        };
+        Ok(())
     }
 
     /// Upper and lower reversal forces (force units).
@@ -381,6 +424,7 @@ impl CyclicShear {
                     cracks_tensile: world.state.cracks.tensile,
                     cracks_shear: world.state.cracks.shear,
                 };
+                self.completed = cycle;
                 if cycle < self.cycles {
                     self.start_cycle(disp);
                     self.stage = Stage::Cycling {
@@ -422,6 +466,7 @@ impl CyclicShear {
     ) -> Result<Event, Error> {
         loop {
             let row = self.step(world, exec, self.shear_velocity)?;
+            self.monotonic_steps += 1;
             let disp = world.state.frame.offset[0] - self.origin[0];
             if disp >= self.max_disp {
                 self.stage = Stage::Done;

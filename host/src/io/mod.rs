@@ -1,5 +1,6 @@
 //! Input and output: configuration, result directories, writers, caches.
 
+pub mod checkpoint;
 pub mod config;
 pub mod ledger;
 pub mod measurements;

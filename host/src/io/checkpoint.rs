@@ -1,0 +1,230 @@
+//! Checkpoints of a cyclic test: the whole simulation state, to resume bit for bit.
+//!
+//! File layout (little-endian): magic `RJCKPT01`, format version (u32), payload length
+//! (u64), the payload (postcard encoding of [`Checkpoint`]), then an FNV-1a checksum (u64)
+//! of every preceding byte. A file is refused, with the reason, when its magic, version,
+//! length or checksum does not match, when the payload does not decode, when its counts
+//! disagree with each other, or when the restored world does not hash to the state hash
+//! stored with it.
+//!
+//! What is saved: parameters, the protocol's state machine, the world's constants and
+//! counters, particles, contacts, their last forces (part of the hashed state) and the
+//! contact adjacency (what the next step reads). Not saved, because the next neighbour
+//! search rewrites them before reading: the cell grid and the merge scratch. The joint profile is
+//! rebuilt from the parameters (it is a pure function of them).
+
+use crate::cyclic::CyclicRun;
+use crate::io::output::write_atomic;
+use crate::sim::Specimen;
+use crate::store::VecStore;
+use anyhow::{bail, Context};
+use rockjoint_core::contact::{Contact, ContactForce};
+use rockjoint_core::geometry::JointProfile;
+use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cyclic::CyclicSpec;
+use rockjoint_core::specimen::assembly::{grid_cells, AssemblyReport};
+use rockjoint_core::specimen::packing::PackingReport;
+use rockjoint_core::state_hash::StateHasher;
+use rockjoint_core::world::{Constants, Particle, Store, World, WorldState};
+use std::path::Path;
+
+const MAGIC: &[u8; 8] = b"RJCKPT01";
+/// Bump when [`Checkpoint`] or anything in it changes shape.
+pub const FORMAT_VERSION: u32 = 1;
+const HEADER_BYTES: usize = 8 + 4 + 8;
+
+/// Everything a resumed cyclic run needs.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct Checkpoint {
+    pub params: RunParams,
+    pub resolution: String,
+    pub cyclic: CyclicSpec,
+    /// Where the direct peak came from (`direct run` or `--peak-mpa`).
+    pub peak_source: String,
+    pub run: CyclicRun,
+    pub constants: Constants,
+    pub state: WorldState,
+    pub particles: Vec<Particle>,
+    pub contacts: Vec<Contact>,
+    pub forces: Vec<ContactForce>,
+    pub adjacency_start: Vec<u32>,
+    pub adjacency: Vec<u32>,
+    pub packing: PackingReport,
+    pub assembly: AssemblyReport,
+    pub packing_cached: bool,
+    /// [`World::state_hash`] when saved: the restored world must hash to it.
+    pub state_hash: u64,
+}
+
+fn checksum(bytes: &[u8]) -> u64 {
+    let mut h = StateHasher::default();
+    h.bytes(bytes);
+    h.finish()
+}
+
+impl Checkpoint {
+    /// Captures a specimen and the run on it.
+    pub fn capture(
+        spec: &mut Specimen,
+        params: &RunParams,
+        resolution: &str,
+        cyclic: &CyclicSpec,
+        peak_source: &str,
+        run: &CyclicRun,
+    ) -> Checkpoint {
+        let state = spec.world.state;
+        let state_hash = spec.world.state_hash();
+        let (n, c) = (state.particles as usize, state.contacts as usize);
+        let s = spec.world.store.slices();
+        Checkpoint {
+            params: *params,
+            resolution: resolution.to_string(),
+            cyclic: *cyclic,
+            peak_source: peak_source.to_string(),
+            run: run.clone(),
+            constants: spec.world.constants,
+            state,
+            particles: s.particles[..n].to_vec(),
+            contacts: s.contacts[..c].to_vec(),
+            forces: s.forces[..c].to_vec(),
+            adjacency_start: s.adjacency_start[..n + 1].to_vec(),
+            adjacency: s.adjacency[..s.adjacency_start[n] as usize].to_vec(),
+            packing: spec.packing,
+            assembly: spec.assembly,
+            packing_cached: spec.cached,
+            state_hash,
+        }
+    }
+
+    /// The file bytes.
+    pub fn encode(&self) -> anyhow::Result<Vec<u8>> {
+        let payload = postcard::to_allocvec(self).context("encoding the checkpoint")?;
+        let mut out = Vec::with_capacity(HEADER_BYTES + payload.len() + 8);
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&payload);
+        let sum = checksum(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
+        Ok(out)
+    }
+
+    /// Parses file bytes; every refusal says why.
+    pub fn decode(bytes: &[u8]) -> anyhow::Result<Checkpoint> {
+        if bytes.len() < HEADER_BYTES + 8 || &bytes[..8] != MAGIC {
+            bail!("not a rockjoint checkpoint (no RJCKPT01 header)");
+        }
+        let word = |at: usize, n: usize| -> u64 {
+            let mut b = [0u8; 8];
+            b[..n].copy_from_slice(&bytes[at..at + n]);
+            u64::from_le_bytes(b)
+        };
+        let version = word(8, 4) as u32;
+        if version != FORMAT_VERSION {
+            bail!("checkpoint format version {version}; this build reads version {FORMAT_VERSION}");
+        }
+        let len = word(12, 8);
+        let expected = (HEADER_BYTES as u64)
+            .checked_add(len)
+            .and_then(|x| x.checked_add(8));
+        if expected != Some(bytes.len() as u64) {
+            bail!(
+                "truncated or padded: the header announces {len} payload bytes, the file has {}",
+                bytes.len()
+            );
+        }
+        let body_end = bytes.len() - 8;
+        if checksum(&bytes[..body_end]) != word(body_end, 8) {
+            bail!("corrupt: checksum mismatch");
+        }
+        let ck: Checkpoint = postcard::from_bytes(&bytes[HEADER_BYTES..body_end])
+            .context("corrupt: the payload does not decode")?;
+        ck.check_counts()?;
+        Ok(ck)
+    }
+
+    fn check_counts(&self) -> anyhow::Result<()> {
+        let n = self.particles.len();
+        let ok = n == self.state.particles as usize
+            && self.contacts.len() == self.state.contacts as usize
+            && self.forces.len() == self.contacts.len()
+            && self.adjacency_start.len() == n + 1
+            && self.adjacency_start.windows(2).all(|w| w[0] <= w[1])
+            && self.adjacency_start.last().map(|&e| e as usize) == Some(self.adjacency.len())
+            && self
+                .adjacency
+                .iter()
+                .all(|&e| ((e >> 1) as usize) < self.contacts.len())
+            && self
+                .contacts
+                .iter()
+                .all(|c| c.a < c.b && (c.b as usize) < n);
+        if !ok {
+            bail!("corrupt: particle, contact and adjacency counts disagree");
+        }
+        self.params
+            .validate()
+            .map_err(|e| anyhow::anyhow!("corrupt: saved parameters invalid ({e})"))?;
+        self.cyclic
+            .validate()
+            .map_err(|e| anyhow::anyhow!("corrupt: saved cyclic spec invalid ({e})"))?;
+        Ok(())
+    }
+
+    /// Rebuilds the specimen; checks that it hashes to the saved state.
+    pub fn restore(&self) -> anyhow::Result<Specimen> {
+        let p = &self.params;
+        let n = self.particles.len();
+        let capacity = rockjoint_core::specimen::packing::particle_count(p) + 1;
+        if n > capacity {
+            bail!("corrupt: {n} particles, more than the specimen's {capacity}");
+        }
+        let mut store = VecStore::new(capacity, grid_cells(p));
+        if self.contacts.len() > store.contact_capacity() {
+            bail!("corrupt: more contacts than a specimen of this size can hold");
+        }
+        {
+            let s = store.slices();
+            s.particles[..n].copy_from_slice(&self.particles);
+            s.contacts[..self.contacts.len()].copy_from_slice(&self.contacts);
+            s.forces[..self.forces.len()].copy_from_slice(&self.forces);
+            s.adjacency_start[..n + 1].copy_from_slice(&self.adjacency_start);
+            s.adjacency[..self.adjacency.len()].copy_from_slice(&self.adjacency);
+        }
+        let store_bytes = store.bytes();
+        let mut world = World::new(store, self.constants);
+        world.state = self.state;
+        world.profile = if p.specimen.jointed {
+            Some(JointProfile::new(&p.specimen)?)
+        } else {
+            None
+        };
+        let hash = world.state_hash();
+        if hash != self.state_hash {
+            bail!(
+                "corrupt: the restored state hashes to {hash:016x}, saved as {:016x}",
+                self.state_hash
+            );
+        }
+        Ok(Specimen {
+            world,
+            packing: self.packing,
+            assembly: self.assembly,
+            cached: self.packing_cached,
+            store_bytes,
+        })
+    }
+
+    /// Writes the checkpoint atomically.
+    pub fn save(&self, path: &Path) -> anyhow::Result<()> {
+        write_atomic(path, &self.encode()?)
+            .with_context(|| format!("writing checkpoint {}", path.display()))
+    }
+
+    /// Reads a checkpoint file.
+    pub fn load(path: &Path) -> anyhow::Result<Checkpoint> {
+        let bytes = std::fs::read(path)
+            .with_context(|| format!("reading checkpoint {}", path.display()))?;
+        Checkpoint::decode(&bytes).with_context(|| format!("checkpoint {}", path.display()))
+    }
+}
