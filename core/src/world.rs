@@ -173,6 +173,7 @@ pub struct WorldState {
 }
 
 /// A world over a store.
+#[derive(Clone)]
 pub struct World<S: Store> {
     pub store: S,
     pub constants: Constants,

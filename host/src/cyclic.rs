@@ -16,6 +16,7 @@ use crate::store::VecStore;
 use crate::UsageError;
 use clap::{Args, ValueEnum};
 use plotters::style::RGBColor;
+use rockjoint_core::exec::Executor;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicShear, CyclicSpec, Event, LowerBound};
@@ -140,10 +141,10 @@ impl CyclicRun {
     /// Steps the protocol until cycling ends (when `pause_after_cycling`), the test
     /// finishes, or the simulation fails. `progress` gets (completed cycles, displacement
     /// in mm).
-    pub fn drive(
+    pub fn drive<E: Executor>(
         &mut self,
         world: &mut World<VecStore>,
-        exec: &Rayon,
+        exec: &E,
         pause_after_cycling: bool,
         mut progress: impl FnMut(u32, f64),
     ) -> Stop {

@@ -3,6 +3,7 @@
 //! - [`sim`]: building specimens (with the packing cache) and driving protocols;
 //! - [`shear`]: the `shear` subcommand (direct shear under CNL);
 //! - [`cyclic`]: the `cyclic` subcommand (pre-peak cyclic shear under CNL);
+//! - [`paper`]: the paper's test programme (Table 2 cases, cyclic series) vs its data;
 //! - model vs measurement, one subcommand per file: [`effects`], [`compare`],
 //!   [`diagnose`], [`ledger`], [`fit`], [`predict`]; [`model_choice`] says which model they
 //!   score (calibrated, or a saved ROM) and computes the residual trends;
@@ -19,6 +20,7 @@ pub mod fit;
 pub mod io;
 pub mod ledger;
 pub mod model_choice;
+pub mod paper;
 pub mod predict;
 pub mod shear;
 pub mod sim;

@@ -20,6 +20,8 @@ enum Command {
     Shear(rockjoint::shear::ShearArgs),
     /// Pre-peak cyclic shear under CNL, then monotonic shear (paper section 4.4).
     Cyclic(rockjoint::cyclic::CyclicArgs),
+    /// The paper's programme: Table 2 direct cases and cyclic series, vs the measurements.
+    Paper(rockjoint::paper::PaperArgs),
     /// The catalogue of ROM effects, each explained.
     Effects,
     /// Model vs measurement: where does the model fail?
@@ -39,6 +41,7 @@ fn main() {
     let result = match &cli.command {
         Command::Shear(args) => rockjoint::shear::run(args),
         Command::Cyclic(args) => rockjoint::cyclic::run(args),
+        Command::Paper(args) => rockjoint::paper::run(args),
         Command::Effects => rockjoint::effects::run(),
         Command::Compare(args) => rockjoint::compare::run(args),
         Command::Diagnose(args) => rockjoint::diagnose::run(args),

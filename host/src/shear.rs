@@ -13,6 +13,7 @@ use crate::UsageError;
 use clap::Args;
 use plotters::style::RGBColor;
 use rockjoint_core::contact::BreakKind;
+use rockjoint_core::exec::Executor;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::direct::{CurvePoint, DirectShear, Event};
@@ -151,10 +152,10 @@ pub struct ShearResult {
 }
 
 /// Runs the direct shear protocol on a specimen, reporting progress in mm.
-pub fn run_direct(
+pub fn run_direct<E: Executor>(
     spec: &mut Specimen,
     p: &RunParams,
-    exec: &Rayon,
+    exec: &E,
     mut progress: impl FnMut(f64),
 ) -> anyhow::Result<ShearResult> {
     let mut protocol = DirectShear::new(p, spec.assembly.timestep_s)?;

@@ -9,6 +9,7 @@ use rockjoint_core::specimen::packing::{self, PackingReport};
 use rockjoint_core::world::World;
 
 /// A specimen ready for a test.
+#[derive(Clone)]
 pub struct Specimen {
     pub world: World<VecStore>,
     pub packing: PackingReport,

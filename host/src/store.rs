@@ -5,6 +5,7 @@ use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::world::{Particle, Slices, Store};
 
 /// Heap storage for the core's world.
+#[derive(Clone)]
 pub struct VecStore {
     particles: Vec<Particle>,
     contacts: Vec<Contact>,

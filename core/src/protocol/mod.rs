@@ -4,6 +4,7 @@
 pub mod cracks;
 pub mod cyclic;
 pub mod direct;
+pub mod failure_mode;
 pub mod observe;
 pub mod uniaxial;
 

@@ -1,0 +1,608 @@
+//! `rockjoint paper`: the paper's test programme against its measurements (DESIGN.md
+//! section 3; paper Tables 1-2, sections 3-4).
+//!
+//! The three direct shear cases of Table 2 (15 deg / 1 MPa, 30 / 2, 45 / 4), each compared
+//! with the measured mean peak and its failure mode, then for each case the pre-peak cyclic
+//! series at A = 50 %, N = 20, 50, 100, 200, 500, with the direct peak of the simulated case
+//! as reference. A series is one chain of cycles: the state at N cycles is grown into the
+//! next N ([`rockjoint_core::protocol::cyclic::CyclicShear::extend_cycles`], the same bits
+//! as a fresh run), and at each N a copy shears on monotonically for the post-cycling
+//! strength. So the series costs its 500 cycles once, not 870 times over, and the copies
+//! run in parallel with the chain.
+//!
+//! Every simulation runs on one thread with the serial executor; simulations run side by
+//! side on `--threads` workers. Results do not depend on the schedule (each simulation is
+//! deterministic and independent), so the tables are the same bytes on any thread count.
+//!
+//! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
+//! `runs/<name>/curve.csv` into `--out`.
+
+use crate::cyclic::{CyclicResult, CyclicRun, Stop};
+use crate::io::output::OutputDir;
+use crate::io::plot::{self, Panel, Series};
+use crate::shear::{self, SpecimenArgs};
+use crate::sim::build_specimen;
+use crate::UsageError;
+use clap::Args;
+use plotters::style::RGBColor;
+use rockjoint_core::exec::Serial;
+use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
+use rockjoint_core::protocol::failure_mode::{self, FailureMode};
+use rockjoint_core::protocol::observe::mm;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The bundled Table 2 (data/paper_table2.csv).
+const TABLE2: &str = include_str!("../../data/paper_table2.csv");
+
+/// The paper's cyclic amplitude (section 2: 50 % of the direct peak).
+pub const PAPER_AMPLITUDE: f64 = 0.5;
+/// The paper's cycle counts (Table 1).
+pub const PAPER_CYCLES: [u32; 5] = [20, 50, 100, 200, 500];
+
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// Direct cases only (no cyclic series).
+    #[arg(long)]
+    pub quick: bool,
+    /// Print the results as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Cycle counts of the series, comma separated (default 20,50,100,200,500).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub cycles: Option<Vec<i64>>,
+    /// Shear displacement of every test, in mm (default 10).
+    #[arg(long = "max-disp-mm", allow_negative_numbers = true)]
+    pub max_disp_mm: Option<f64>,
+    /// Output directory (must be new or empty unless --force).
+    #[arg(long, default_value = "runs/paper")]
+    pub out: PathBuf,
+    /// Replace the results in an existing non-empty --out directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Resolution (default coarse for this job: see README), seed, config, threads, cache.
+    #[command(flatten)]
+    pub specimen: SpecimenArgs,
+}
+
+/// One case of Table 2 with its measured mean.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    pub measured_mpa: f64,
+    pub specimens: usize,
+    pub paper_mode: FailureMode,
+}
+
+/// The cases of the bundled Table 2, in file order.
+pub fn table2_cases() -> Vec<Case> {
+    let mut cases: Vec<Case> = Vec::new();
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(TABLE2.as_bytes());
+    for record in reader.records().flatten() {
+        let num = |k: usize| record.get(k).and_then(|s| s.trim().parse::<f64>().ok());
+        let (Some(angle), Some(sigma), Some(peak)) = (num(1), num(2), num(5)) else {
+            continue;
+        };
+        let Some(mode) = record.get(7).and_then(FailureMode::from_paper) else {
+            continue;
+        };
+        match cases
+            .iter_mut()
+            .find(|c| c.angle_deg == angle && c.normal_stress_mpa == sigma)
+        {
+            Some(c) => {
+                c.measured_mpa += peak;
+                c.specimens += 1;
+            }
+            None => cases.push(Case {
+                angle_deg: angle,
+                normal_stress_mpa: sigma,
+                measured_mpa: peak,
+                specimens: 1,
+                paper_mode: mode,
+            }),
+        }
+    }
+    for c in &mut cases {
+        c.measured_mpa /= c.specimens as f64;
+    }
+    cases
+}
+
+/// A direct case's row of the report.
+#[derive(serde::Serialize, Clone, Debug)]
+pub struct DirectRow {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    pub peak_mpa: f64,
+    pub measured_mpa: f64,
+    pub error_pct: f64,
+    pub residual_mpa: f64,
+    pub failure_mode: String,
+    pub paper_mode: String,
+    pub climbing_index: Option<f64>,
+    pub cracks_tensile: u64,
+    pub cracks_shear: u64,
+    pub cracks_subordinate: u64,
+    pub cracks_primary: u64,
+    pub cracks_bulk: u64,
+    pub state_hash: String,
+    /// `complete` or `failed: <why>`.
+    pub status: String,
+}
+
+/// A cyclic run's row of the report.
+#[derive(serde::Serialize, Clone, Debug)]
+pub struct CyclicRow {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    pub amplitude: f64,
+    pub cycles: u32,
+    pub peak_mpa: f64,
+    pub residual_mpa: f64,
+    pub cracks_tensile: u64,
+    pub cracks_shear: u64,
+    /// Cracks made during the cycles alone.
+    pub cycling_cracks: u64,
+    pub state_hash: String,
+    pub status: String,
+}
+
+/// `paper.json`.
+#[derive(serde::Serialize, Debug)]
+pub struct Report {
+    pub resolution: String,
+    pub particles: u32,
+    pub direct: Vec<DirectRow>,
+    pub cyclic: Vec<CyclicRow>,
+    pub elapsed_s: f64,
+}
+
+fn case_params(base: &RunParams, c: &Case) -> RunParams {
+    let mut p = *base;
+    p.specimen.angle_deg = c.angle_deg;
+    p.loading.normal_stress_pa = c.normal_stress_mpa * 1e6;
+    p
+}
+
+fn status(error: &Option<String>) -> String {
+    match error {
+        None => "complete".into(),
+        Some(e) => format!("failed: {e}"),
+    }
+}
+
+/// Curve CSV of one run of the job.
+struct RunFile {
+    name: String,
+    curve: Vec<u8>,
+}
+
+/// The direct run of a case, then (unless `quick`) its cyclic series.
+#[allow(clippy::too_many_arguments)]
+fn run_case<'s>(
+    c: &Case,
+    p: &RunParams,
+    cycles: &[u32],
+    quick: bool,
+    cache: Option<&crate::io::packing_cache::PackingCache>,
+    scope: &rayon::Scope<'s>,
+    sink: &'s Mutex<Vec<(usize, CyclicRow, RunFile)>>,
+    done: &indicatif::ProgressBar,
+) -> anyhow::Result<(DirectRow, RunFile, u32)> {
+    let pool1 = crate::exec::Rayon::new(1)?;
+    let mut spec = build_specimen(p, &pool1, cache)?;
+    let pristine = spec.clone();
+    let r = shear::run_direct(&mut spec, p, &Serial, |_| {})?;
+    done.inc(1);
+    let max_dil = r
+        .curve
+        .iter()
+        .map(|c| mm(c.normal_disp) * 1e-3)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (angle, lambda) = (p.specimen.angle_deg, p.specimen.wavelength_m);
+    let mode = failure_mode::classify(max_dil, angle, lambda);
+    let tally = spec.world.state.cracks;
+    let name = format!("direct-{}deg-{}mpa", c.angle_deg, c.normal_stress_mpa);
+    let direct = DirectRow {
+        angle_deg: c.angle_deg,
+        normal_stress_mpa: c.normal_stress_mpa,
+        peak_mpa: r.peak_mpa,
+        measured_mpa: c.measured_mpa,
+        error_pct: 100.0 * (r.peak_mpa - c.measured_mpa) / c.measured_mpa,
+        residual_mpa: r.residual_mpa,
+        failure_mode: mode.name().into(),
+        paper_mode: c.paper_mode.name().into(),
+        climbing_index: failure_mode::climbing_index(max_dil, angle, lambda),
+        cracks_tensile: tally.tensile,
+        cracks_shear: tally.shear,
+        cracks_subordinate: tally.by_region[0],
+        cracks_primary: tally.by_region[1],
+        cracks_bulk: tally.by_region[2],
+        state_hash: format!("{:016x}", r.state_hash),
+        status: status(&r.error),
+    };
+    let file = RunFile {
+        name,
+        curve: shear::curve_csv(&r.curve, p)?,
+    };
+    let particles = spec.assembly.particles;
+    if quick || r.error.is_some() || !(r.peak_mpa > 0.0) {
+        return Ok((direct, file, particles));
+    }
+    // The cyclic chain on a fresh copy of the same specimen.
+    let spec_c = CyclicSpec {
+        amplitude: PAPER_AMPLITUDE,
+        direct_peak_pa: r.peak_mpa * 1e6,
+        cycles: cycles[0],
+        lower_bound: LowerBound::Zero,
+    };
+    let mut chain = pristine;
+    let mut run = CyclicRun::new(p, &spec_c, chain.assembly.timestep_s)?;
+    for (k, &n) in cycles.iter().enumerate() {
+        if k > 0 {
+            run.protocol.extend_cycles(n, &chain.world)?;
+        }
+        let stop = run.drive(&mut chain.world, &Serial, true, |_, _| {});
+        if stop != Stop::CyclingDone {
+            // The chain failed: report it for this and every longer series.
+            let mut world = chain.world.clone();
+            let result = run.clone().finish(&mut world, p, stop);
+            for &m in &cycles[k..] {
+                let row = cyclic_row(c, m, &result);
+                let file = RunFile {
+                    name: format!("cyclic-{}deg-{}mpa-N{m}", c.angle_deg, c.normal_stress_mpa),
+                    curve: Vec::new(),
+                };
+                sink.lock()
+                    .map_err(|_| anyhow::anyhow!("poisoned"))?
+                    .push((k, row, file));
+                done.inc(1);
+            }
+            break;
+        }
+        let (mut branch, mut branch_run) = (chain.clone(), run.clone());
+        let (c, p, done) = (c.clone(), *p, done.clone());
+        scope.spawn(move |_| {
+            let stop = branch_run.drive(&mut branch.world, &Serial, false, |_, _| {});
+            let result = branch_run.finish(&mut branch.world, &p, stop);
+            let row = cyclic_row(&c, n, &result);
+            let file = RunFile {
+                name: format!("cyclic-{}deg-{}mpa-N{n}", c.angle_deg, c.normal_stress_mpa),
+                curve: shear::curve_csv(&result.run.curve, &p).unwrap_or_default(),
+            };
+            if let Ok(mut s) = sink.lock() {
+                s.push((k, row, file));
+            }
+            done.inc(1);
+        });
+    }
+    Ok((direct, file, particles))
+}
+
+fn cyclic_row(c: &Case, n: u32, r: &CyclicResult) -> CyclicRow {
+    let last = r.run.curve.last();
+    let after = r.cycles.last();
+    CyclicRow {
+        angle_deg: c.angle_deg,
+        normal_stress_mpa: c.normal_stress_mpa,
+        amplitude: PAPER_AMPLITUDE,
+        cycles: n,
+        peak_mpa: r.run.peak_mpa,
+        residual_mpa: r.run.residual_mpa,
+        cracks_tensile: last.map_or(0, |l| l.cracks_tensile),
+        cracks_shear: last.map_or(0, |l| l.cracks_shear),
+        cycling_cracks: after.map_or(0, |a| a.cracks_tensile + a.cracks_shear),
+        state_hash: format!("{:016x}", r.run.state_hash),
+        status: status(&r.run.error),
+    }
+}
+
+/// The `paper` subcommand.
+pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
+    let mut sa = args.specimen.clone();
+    if sa.angle.is_some() || sa.normal_stress.is_some() {
+        return Err(UsageError(
+            "--angle / --normal-stress: not options of `paper` (it runs the cases of Table 2)"
+                .into(),
+        )
+        .into());
+    }
+    if sa.resolution.is_none() && sa.config.is_none() {
+        sa.resolution = Some("coarse".into());
+    }
+    let (mut base, resolution) = sa.params()?;
+    shear::set_max_disp(&mut base, args.max_disp_mm)?;
+    base.validate().map_err(|e| UsageError(e.to_string()))?;
+    let mut cycles: Vec<u32> = match &args.cycles {
+        None => PAPER_CYCLES.to_vec(),
+        Some(list) => list
+            .iter()
+            .map(|&n| {
+                u32::try_from(n).ok().filter(|&n| n > 0).ok_or_else(|| {
+                    UsageError(format!(
+                        "--cycles: each count must be a whole number > 0, got {n}"
+                    ))
+                })
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    cycles.sort_unstable();
+    cycles.dedup();
+    if cycles.is_empty() {
+        return Err(UsageError("--cycles: give at least one count".into()).into());
+    }
+    let out = OutputDir::check(&args.out, args.force)?;
+    let cases = table2_cases();
+    let threads = sa.threads.unwrap_or(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow::anyhow!("thread pool: {e}"))?;
+    let started = Instant::now();
+    let total = cases.len() * (1 + if args.quick { 0 } else { cycles.len() });
+    let bar = shear::progress_bar(total as u64, "runs");
+    bar.set_message("paper job");
+    let cache = sa.cache();
+    let sink = Mutex::new(Vec::new());
+    let results: Mutex<Vec<(usize, anyhow::Result<(DirectRow, RunFile, u32)>)>> =
+        Mutex::new(Vec::new());
+    pool.scope(|s| {
+        for (i, c) in cases.iter().enumerate() {
+            let (sink, results, bar, cache, cycles) = (&sink, &results, &bar, &cache, &cycles);
+            let p = case_params(&base, c);
+            s.spawn(move |s| {
+                let r = run_case(c, &p, cycles, args.quick, cache.as_ref(), s, sink, bar);
+                if let Ok(mut v) = results.lock() {
+                    v.push((i, r));
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let mut results = results
+        .into_inner()
+        .map_err(|_| anyhow::anyhow!("a worker panicked"))?;
+    results.sort_by_key(|r| r.0);
+    let mut direct = Vec::new();
+    let mut files = Vec::new();
+    let mut particles = 0;
+    for (_, r) in results {
+        let (row, file, n) = r?;
+        direct.push(row);
+        files.push(file);
+        particles = n;
+    }
+    let mut cyclic_rows = sink
+        .into_inner()
+        .map_err(|_| anyhow::anyhow!("a worker panicked"))?;
+    // Order by case (table order), then cycle count: independent of the schedule.
+    let case_index = |r: &CyclicRow| {
+        cases
+            .iter()
+            .position(|c| c.angle_deg == r.angle_deg && c.normal_stress_mpa == r.normal_stress_mpa)
+            .unwrap_or(usize::MAX)
+    };
+    cyclic_rows.sort_by_key(|(_, r, _)| (case_index(r), r.cycles));
+    let mut cyclic = Vec::new();
+    for (_, row, file) in cyclic_rows {
+        cyclic.push(row);
+        if !file.curve.is_empty() {
+            files.push(file);
+        }
+    }
+    let report = Report {
+        resolution,
+        particles,
+        direct,
+        cyclic,
+        elapsed_s: elapsed,
+    };
+    write(&out, &report, &files)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_tables(&report);
+        println!("results in {}", out.path().display());
+    }
+    Ok(())
+}
+
+fn print_tables(r: &Report) {
+    println!(
+        "Direct shear ({} resolution, {} particles), simulated vs measured (Table 2 mean):",
+        r.resolution, r.particles
+    );
+    println!(
+        "{:>5} {:>6} {:>9} {:>9} {:>8} {:>17} {:>17}",
+        "i_w", "sigma", "peak", "measured", "error", "mode", "paper mode"
+    );
+    for d in &r.direct {
+        println!(
+            "{:>5} {:>6} {:>9.3} {:>9.3} {:>7.1}% {:>17} {:>17}{}",
+            d.angle_deg,
+            d.normal_stress_mpa,
+            d.peak_mpa,
+            d.measured_mpa,
+            d.error_pct,
+            d.failure_mode,
+            d.paper_mode,
+            if d.status == "complete" {
+                ""
+            } else {
+                "  (failed)"
+            }
+        );
+    }
+    if !r.cyclic.is_empty() {
+        println!("Pre-peak cyclic shear, A = {PAPER_AMPLITUDE}: strength after N cycles:");
+        println!(
+            "{:>5} {:>6} {:>5} {:>9} {:>9} {:>8} {:>8}",
+            "i_w", "sigma", "N", "peak", "residual", "tensile", "shear"
+        );
+        for c in &r.cyclic {
+            println!(
+                "{:>5} {:>6} {:>5} {:>9.3} {:>9.3} {:>8} {:>8}{}",
+                c.angle_deg,
+                c.normal_stress_mpa,
+                c.cycles,
+                c.peak_mpa,
+                c.residual_mpa,
+                c.cracks_tensile,
+                c.cracks_shear,
+                if c.status == "complete" {
+                    ""
+                } else {
+                    "  (failed)"
+                }
+            );
+        }
+    }
+    println!("{:.1} s", r.elapsed_s);
+}
+
+fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {
+    out.create()?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for d in &r.direct {
+        w.serialize(d)?;
+    }
+    out.write("direct.csv", &w.into_inner()?)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for c in &r.cyclic {
+        w.serialize(c)?;
+    }
+    out.write("cyclic.csv", &w.into_inner()?)?;
+    let mut json = r_json(r)?;
+    json.push('\n');
+    out.write("paper.json", json.as_bytes())?;
+    std::fs::create_dir_all(out.path().join("runs"))?;
+    for f in files {
+        crate::io::output::write_atomic(
+            &out.path().join("runs").join(format!("{}.csv", f.name)),
+            &f.curve,
+        )?;
+    }
+    out.write("direct.svg", direct_svg(r)?.as_bytes())?;
+    if !r.cyclic.is_empty() {
+        out.write("cyclic.svg", cyclic_svg(r)?.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn r_json(r: &Report) -> anyhow::Result<String> {
+    // elapsed_s varies run to run; the file keeps it (the tables do not).
+    Ok(serde_json::to_string_pretty(r)?)
+}
+
+const COLORS: [RGBColor; 3] = [
+    RGBColor(200, 40, 40),
+    RGBColor(30, 90, 200),
+    RGBColor(40, 150, 60),
+];
+
+fn direct_svg(r: &Report) -> anyhow::Result<String> {
+    let sim: Vec<(f64, f64)> = r.direct.iter().map(|d| (d.angle_deg, d.peak_mpa)).collect();
+    let meas: Vec<(f64, f64)> = r
+        .direct
+        .iter()
+        .map(|d| (d.angle_deg, d.measured_mpa))
+        .collect();
+    plot::stacked(
+        "Direct peak shear strength: DEM vs Table 2 (15/1, 30/2, 45/4 deg/MPa)",
+        "primary asperity angle (deg)",
+        &[Panel {
+            y_label: "peak shear strength (MPa)",
+            series: vec![
+                Series {
+                    label: "DEM",
+                    points: &sim,
+                    color: COLORS[0],
+                },
+                Series {
+                    label: "measured (mean)",
+                    points: &meas,
+                    color: COLORS[1],
+                },
+            ],
+        }],
+    )
+}
+
+fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
+    let labels: Vec<String> = r
+        .direct
+        .iter()
+        .map(|d| format!("{} deg / {} MPa", d.angle_deg, d.normal_stress_mpa))
+        .collect();
+    let series = |f: &dyn Fn(&CyclicRow) -> f64| -> Vec<Vec<(f64, f64)>> {
+        r.direct
+            .iter()
+            .map(|d| {
+                r.cyclic
+                    .iter()
+                    .filter(|c| {
+                        c.angle_deg == d.angle_deg && c.normal_stress_mpa == d.normal_stress_mpa
+                    })
+                    .map(|c| (c.cycles as f64, f(c)))
+                    .collect()
+            })
+            .collect()
+    };
+    let peaks = series(&|c| c.peak_mpa);
+    let residuals = series(&|c| c.residual_mpa);
+    fn panel<'a>(y_label: &'a str, data: &'a [Vec<(f64, f64)>], labels: &'a [String]) -> Panel<'a> {
+        Panel {
+            y_label,
+            series: data
+                .iter()
+                .zip(labels)
+                .zip(COLORS)
+                .map(|((points, label), color)| Series {
+                    label: label.as_str(),
+                    points,
+                    color,
+                })
+                .collect(),
+        }
+    }
+    plot::stacked(
+        "Strength after N pre-peak cycles (A = 50 %)",
+        "cycles N",
+        &[
+            panel("peak after cycling (MPa)", &peaks, &labels),
+            panel("residual (MPa)", &residuals, &labels),
+        ],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bundled_table2_has_the_three_cases_with_their_means() {
+        let cases = table2_cases();
+        assert_eq!(cases.len(), 3);
+        let expect = [
+            (15.0, 1.0, 1.086, FailureMode::Climbing),
+            (30.0, 2.0, 3.968, FailureMode::ClimbingGnawing),
+            (45.0, 4.0, 5.160, FailureMode::Gnawing),
+        ];
+        for (c, (a, s, m, mode)) in cases.iter().zip(expect) {
+            assert_eq!((c.angle_deg, c.normal_stress_mpa, c.specimens), (a, s, 5));
+            assert!(
+                (c.measured_mpa - m).abs() < 1e-3,
+                "{} vs {m}",
+                c.measured_mpa
+            );
+            assert_eq!(c.paper_mode, mode);
+        }
+    }
+}

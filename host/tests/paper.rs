@@ -1,0 +1,109 @@
+//! `rockjoint paper`: the Table 2 programme. Checks the JSON report's shape and content
+//! against the bundled measurements, and that the report does not depend on the number of
+//! worker threads (every simulation is independent and deterministic).
+
+use std::path::Path;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_rockjoint");
+const TMP: &str = env!("CARGO_TARGET_TMPDIR");
+
+fn paper(threads: &str, out: &str, extra: &[&str]) -> (Option<i32>, String, String) {
+    let dir = Path::new(TMP).join(out);
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = Command::new(BIN)
+        .args([
+            "paper",
+            "--out",
+            dir.to_str().unwrap(),
+            "--threads",
+            threads,
+        ])
+        .args(extra)
+        .env("ROCKJOINT_CACHE", Path::new(TMP).join("cli-cache"))
+        .output()
+        .expect("run rockjoint");
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn without_elapsed(mut v: serde_json::Value) -> serde_json::Value {
+    v.as_object_mut().unwrap().remove("elapsed_s");
+    v
+}
+
+#[test]
+fn json_report_has_every_case_and_does_not_depend_on_threads() {
+    let short = ["--max-disp-mm", "0.6", "--cycles", "2,1", "--json"];
+    let (code, one, err) = paper("1", "paper-1t", &short);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, two, err) = paper("2", "paper-2t", &short);
+    assert_eq!(code, Some(0), "{err}");
+    let one: serde_json::Value = serde_json::from_str(&one).expect("JSON on stdout");
+    let two: serde_json::Value = serde_json::from_str(&two).expect("JSON on stdout");
+    assert_eq!(without_elapsed(one.clone()), without_elapsed(two));
+
+    let direct = one["direct"].as_array().expect("direct");
+    let measured = [(15.0, 1.0, 1.086), (30.0, 2.0, 3.968), (45.0, 4.0, 5.160)];
+    let paper_modes = ["climbing", "climbing-gnawing", "gnawing"];
+    assert_eq!(direct.len(), 3);
+    for (d, ((a, s, m), mode)) in direct.iter().zip(measured.iter().zip(paper_modes)) {
+        assert_eq!(d["angle_deg"], *a);
+        assert_eq!(d["normal_stress_mpa"], *s);
+        let meas = d["measured_mpa"].as_f64().unwrap();
+        assert!(
+            (meas - m).abs() < 1e-3,
+            "measured mean {meas} vs Table 2 {m}"
+        );
+        let peak = d["peak_mpa"].as_f64().unwrap();
+        assert!(peak > 0.0 && peak.is_finite());
+        let err = d["error_pct"].as_f64().unwrap();
+        assert!((err - 100.0 * (peak - meas) / meas).abs() < 1e-9);
+        assert_eq!(d["paper_mode"], mode);
+        let fm = d["failure_mode"].as_str().unwrap();
+        assert!(paper_modes.contains(&fm), "failure mode spelled {fm}");
+    }
+    let cyclic = one["cyclic"].as_array().expect("cyclic");
+    assert_eq!(cyclic.len(), 6, "three cases x N = 1, 2 (sorted)");
+    for (k, c) in cyclic.iter().enumerate() {
+        assert_eq!(c["angle_deg"], measured[k / 2].0);
+        assert_eq!(c["cycles"], [1, 2][k % 2]);
+        assert_eq!(c["amplitude"], 0.5);
+        assert_eq!(c["status"], "complete");
+        for key in ["peak_mpa", "residual_mpa", "cracks_tensile", "cracks_shear"] {
+            assert!(c[key].is_number(), "cyclic row lacks {key}");
+        }
+    }
+    // The N = 1 and N = 2 runs of a case differ (one more cycle), so they are not copies.
+    assert_ne!(cyclic[0]["state_hash"], cyclic[1]["state_hash"]);
+    for f in [
+        "direct.csv",
+        "cyclic.csv",
+        "paper.json",
+        "direct.svg",
+        "cyclic.svg",
+    ] {
+        assert!(
+            Path::new(TMP).join("paper-1t").join(f).exists(),
+            "{f} missing"
+        );
+    }
+}
+
+#[test]
+fn paper_refuses_what_it_does_not_take() {
+    for (args, needle) in [
+        (vec!["--angle", "15"], "--angle"),
+        (vec!["--cycles", "0"], "--cycles"),
+        (vec!["--cycles", "-5"], "--cycles"),
+        (vec!["--max-disp-mm", "-1"], "--max-disp-mm"),
+    ] {
+        let (code, _, err) = paper("1", "paper-bad", &args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!Path::new(TMP).join("paper-bad").exists());
+    }
+}
