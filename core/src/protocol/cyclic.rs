@@ -25,10 +25,13 @@
 //! full speed it would overshoot a bound (by ~15 % of the amplitude at coarse resolution).
 //! Like the load-controlled machine of the paper approaching its set point, the frame
 //! slows down near a bound: within the last [`APPROACH_BAND_DIVISOR`]th of the force
-//! range its speed is `v gap / band` (at least `v / MIN_SPEED_DIVISOR`), `gap` being the
-//! distance of the smoothed force to the bound. Measured at coarse resolution (15 deg,
-//! 1 MPa, A = 0.5): the upper extreme of the smoothed stress is 0.6 % above its bound, the
-//! swing past the zero bound 0.1 MPa (6 % of the amplitude). A cycle runs from one lower
+//! range its speed is `v sqrt(gap / band)` (at least `v / MIN_SPEED_DIVISOR`), `gap` being
+//! the distance of the smoothed force to the bound. On a linear stress-displacement branch
+//! that is a uniform deceleration: the band takes twice the steps it would at full speed
+//! (a speed proportional to `gap` would approach the bound exponentially, ~4x). Measured at coarse resolution (15 deg,
+//! 1 MPa, A = 0.5): the upper extreme of the smoothed stress is 0.4 % above its bound, the
+//! swing past the zero bound 0.07 MPa (4 % of the amplitude); a cycle of 0.16 mm of
+//! travel takes 1.2x the steps it would at full speed. A cycle runs from one lower
 //! reversal to the next, so the swing past the lower bound that ended cycle `k` is in the
 //! extremes of cycle `k + 1`.
 //!
@@ -41,7 +44,7 @@ use super::direct::{CurvePoint, DirectShear, Event as DirectEvent};
 use crate::error::Error;
 use crate::exec::Executor;
 use crate::params::RunParams;
-use crate::units::convert;
+use crate::units::{convert, isqrt_u128};
 use crate::world::{Store, World};
 
 /// Target time constant of the trigger's moving average (s): about the P-wave transit time
@@ -398,7 +401,11 @@ impl CyclicShear {
             } else {
                 self.smoothed_force - self.lower_force
             } as i128;
-            let speed = (v * gap / band).clamp(v / MIN_SPEED_DIVISOR as i128, v) as i64;
+            // v sqrt(gap / band) with the ratio in 2^32 units (its root in 2^16): gap is
+            // clamped to band (< 2^63), so nothing leaves u128 / i128 for any velocity.
+            let ratio = ((gap.clamp(0, band) as u128) << 32) / band as u128;
+            let root = isqrt_u128(ratio) as i128;
+            let speed = ((v * root) >> 16).clamp(v / MIN_SPEED_DIVISOR as i128, v) as i64;
             let target = if loading { speed } else { -speed };
             let row = self.step(world, exec, target)?;
             let disp = world.state.frame.offset[0] - self.origin[0];
