@@ -255,11 +255,11 @@ fn cyclic_spec(args: &CyclicArgs, peak_mpa: f64) -> Result<CyclicSpec, UsageErro
 }
 
 /// Runs the whole cyclic protocol on a specimen (no checkpoint).
-pub fn run_cyclic(
+pub fn run_cyclic<E: Executor>(
     spec: &mut Specimen,
     p: &RunParams,
     cyclic: &CyclicSpec,
-    exec: &Rayon,
+    exec: &E,
     progress: impl FnMut(u32, f64),
 ) -> anyhow::Result<CyclicResult> {
     let mut run = CyclicRun::new(p, cyclic, spec.assembly.timestep_s)?;

@@ -4,6 +4,7 @@
 //! - [`shear`]: the `shear` subcommand (direct shear under CNL);
 //! - [`cyclic`]: the `cyclic` subcommand (pre-peak cyclic shear under CNL);
 //! - [`paper`]: the paper's test programme (Table 2 cases, cyclic series) vs its data;
+//! - [`sweep`]: many runs from a plan into one strength table (resumable, shardable);
 //! - model vs measurement, one subcommand per file: [`effects`], [`compare`],
 //!   [`diagnose`], [`ledger`], [`fit`], [`predict`]; [`model_choice`] says which model they
 //!   score (calibrated, or a saved ROM) and computes the residual trends;
@@ -25,6 +26,7 @@ pub mod predict;
 pub mod shear;
 pub mod sim;
 pub mod store;
+pub mod sweep;
 
 /// Errors the user must fix (bad arguments, bad files): exit code 2.
 #[derive(Debug, thiserror::Error)]

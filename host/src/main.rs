@@ -22,6 +22,8 @@ enum Command {
     Cyclic(rockjoint::cyclic::CyclicArgs),
     /// The paper's programme: Table 2 direct cases and cyclic series, vs the measurements.
     Paper(rockjoint::paper::PaperArgs),
+    /// Many runs from a plan (TOML) into one strength table; `sweep merge` joins shards.
+    Sweep(rockjoint::sweep::SweepArgs),
     /// The catalogue of ROM effects, each explained.
     Effects,
     /// Model vs measurement: where does the model fail?
@@ -42,6 +44,7 @@ fn main() {
         Command::Shear(args) => rockjoint::shear::run(args),
         Command::Cyclic(args) => rockjoint::cyclic::run(args),
         Command::Paper(args) => rockjoint::paper::run(args),
+        Command::Sweep(args) => rockjoint::sweep::run(args),
         Command::Effects => rockjoint::effects::run(),
         Command::Compare(args) => rockjoint::compare::run(args),
         Command::Diagnose(args) => rockjoint::diagnose::run(args),

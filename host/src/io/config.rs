@@ -25,7 +25,12 @@ pub fn load(path: &Path) -> Result<RunParams, UsageError> {
 
 /// Parses TOML text (errors name line and column).
 pub fn parse(text: &str) -> Result<RunParams, String> {
-    toml::from_str::<RunParams>(text).map_err(|e| {
+    parse_as::<RunParams>(text)
+}
+
+/// Parses TOML text into any type (errors name line and column).
+pub fn parse_as<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    toml::from_str::<T>(text).map_err(|e| {
         let mut msg = e.message().to_string();
         if let Some(span) = e.span() {
             let line = text[..span.start].matches('\n').count() + 1;

@@ -6,5 +6,6 @@ pub mod ledger;
 pub mod measurements;
 pub mod output;
 pub mod packing_cache;
+pub mod plan;
 pub mod plot;
 pub mod rom_file;

@@ -1,0 +1,311 @@
+//! Sweep plans: a grid and/or a list of test conditions, in TOML.
+//!
+//! ```toml
+//! [defaults]              # every condition starts from these (all optional)
+//! resolution = "coarse"   # coarse | medium | paper | a radius factor
+//! max_disp_mm = 10.0
+//! amplitude = 0.5         # cyclic amplitude (used where cycles > 0)
+//! seed = 1
+//! config = "params.toml"  # a run configuration (relative to the plan file)
+//!
+//! [grid]                  # the cartesian product of these lists
+//! angle_deg = [15.0, 30.0, 45.0]
+//! normal_stress_mpa = [1.0, 2.0]
+//! cycles = [0, 20, 50]    # 0 = a direct shear test
+//! amplitude = [0.3, 0.5]
+//! seed = [1, 2]
+//!
+//! [[run]]                 # and/or single conditions
+//! angle_deg = 30.0
+//! normal_stress_mpa = 4.0
+//! cycles = 100
+//! ```
+//!
+//! Conditions are numbered in plan order: the grid first (last key varying fastest, in the
+//! order angle, normal stress, amplitude, cycles, seed, resolution), then the runs. Unknown
+//! keys are errors with line and column. DEM micro-effects (`effects`) are not yet part of
+//! the DEM; a plan that asks for one is refused.
+
+use crate::shear::parse_resolution;
+use crate::UsageError;
+use std::path::{Path, PathBuf};
+
+#[derive(serde::Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct Defaults {
+    pub resolution: Option<String>,
+    pub max_disp_mm: Option<f64>,
+    pub amplitude: Option<f64>,
+    pub seed: Option<u64>,
+    pub config: Option<PathBuf>,
+    pub effects: Option<Vec<String>>,
+}
+
+#[derive(serde::Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    pub angle_deg: Option<Vec<f64>>,
+    pub normal_stress_mpa: Option<Vec<f64>>,
+    pub amplitude: Option<Vec<f64>>,
+    pub cycles: Option<Vec<i64>>,
+    pub seed: Option<Vec<u64>>,
+    pub resolution: Option<Vec<String>>,
+}
+
+#[derive(serde::Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RunEntry {
+    pub angle_deg: Option<f64>,
+    pub normal_stress_mpa: Option<f64>,
+    pub amplitude: Option<f64>,
+    pub cycles: Option<i64>,
+    pub seed: Option<u64>,
+    pub resolution: Option<String>,
+    pub effects: Option<Vec<String>>,
+}
+
+#[derive(serde::Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct PlanFile {
+    #[serde(default)]
+    pub defaults: Defaults,
+    pub grid: Option<Grid>,
+    #[serde(default)]
+    pub run: Vec<RunEntry>,
+}
+
+/// One test of a plan, checked.
+#[derive(serde::Serialize, serde::Deserialize, Debug, Clone, PartialEq)]
+pub struct Condition {
+    /// `S0001`, ... in plan order.
+    pub test_id: String,
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    /// Cyclic amplitude; 0 for a direct test.
+    pub amplitude: f64,
+    pub cycles: u32,
+    pub seed: u64,
+    pub resolution: String,
+    pub max_disp_mm: f64,
+}
+
+/// A checked plan.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub conditions: Vec<Condition>,
+    pub config: Option<PathBuf>,
+    /// FNV-1a of the plan text (identifies the plan of a sweep directory).
+    pub hash: u64,
+}
+
+fn bad(path: &Path, msg: String) -> UsageError {
+    UsageError(format!("{}: {msg}", path.display()))
+}
+
+impl Plan {
+    /// Reads and checks a plan file.
+    pub fn read(path: &Path) -> Result<Plan, UsageError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| bad(path, format!("cannot read: {e}")))?;
+        Plan::parse(path, &text)
+    }
+
+    /// Parses and checks plan text; `path` is for messages and relative `config` paths.
+    pub fn parse(path: &Path, text: &str) -> Result<Plan, UsageError> {
+        let file: PlanFile = crate::io::config::parse_as(text).map_err(|e| bad(path, e))?;
+        let d = &file.defaults;
+        if d.effects.as_ref().is_some_and(|e| !e.is_empty())
+            || file
+                .run
+                .iter()
+                .any(|r| r.effects.as_ref().is_some_and(|e| !e.is_empty()))
+        {
+            return Err(bad(
+                path,
+                "effects: the DEM has no micro-effects yet (bond_fatigue, joint_dilation, \
+                 strength_scatter are planned); remove the key"
+                    .into(),
+            ));
+        }
+        let mut raw: Vec<RunEntry> = Vec::new();
+        if let Some(g) = &file.grid {
+            let list = |v: &Option<Vec<f64>>| {
+                v.clone()
+                    .map(|v| v.into_iter().map(Some).collect())
+                    .unwrap_or_else(|| vec![None])
+            };
+            let angles: Vec<Option<f64>> = list(&g.angle_deg);
+            let stresses: Vec<Option<f64>> = list(&g.normal_stress_mpa);
+            let amps: Vec<Option<f64>> = list(&g.amplitude);
+            let cycles: Vec<Option<i64>> = g
+                .cycles
+                .clone()
+                .map(|v| v.into_iter().map(Some).collect())
+                .unwrap_or_else(|| vec![None]);
+            let seeds: Vec<Option<u64>> = g
+                .seed
+                .clone()
+                .map(|v| v.into_iter().map(Some).collect())
+                .unwrap_or_else(|| vec![None]);
+            let resolutions: Vec<Option<String>> = g
+                .resolution
+                .clone()
+                .map(|v| v.into_iter().map(Some).collect())
+                .unwrap_or_else(|| vec![None]);
+            for &a in &angles {
+                for &s in &stresses {
+                    for &amp in &amps {
+                        for &n in &cycles {
+                            for &seed in &seeds {
+                                for r in &resolutions {
+                                    raw.push(RunEntry {
+                                        angle_deg: a,
+                                        normal_stress_mpa: s,
+                                        amplitude: amp,
+                                        cycles: n,
+                                        seed,
+                                        resolution: r.clone(),
+                                        effects: None,
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        raw.extend(file.run.iter().cloned());
+        if raw.is_empty() {
+            return Err(bad(
+                path,
+                "no conditions: give a [grid] or [[run]] entries".into(),
+            ));
+        }
+        let mut conditions = Vec::with_capacity(raw.len());
+        for (i, r) in raw.iter().enumerate() {
+            let id = format!("S{:04}", i + 1);
+            let at =
+                |field: &str, msg: String| bad(path, format!("condition {id}: {field}: {msg}"));
+            let angle = r
+                .angle_deg
+                .ok_or_else(|| at("angle_deg", "missing".into()))?;
+            if !(angle.is_finite() && (0.0..75.0).contains(&angle)) {
+                return Err(at(
+                    "angle_deg",
+                    format!("must be in [0, 75) degrees, got {angle}"),
+                ));
+            }
+            let sigma = r
+                .normal_stress_mpa
+                .ok_or_else(|| at("normal_stress_mpa", "missing".into()))?;
+            if !(sigma.is_finite() && sigma > 0.0 && sigma <= 100.0) {
+                return Err(at(
+                    "normal_stress_mpa",
+                    format!("must be in (0, 100] MPa, got {sigma}"),
+                ));
+            }
+            let n = r.cycles.unwrap_or(0);
+            let cycles = u32::try_from(n)
+                .map_err(|_| at("cycles", format!("must be a whole number >= 0, got {n}")))?;
+            let amplitude = if cycles == 0 {
+                0.0
+            } else {
+                let a = r
+                    .amplitude
+                    .or(d.amplitude)
+                    .ok_or_else(|| at("amplitude", "missing (needed where cycles > 0)".into()))?;
+                if !(a.is_finite() && a > 0.0 && a < 1.0) {
+                    return Err(at("amplitude", format!("must be in (0, 1), got {a}")));
+                }
+                a
+            };
+            let resolution = r
+                .resolution
+                .clone()
+                .or(d.resolution.clone())
+                .unwrap_or_else(|| "coarse".into());
+            parse_resolution(&resolution).map_err(|e| at("resolution", e.0))?;
+            let max_disp_mm = d.max_disp_mm.unwrap_or(10.0);
+            if !(max_disp_mm.is_finite() && max_disp_mm > 0.0 && max_disp_mm <= 50.0) {
+                return Err(bad(
+                    path,
+                    format!("defaults.max_disp_mm: must be in (0, 50], got {max_disp_mm}"),
+                ));
+            }
+            conditions.push(Condition {
+                test_id: id,
+                angle_deg: angle,
+                normal_stress_mpa: sigma,
+                amplitude,
+                cycles,
+                seed: r.seed.or(d.seed).unwrap_or(1),
+                resolution,
+                max_disp_mm,
+            });
+        }
+        let config = d.config.as_ref().map(|c| {
+            if c.is_absolute() {
+                c.clone()
+            } else {
+                path.parent().unwrap_or(Path::new(".")).join(c)
+            }
+        });
+        Ok(Plan {
+            conditions,
+            config,
+            hash: crate::io::measurements::fnv1a(text.as_bytes()),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Plan, UsageError> {
+        Plan::parse(Path::new("plan.toml"), text)
+    }
+
+    #[test]
+    fn grid_then_runs_in_plan_order() {
+        let p = parse(
+            "[defaults]\namplitude = 0.5\n[grid]\nangle_deg = [15.0, 30.0]\nnormal_stress_mpa = [1.0]\ncycles = [0, 20]\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\n",
+        )
+        .unwrap();
+        let c = &p.conditions;
+        assert_eq!(c.len(), 5);
+        assert_eq!(
+            (c[0].angle_deg, c[0].cycles, c[0].amplitude),
+            (15.0, 0, 0.0)
+        );
+        assert_eq!(
+            (c[1].angle_deg, c[1].cycles, c[1].amplitude),
+            (15.0, 20, 0.5)
+        );
+        assert_eq!((c[2].angle_deg, c[2].cycles), (30.0, 0));
+        assert_eq!(
+            (c[4].test_id.as_str(), c[4].angle_deg, c[4].cycles),
+            ("S0005", 45.0, 0)
+        );
+        assert_eq!(c[4].resolution, "coarse");
+    }
+
+    #[test]
+    fn bad_plans_are_refused_naming_the_field() {
+        for (text, needle) in [
+            ("[grid]\nangle = [1.0]\n", "line 2"),
+            ("[grid]\nangle_deg = [80.0]\nnormal_stress_mpa = [1.0]\n", "angle_deg"),
+            ("[grid]\nangle_deg = [15.0]\nnormal_stress_mpa = [-1.0]\n", "normal_stress_mpa"),
+            ("[grid]\nangle_deg = [15.0]\nnormal_stress_mpa = [1.0]\ncycles = [5]\n", "amplitude"),
+            ("[defaults]\namplitude = 1.5\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = 5\n", "amplitude"),
+            ("[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = -1\n", "cycles"),
+            ("[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\nresolution = \"ultra\"\n", "resolution"),
+            ("[defaults]\neffects = [\"bond_fatigue\"]\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "effects"),
+            ("[defaults]\nseed = 1\n", "no conditions"),
+        ] {
+            let e = parse(text).unwrap_err().0;
+            assert!(e.contains(needle), "{text:?}: {e}");
+            assert!(e.starts_with("plan.toml"), "{e}");
+        }
+    }
+}

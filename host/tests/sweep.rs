@@ -1,0 +1,147 @@
+//! `rockjoint sweep`: a plan into one table; sharded and unsharded sweeps give the same
+//! bytes; an interrupted sweep resumes without redoing finished runs; a directory of a
+//! different plan, an unknown key or an incomplete merge is refused.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_rockjoint");
+const TMP: &str = env!("CARGO_TARGET_TMPDIR");
+
+const PLAN: &str = "[defaults]\nresolution = \"coarse\"\nmax_disp_mm = 0.3\namplitude = 0.5\n\
+[grid]\nangle_deg = [15.0, 30.0]\nnormal_stress_mpa = [1.0]\ncycles = [0, 1]\n\
+[[run]]\nangle_deg = 30.0\nnormal_stress_mpa = 2.0\n";
+
+fn dir(name: &str) -> PathBuf {
+    let d = Path::new(TMP).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn rockjoint(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .env("ROCKJOINT_CACHE", Path::new(TMP).join("cli-cache"))
+        .output()
+        .expect("run rockjoint")
+}
+
+fn ok(args: &[&str]) -> String {
+    let o = rockjoint(args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+    err
+}
+
+fn plan_file(name: &str, text: &str) -> String {
+    let p = Path::new(TMP).join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn sharded_sweeps_merge_into_the_unsharded_table_and_resume() {
+    let plan = plan_file("sweep-plan.toml", PLAN);
+    let (all, s1, s2, merged) = (dir("sw-all"), dir("sw-s1"), dir("sw-s2"), dir("sw-merged"));
+    let p = |d: &PathBuf| d.to_str().unwrap().to_string();
+    ok(&[
+        "sweep",
+        "--plan",
+        &plan,
+        "--out",
+        &p(&all),
+        "--threads",
+        "2",
+    ]);
+    let table = std::fs::read_to_string(all.join("table.csv")).unwrap();
+    let rows: Vec<&str> = table.lines().collect();
+    assert_eq!(rows.len(), 1 + 5, "header + 4 grid + 1 run: {table}");
+    assert!(rows[0].starts_with("test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa"));
+    assert!(rows[2].starts_with("S0002,15,1,0.5,1,"), "{}", rows[2]);
+    assert!(rows[5].starts_with("S0005,30,2,0,0,"), "{}", rows[5]);
+
+    ok(&[
+        "sweep",
+        "--plan",
+        &plan,
+        "--out",
+        &p(&s1),
+        "--shard",
+        "1/2",
+        "--threads",
+        "1",
+    ]);
+    ok(&[
+        "sweep",
+        "--plan",
+        &plan,
+        "--out",
+        &p(&s2),
+        "--shard",
+        "2/2",
+        "--threads",
+        "2",
+    ]);
+    let o = rockjoint(&["sweep", "merge", "--out", &p(&merged), &p(&s1)]);
+    assert_eq!(o.status.code(), Some(2), "one shard of two must not merge");
+    ok(&["sweep", "merge", "--out", &p(&merged), &p(&s1), &p(&s2)]);
+    assert_eq!(
+        std::fs::read(merged.join("table.csv")).unwrap(),
+        table.as_bytes(),
+        "sharded + merged == unsharded, byte for byte"
+    );
+
+    // Interrupted: one result lost. Only that run is redone, and the table is the same.
+    std::fs::remove_file(all.join("results").join("S0002.json")).unwrap();
+    let err = ok(&["sweep", "--plan", &plan, "--out", &p(&all)]);
+    assert!(err.contains("4 done, 1 to run (0 direct peaks)"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(all.join("table.csv")).unwrap(),
+        table
+    );
+
+    // The same directory with a different plan is refused; nothing is changed.
+    let other = plan_file("sweep-other.toml", &PLAN.replace("30.0]", "45.0]"));
+    let o = rockjoint(&["sweep", "--plan", &other, "--out", &p(&all)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not of this plan"));
+    assert_eq!(
+        std::fs::read_to_string(all.join("table.csv")).unwrap(),
+        table
+    );
+}
+
+#[test]
+fn bad_plans_exit_2_naming_the_place() {
+    let out = dir("sw-bad");
+    let o = out.to_str().unwrap();
+    for (text, needle) in [
+        (
+            "[grid]\nangle_deg = [15.0]\nnormal_stres_mpa = [1.0]\n",
+            "line 3",
+        ),
+        (
+            "[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = 3\n",
+            "amplitude",
+        ),
+        (
+            "[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = 3\namplitude = 2.0\n",
+            "amplitude",
+        ),
+    ] {
+        let plan = plan_file("sweep-bad.toml", text);
+        let r = rockjoint(&["sweep", "--plan", &plan, "--out", o]);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{text:?}: {err}");
+        assert!(
+            err.contains(needle) && err.contains("sweep-bad.toml"),
+            "{text:?}: {err}"
+        );
+        assert!(!out.exists(), "nothing written for a bad plan");
+    }
+    let plan = plan_file("sweep-ok.toml", PLAN);
+    for shard in ["0/2", "3/2", "x"] {
+        let r = rockjoint(&["sweep", "--plan", &plan, "--out", o, "--shard", shard]);
+        assert_eq!(r.status.code(), Some(2), "--shard {shard}");
+    }
+}
