@@ -208,6 +208,35 @@ impl Resolution {
     }
 }
 
+/// DEM micro-effects beyond the paper's model (issue 4), each off by default.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EffectsParams {
+    /// `bond_fatigue` ([`crate::contact::bond_fatigue`]).
+    pub bond_fatigue: BondFatigueParams,
+}
+
+/// Parameters of [`crate::contact::bond_fatigue`] (not from the paper: to be fitted).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BondFatigueParams {
+    pub enabled: bool,
+    /// Endurance threshold `rho_e`: load ratios below it never damage a bond.
+    pub threshold: f64,
+    /// Rate `C`: strength loss `C (rho_max - rho_e)^2 / (2 (1 - rho_e))` per cycle.
+    pub rate: f64,
+}
+
+impl Default for BondFatigueParams {
+    fn default() -> Self {
+        BondFatigueParams {
+            enabled: false,
+            threshold: 0.5,
+            rate: 0.02,
+        }
+    }
+}
+
 /// Everything a run needs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -215,6 +244,7 @@ pub struct RunParams {
     pub material: MaterialParams,
     pub specimen: SpecimenParams,
     pub loading: LoadingParams,
+    pub effects: EffectsParams,
 }
 
 fn check(ok: bool, name: &'static str, reason: &'static str) -> Result<(), Error> {
@@ -236,6 +266,17 @@ fn positive(x: f64, name: &'static str) -> Result<(), Error> {
 impl RunParams {
     /// Checks every parameter against its physical range. Names the field that is wrong.
     pub fn validate(&self) -> Result<(), Error> {
+        let f = &self.effects.bond_fatigue;
+        check(
+            f.threshold.is_finite() && (0.0..0.99).contains(&f.threshold),
+            "effects.bond_fatigue.threshold",
+            "must be in [0, 0.99)",
+        )?;
+        check(
+            f.rate.is_finite() && (0.0..=100.0).contains(&f.rate),
+            "effects.bond_fatigue.rate",
+            "must be in [0, 100]",
+        )?;
         let m = &self.material;
         positive(m.particle_modulus_pa, "material.particle_modulus_pa")?;
         positive(

@@ -23,6 +23,7 @@
 //! per particle.
 
 use crate::boundary::{Containment, FrameState};
+use crate::contact::bond_fatigue::BondFatigue;
 use crate::contact::{
     self, detect, linear::LinearParams, smooth_joint, Contact, ContactForce, Kinematics, Model,
 };
@@ -150,6 +151,8 @@ pub struct Constants {
     pub domain: Option<[i64; 4]>,
     /// The box free particles must stay near; `None` for the periodic packing.
     pub containment: Option<Containment>,
+    /// Bond fatigue (micro-effect; [`BondFatigue::OFF`] in the base DEM).
+    pub fatigue: BondFatigue,
 }
 
 /// Counters and bookkeeping of a world.
@@ -439,7 +442,7 @@ fn touching<N: Narrowing>(
             (f_n, f_s, 0)
         }
         Model::Bonded(bond) => {
-            let outcome = bond.update_with::<N>(&kin)?;
+            let outcome = bond.update_with::<N>(&kin, &k.fatigue)?;
             let (bn, bs, bm) = (bond.normal_force, bond.shear_force, bond.moment);
             let (f_n, f_s) =
                 contact::linear::update_with::<N>(&mut c.shear_force, &kin, &k.linear)?;

@@ -493,6 +493,7 @@ fn resume(args: &CyclicArgs, path: &std::path::Path) -> anyhow::Result<()> {
         (args.peak_mpa.is_some(), "--peak-mpa"),
         (args.max_disp_mm.is_some(), "--max-disp-mm"),
         (args.lower_bound.is_some(), "--lower-bound"),
+        (sa.effects.is_some(), "--effects"),
     ];
     if let Some((_, flag)) = given.iter().find(|(g, _)| *g) {
         return Err(UsageError(format!(

@@ -48,6 +48,37 @@ pub struct SpecimenArgs {
     /// Do not read or write the packing cache.
     #[arg(long = "no-cache")]
     pub no_cache: bool,
+    /// DEM micro-effects to switch on, comma separated: bond_fatigue (parameters in the
+    /// config's [effects.bond_fatigue]).
+    #[arg(long, value_delimiter = ',')]
+    pub effects: Option<Vec<String>>,
+}
+
+/// The DEM micro-effects `--effects` can switch on.
+pub const DEM_EFFECTS: [&str; 1] = ["bond_fatigue"];
+/// Named in issue 4, not built yet.
+const PLANNED_DEM_EFFECTS: [&str; 2] = ["joint_dilation", "strength_scatter"];
+
+/// Switches on the named DEM micro-effects.
+pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), UsageError> {
+    for name in names {
+        match name.trim() {
+            "bond_fatigue" => p.effects.bond_fatigue.enabled = true,
+            n if PLANNED_DEM_EFFECTS.contains(&n) => {
+                return Err(UsageError(format!(
+                    "--effects: `{n}` is not built yet (available: {})",
+                    DEM_EFFECTS.join(", ")
+                )))
+            }
+            n => {
+                return Err(UsageError(format!(
+                    "--effects: unknown DEM effect `{n}` (available: {})",
+                    DEM_EFFECTS.join(", ")
+                )))
+            }
+        }
+    }
+    Ok(())
 }
 
 #[derive(Args, Debug)]
@@ -120,6 +151,9 @@ impl SpecimenArgs {
         }
         if self.threads == Some(0) {
             return Err(UsageError("--threads: must be at least 1".into()));
+        }
+        if let Some(names) = &self.effects {
+            apply_effects(&mut p, names)?;
         }
         Ok((p, resolution))
     }

@@ -100,6 +100,14 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
         ),
         "--lower-bound",
     );
+    fails_with(
+        &["shear", "--effects", "bond_fatigue,moonlight", "--out", o],
+        "moonlight",
+    );
+    fails_with(
+        &["shear", "--effects", "joint_dilation", "--out", o],
+        "not built yet",
+    );
     let garbage = Path::new(TMP).join("cli-garbage.rjck");
     std::fs::write(&garbage, b"RJCKPT01 but not really").unwrap();
     let g = garbage.to_str().unwrap();

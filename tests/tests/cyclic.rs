@@ -225,3 +225,37 @@ fn corrupt_checkpoints_are_refused_with_the_reason() {
     }
     assert!(Checkpoint::decode(&bytes).is_ok());
 }
+
+#[test]
+fn bond_fatigue_makes_sub_critical_cycles_crack_the_joint() {
+    // The base DEM: cycles at half the peak are elastic after the first and break nothing.
+    let mut p = params(0.2);
+    let s = spec(3.4, 5, LowerBound::Zero);
+    let base = run(&p, &s, 2);
+    assert!(base.run.error.is_none(), "{:?}", base.run.error);
+    let base_cracks: Vec<u64> = base
+        .cycles
+        .iter()
+        .map(|c| c.cracks_tensile + c.cracks_shear)
+        .collect();
+    assert_eq!(base_cracks, vec![0; 5]);
+    // With fatigue (a fast law, so that five cycles show it) bonds fail cycle after cycle.
+    p.effects.bond_fatigue.enabled = true;
+    p.effects.bond_fatigue.threshold = 0.1;
+    p.effects.bond_fatigue.rate = 2.0;
+    let tired = run(&p, &s, 2);
+    assert!(tired.run.error.is_none(), "{:?}", tired.run.error);
+    let cracks: Vec<u64> = tired
+        .cycles
+        .iter()
+        .map(|c| c.cracks_tensile + c.cracks_shear)
+        .collect();
+    assert!(cracks.windows(2).all(|w| w[1] >= w[0]), "{cracks:?}");
+    assert!(cracks[4] >= 5 && cracks[4] > cracks[0], "{cracks:?}");
+    assert!(
+        tired.run.peak_mpa < base.run.peak_mpa,
+        "weakened: {} vs {}",
+        tired.run.peak_mpa,
+        base.run.peak_mpa
+    );
+}

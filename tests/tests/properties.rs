@@ -61,6 +61,7 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
         periodic: None,
         domain: None,
         containment: None,
+        fatigue: rockjoint_core::contact::bond_fatigue::BondFatigue::OFF,
     };
     let mut w = World::new(VecStore::new(discs.len() + 1, 4096), constants);
     let profile = JointProfile::new(&SpecimenParams {

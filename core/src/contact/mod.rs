@@ -2,7 +2,8 @@
 //!
 //! A [`Contact`] joins particles `a < b`. Its [`Model`] is one of
 //! - [`linear`]: linear spring with Coulomb friction (unbonded grains, broken bonds),
-//! - [`parallel_bond`]: a linear contact in parallel with a Potyondy-Cundall beam bond,
+//! - [`parallel_bond`]: a linear contact in parallel with a Potyondy-Cundall beam bond
+//!   (optionally weakened by [`bond_fatigue`], a DEM micro-effect),
 //! - [`smooth_joint`]: the unbonded smooth joint across the profile (paper eqs. 6-12).
 //!
 //! Per step, the contact pass computes the [`Kinematics`] of every contact from the
@@ -12,6 +13,7 @@
 //! afterwards, so this pass writes only to its own contact and any executor may run it in
 //! any order.
 
+pub mod bond_fatigue;
 pub mod detect;
 pub mod linear;
 pub mod parallel_bond;

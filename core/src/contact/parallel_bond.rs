@@ -21,6 +21,7 @@
 //! Both criteria are evaluated in force units: `sigma_max A = -F_n + |M| (3/R)` is
 //! compared with `sigma_c A`, so no division happens in the loop.
 
+use super::bond_fatigue::BondFatigue;
 use super::{BreakKind, Kinematics};
 use crate::units::{
     Checked, Narrowing, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
@@ -112,19 +113,32 @@ impl BondState {
         crate::units::saturate_i64(from_moment - self.normal_force as i128)
     }
 
+    /// Shear load `|F_s|` (force units; `|F_s| < 2^63` as it is an `i64` magnitude that
+    /// passed the checked update).
+    #[inline(always)]
+    pub fn shear_load(&self) -> i64 {
+        self.shear_force.unsigned_abs().min(i64::MAX as u64) as i64
+    }
+
     /// Advances the bond by one step. Returns `Some(kind)` when it breaks (its forces are
     /// then void), `None` while intact.
     #[inline]
     pub fn update(&mut self, kin: &Kinematics) -> Result<Option<BreakKind>, Overflow> {
-        self.update_with::<Checked>(kin)
+        self.update_with::<Checked>(kin, &BondFatigue::OFF)
     }
 
     /// [`Self::update`] with the products narrowed by `N` (see [`crate::units::Narrowing`]).
+    /// With `fatigue` on, the strengths degrade while the loads rise above its threshold
+    /// ([`super::bond_fatigue`]) before the break test.
     #[inline(always)]
     pub fn update_with<N: Narrowing>(
         &mut self,
         kin: &Kinematics,
+        fatigue: &BondFatigue,
     ) -> Result<Option<BreakKind>, Overflow> {
+        let before = fatigue
+            .is_on()
+            .then(|| (self.tensile_load(), self.shear_load()));
         let d_fn = N::mul_shift(
             self.normal_stiffness,
             kin.d_normal,
@@ -150,6 +164,11 @@ impl BondState {
             .moment
             .checked_sub(d_m)
             .ok_or(Overflow(Quantity::Moment))?;
+        if let Some((tensile, shear)) = before {
+            self.tensile_capacity =
+                fatigue.degrade(self.tensile_capacity, tensile, self.tensile_load());
+            self.shear_capacity = fatigue.degrade(self.shear_capacity, shear, self.shear_load());
+        }
         if self.tensile_load() >= self.tensile_capacity {
             return Ok(Some(BreakKind::Tensile));
         }

@@ -17,6 +17,7 @@
 use crate::boundary::shear_box::{role_of, FrameGeometry};
 use crate::boundary::Containment;
 use crate::boundary::FrameState;
+use crate::contact::bond_fatigue::BondFatigue;
 use crate::contact::detect;
 use crate::contact::linear::LinearParams;
 use crate::contact::parallel_bond::{BondSpec, BondState};
@@ -83,6 +84,25 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
             height: len(p.specimen.height_m, "specimen.height_m")?,
             margin: CONTAINMENT_MARGIN_RADII * max_radius,
         }),
+        fatigue: fatigue_constants(&p.effects.bond_fatigue)?,
+    })
+}
+
+/// The integer fatigue constants ([`BondFatigue::OFF`] unless enabled).
+fn fatigue_constants(f: &crate::params::BondFatigueParams) -> Result<BondFatigue, Error> {
+    if !f.enabled || f.rate == 0.0 {
+        return Ok(BondFatigue::OFF);
+    }
+    let frac = |x: f64, name| {
+        convert::fraction(x).ok_or(Error::InvalidParameter {
+            name,
+            reason: "out of range",
+        })
+    };
+    Ok(BondFatigue {
+        threshold: frac(f.threshold, "effects.bond_fatigue.threshold")?,
+        // A rate that rounds to 0 would silently switch the effect off.
+        rate: frac(f.rate, "effects.bond_fatigue.rate")?.max(1),
     })
 }
 

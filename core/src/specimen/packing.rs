@@ -79,6 +79,7 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
         )?,
         domain: None,
         containment: None,
+        fatigue: crate::contact::bond_fatigue::BondFatigue::OFF,
         periodic: Some([
             len(s.width_m, "specimen.width_m")?,
             len(s.height_m, "specimen.height_m")?,

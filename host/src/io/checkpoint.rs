@@ -29,8 +29,8 @@ use rockjoint_core::world::{Constants, Particle, Store, World, WorldState};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"RJCKPT01";
-/// Bump when [`Checkpoint`] or anything in it changes shape.
-pub const FORMAT_VERSION: u32 = 1;
+/// Bump when [`Checkpoint`] or anything in it changes shape (2: bond fatigue constants).
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 
 /// Everything a resumed cyclic run needs.
