@@ -214,6 +214,26 @@ impl Resolution {
 pub struct EffectsParams {
     /// `bond_fatigue` ([`crate::contact::bond_fatigue`]).
     pub bond_fatigue: BondFatigueParams,
+    /// `joint_dilation` ([`crate::contact::smooth_joint`]).
+    pub joint_dilation: JointDilationParams,
+}
+
+/// Smooth-joint dilation angle `psi` (PFC's smooth joint; Table 4 has none).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct JointDilationParams {
+    pub enabled: bool,
+    /// `psi` in degrees, [0, 45).
+    pub angle_deg: f64,
+}
+
+impl Default for JointDilationParams {
+    fn default() -> Self {
+        JointDilationParams {
+            enabled: false,
+            angle_deg: 5.0,
+        }
+    }
 }
 
 /// Parameters of [`crate::contact::bond_fatigue`] (not from the paper: to be fitted).
@@ -266,6 +286,12 @@ fn positive(x: f64, name: &'static str) -> Result<(), Error> {
 impl RunParams {
     /// Checks every parameter against its physical range. Names the field that is wrong.
     pub fn validate(&self) -> Result<(), Error> {
+        let d = &self.effects.joint_dilation;
+        check(
+            d.angle_deg.is_finite() && (0.0..45.0).contains(&d.angle_deg),
+            "effects.joint_dilation.angle_deg",
+            "must be in [0, 45) degrees",
+        )?;
         let f = &self.effects.bond_fatigue;
         check(
             f.threshold.is_finite() && (0.0..0.99).contains(&f.threshold),

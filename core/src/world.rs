@@ -132,6 +132,9 @@ pub struct Constants {
     pub linear: LinearParams,
     /// Smooth-joint friction (2^16 fraction).
     pub joint_friction: i64,
+    /// Smooth-joint `tan psi` (2^16 fraction; 0 = no dilation, the paper's model;
+    /// micro-effect `joint_dilation`).
+    pub joint_dilation: i64,
     /// `k_nj 2 lambda t` and `k_sj 2 lambda t` (N/m per metre of min radius): a new joint
     /// gets stiffness `coef * min(R_A, R_B)`.
     pub joint_normal_coef: i64,
@@ -315,6 +318,7 @@ pub fn contact_step(
         if let Model::Joint(j) = &mut c.model {
             j.normal_disp = 0;
             j.shear_force = 0;
+            j.dilation = 0;
             j.normal = smooth_joint::UNASSIGNED;
         }
         *out = ContactForce::default();
@@ -344,7 +348,7 @@ pub fn contact_step(
             ],
             ..Kinematics::default()
         };
-        let f = j.update(&kin, k.joint_friction)?;
+        let f = j.update(&kin, k.joint_friction, k.joint_dilation)?;
         *out = ContactForce {
             force: f,
             moment: [0, 0],
@@ -733,6 +737,10 @@ impl<S: Store> World<S> {
                     h.u8(2);
                     for v in [j.normal_disp, j.shear_force, j.normal[0], j.normal[1]] {
                         h.i64(v);
+                    }
+                    // Only with joint_dilation on: the base DEM's hashes stay as they were.
+                    if j.dilation != 0 {
+                        h.i64(j.dilation);
                     }
                 }
             }

@@ -48,22 +48,23 @@ pub struct SpecimenArgs {
     /// Do not read or write the packing cache.
     #[arg(long = "no-cache")]
     pub no_cache: bool,
-    /// DEM micro-effects to switch on, comma separated: bond_fatigue (parameters in the
-    /// config's [effects.bond_fatigue]).
+    /// DEM micro-effects to switch on, comma separated: bond_fatigue, joint_dilation
+    /// (parameters in the config's [effects.NAME]).
     #[arg(long, value_delimiter = ',')]
     pub effects: Option<Vec<String>>,
 }
 
 /// The DEM micro-effects `--effects` can switch on.
-pub const DEM_EFFECTS: [&str; 1] = ["bond_fatigue"];
+pub const DEM_EFFECTS: [&str; 2] = ["bond_fatigue", "joint_dilation"];
 /// Named in issue 4, not built yet.
-const PLANNED_DEM_EFFECTS: [&str; 2] = ["joint_dilation", "strength_scatter"];
+const PLANNED_DEM_EFFECTS: [&str; 1] = ["strength_scatter"];
 
 /// Switches on the named DEM micro-effects.
 pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), UsageError> {
     for name in names {
         match name.trim() {
             "bond_fatigue" => p.effects.bond_fatigue.enabled = true,
+            "joint_dilation" => p.effects.joint_dilation.enabled = true,
             n if PLANNED_DEM_EFFECTS.contains(&n) => {
                 return Err(UsageError(format!(
                     "--effects: `{n}` is not built yet (available: {})",

@@ -105,7 +105,7 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
         "moonlight",
     );
     fails_with(
-        &["shear", "--effects", "joint_dilation", "--out", o],
+        &["shear", "--effects", "strength_scatter", "--out", o],
         "not built yet",
     );
     let garbage = Path::new(TMP).join("cli-garbage.rjck");

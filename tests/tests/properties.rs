@@ -53,6 +53,7 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
             friction: FRACTION_ONE / 2,
         },
         joint_friction: FRACTION_ONE * 3 / 10,
+        joint_dilation: 0,
         joint_normal_coef: 220_000_000_000,
         joint_shear_coef: 220_000_000_000,
         damping: 0,

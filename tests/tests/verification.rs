@@ -104,3 +104,33 @@ fn the_default_shear_rate_is_quasi_static() {
         "peak {fast:.3} vs {slow:.3} MPa: not quasi-static"
     );
 }
+
+#[test]
+fn planar_joint_with_dilation_climbs_at_tan_psi() {
+    // Micro-effect joint_dilation, psi = 10 deg, on a planar joint under CNL: the joint
+    // opens by tan psi per unit of slip, so the upper block climbs at tan psi. As in PFC's
+    // smooth joint, the dilation acts on the normal force only: under constant normal load
+    // the joint force stays at the load and the shear stress at mu sigma (the strength
+    // changes only where the rise is resisted: constant normal stiffness, interlocking).
+    let mut p = verification_params(0.0, 1.0, 1.5);
+    p.effects.joint_dilation.enabled = true;
+    p.effects.joint_dilation.angle_deg = 10.0;
+    let r = direct_shear(&p, TMP);
+    let rows = ratios(&r, &p);
+    let tan_psi = 10f64.to_radians().tan();
+    let dil: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.0 >= 0.5)
+        .map(|r| (r.0, r.2))
+        .collect();
+    let rate = slope(&dil);
+    assert!(
+        (rate - tan_psi).abs() / tan_psi < 0.1,
+        "dilation rate {rate:.4} vs tan psi {tan_psi:.4}"
+    );
+    let ratio = mean_ratio(&rows, 0.5);
+    assert!(
+        (ratio - MU_J).abs() / MU_J < 0.03,
+        "tau/sigma {ratio:.4} vs mu = {MU_J}"
+    );
+}

@@ -293,6 +293,7 @@ pub fn new_contact(
                 upper_is_b: pb.side == crate::world::Side::Upper,
                 normal_disp: 0,
                 shear_force: 0,
+                dilation: 0,
                 normal_stiffness: kn,
                 shear_stiffness: ks,
             })

@@ -28,10 +28,26 @@
 //! midpoint of the centres ([`plane_normal`]); choosing it when the neighbour search first
 //! lists the pair would make the physics depend on when searches happen. The force acts
 //! through the particle centres (no moment), so the joint resists no relative rotation.
+//!
+//! DEM micro-effect `joint_dilation` (off in the paper's model, Table 4 "no dilation"): a
+//! sliding joint rides up on its own sub-particle roughness at the dilation angle `psi`, as
+//! PFC's smooth joint does. While the shear force is at the Coulomb limit, each slip
+//! increment `|dU_s|` opens the joint by `|dU_s| tan psi`, accumulated in `D`:
+//!
+//! ```text
+//! F_n = k_nj A max(U_n + D, 0),     D += |dU_s| tan psi   while sliding
+//! ```
+//!
+//! so under a fixed `U_n` the normal force grows by `k_nj A tan psi` per unit of slip, and
+//! under constant normal load the upper block climbs at `tan psi`. As in PFC, dilation
+//! acts on the normal force only: under constant normal load on a planar joint the shear
+//! stress stays at `mu_j sigma` while the block rises (tested); the strength changes where
+//! the rise is resisted (interlocked asperities, constant normal stiffness). `D` is part of
+//! the joint's history: cleared when the discs separate. `tan psi = 0` is the base model.
 
 use super::{compose, coulomb, dot_unit, Kinematics};
 use crate::geometry::JointProfile;
-use crate::units::{mul_shift, Overflow, Quantity, FORCE_SHIFT, LENGTH_SHIFT};
+use crate::units::{mul_shift, Overflow, Quantity, FORCE_SHIFT, FRACTION_SHIFT, LENGTH_SHIFT};
 
 /// State and constants of one smooth joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -44,6 +60,8 @@ pub struct JointState {
     pub normal_disp: i64,
     /// Shear force along `t_j = (-n_y, n_x)` on the upper particle (force units).
     pub shear_force: i64,
+    /// Dilation `D` accumulated while sliding (length units, >= 0; `joint_dilation`).
+    pub dilation: i64,
     /// `k_nj A` (N/m).
     pub normal_stiffness: i64,
     /// `k_sj A` (N/m).
@@ -76,17 +94,25 @@ impl JointState {
             upper_is_b,
             normal_disp: 0,
             shear_force: 0,
+            dilation: 0,
             normal_stiffness: libm::round(kn_pa_m * area_m2) as i64,
             shear_stiffness: libm::round(ks_pa_m * area_m2) as i64,
         }
     }
 
     /// Advances the joint one step. Returns the force on particle `b` (force units).
+    /// `tan_dilation` is `tan psi` as a 2^16 fraction (0 = no dilation, the paper's model).
     #[inline]
-    pub fn update(&mut self, kin: &Kinematics, friction: i64) -> Result<[i64; 2], Overflow> {
+    pub fn update(
+        &mut self,
+        kin: &Kinematics,
+        friction: i64,
+        tan_dilation: i64,
+    ) -> Result<[i64; 2], Overflow> {
         if kin.overlap <= 0 {
             self.normal_disp = 0;
             self.shear_force = 0;
+            self.dilation = 0;
             return Ok([0, 0]);
         }
         let flip = |v: [i64; 2]| if self.upper_is_b { v } else { [-v[0], -v[1]] };
@@ -95,23 +121,34 @@ impl JointState {
         let t = [-self.normal[1], self.normal[0]];
         let d_us = dot_unit(du, t);
         self.normal_disp = -dot_unit(u, self.normal);
-        if self.normal_disp <= 0 {
+        let closing = self
+            .normal_disp
+            .checked_add(self.dilation)
+            .ok_or(Overflow(Quantity::Length))?;
+        if closing <= 0 {
             self.shear_force = 0;
             return Ok([0, 0]);
         }
-        let f_n = mul_shift(
-            self.normal_stiffness,
-            self.normal_disp,
-            K_SHIFT,
-            Quantity::Force,
-        )?;
+        let f_n = mul_shift(self.normal_stiffness, closing, K_SHIFT, Quantity::Force)?;
         let d_fs = mul_shift(self.shear_stiffness, d_us, K_SHIFT, Quantity::Force)?;
         let trial = self
             .shear_force
             .checked_sub(d_fs)
             .ok_or(Overflow(Quantity::Force))?;
-        let (f_s, _) = coulomb(trial, f_n, friction);
+        let (f_s, sliding) = coulomb(trial, f_n, friction);
         self.shear_force = f_s;
+        if sliding && tan_dilation != 0 {
+            let rise = mul_shift(
+                d_us.checked_abs().ok_or(Overflow(Quantity::Length))?,
+                tan_dilation,
+                FRACTION_SHIFT,
+                Quantity::Length,
+            )?;
+            self.dilation = self
+                .dilation
+                .checked_add(rise)
+                .ok_or(Overflow(Quantity::Length))?;
+        }
         let on_upper = compose(self.normal, f_n, f_s)?;
         Ok(if self.upper_is_b {
             on_upper
@@ -124,7 +161,7 @@ impl JointState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::convert::{force_n, fraction, length, unit};
+    use crate::units::convert::{self, force_n, fraction, length, unit};
     use crate::units::UNIT_ONE;
 
     #[test]
@@ -145,7 +182,7 @@ mod tests {
             ],
             ..Default::default()
         };
-        let f = j.update(&push, mu).unwrap();
+        let f = j.update(&push, mu, 0).unwrap();
         let fmag = libm::hypot(force_n(f[0]), force_n(f[1]));
         assert!(
             (fmag - 100e9 * 1e-3 * 1e-6).abs() < 1e-3,
@@ -163,8 +200,9 @@ mod tests {
         };
         // Sliding along the joint plane does not change U_n.
         for _ in 0..10 {
-            j.update(&slide, mu).unwrap();
+            j.update(&slide, mu, 0).unwrap();
         }
+        assert_eq!(j.dilation, 0, "no dilation in the paper's model");
         let ratio = -force_n(j.shear_force)
             / force_n(
                 mul_shift(j.normal_stiffness, j.normal_disp, K_SHIFT, Quantity::Force).unwrap(),
@@ -182,8 +220,59 @@ mod tests {
             rel_displacement: [0, -length(1e-7).unwrap()],
             ..Default::default()
         };
-        let f = j.update(&open, 0).unwrap();
+        let f = j.update(&open, 0, 0).unwrap();
         assert_eq!(f, [0, 0]);
         assert!(j.normal_disp <= 0);
+    }
+
+    #[test]
+    fn a_sliding_joint_dilates_at_tan_psi() {
+        // Flat joint, upper particle b pressed 1 um in, then slid 100 x 1 um along t_j.
+        let mut j = JointState::new([0, UNIT_ONE], true, 100e9, 100e9, 1e-3);
+        let mu = fraction(0.3).unwrap();
+        let tan_psi = fraction(libm::tan(10f64.to_radians())).unwrap();
+        let u_n = length(1e-6).unwrap();
+        let step = length(1e-6).unwrap();
+        let mut x = 0;
+        let f0 = {
+            let kin = Kinematics {
+                overlap: 1,
+                rel_displacement: [0, -u_n],
+                ..Default::default()
+            };
+            j.update(&kin, mu, tan_psi).unwrap()[1]
+        };
+        for _ in 0..100 {
+            x += step;
+            let kin = Kinematics {
+                overlap: 1,
+                rel_velocity: [-step, 0],
+                rel_displacement: [-x, -u_n],
+                ..Default::default()
+            };
+            j.update(&kin, mu, tan_psi).unwrap();
+        }
+        // Sliding from the first micrometre on (k A du = 100 N > mu F_n = 30 N): the joint
+        // opened by ~99 um x tan 10 deg, and F_n grew by k A D.
+        let d_um = convert::length_m(j.dilation) * 1e6;
+        let expected = 99.0 * libm::tan(10f64.to_radians());
+        assert!(
+            (d_um - expected).abs() < 0.02 * expected,
+            "{d_um} um vs {expected}"
+        );
+        let kin = Kinematics {
+            overlap: 1,
+            rel_displacement: [-x, -u_n],
+            ..Default::default()
+        };
+        let f1 = j.update(&kin, mu, tan_psi).unwrap()[1];
+        let growth = force_n(f1) / force_n(f0);
+        assert!(
+            (growth - (1.0 + d_um)).abs() < 0.01 * growth,
+            "F_n x{growth}"
+        );
+        // Separation clears it.
+        j.update(&Kinematics::default(), mu, tan_psi).unwrap();
+        assert_eq!(j.dilation, 0);
     }
 }

@@ -72,6 +72,14 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
             friction: frac(m.particle_friction, "material.particle_friction")?,
         },
         joint_friction: frac(m.joint_friction, "material.joint_friction")?,
+        joint_dilation: if p.effects.joint_dilation.enabled {
+            frac(
+                libm::tan(p.effects.joint_dilation.angle_deg.to_radians()),
+                "effects.joint_dilation.angle_deg",
+            )?
+        } else {
+            0
+        },
         joint_normal_coef: coef(m.joint_normal_stiffness_pa_m),
         joint_shear_coef: coef(m.joint_shear_stiffness_pa_m),
         damping: frac(m.damping, "material.damping")?,

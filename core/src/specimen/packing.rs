@@ -69,6 +69,7 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
             friction: 0,
         },
         joint_friction: 0,
+        joint_dilation: 0,
         joint_normal_coef: 0,
         joint_shear_coef: 0,
         damping: convert::fraction(p.material.damping).unwrap_or(0),

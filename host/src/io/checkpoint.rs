@@ -29,7 +29,8 @@ use rockjoint_core::world::{Constants, Particle, Store, World, WorldState};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"RJCKPT01";
-/// Bump when [`Checkpoint`] or anything in it changes shape (2: bond fatigue constants).
+/// Bump when [`Checkpoint`] or anything in it changes shape (2: micro-effect constants,
+/// joint dilation state).
 pub const FORMAT_VERSION: u32 = 2;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 

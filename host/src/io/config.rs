@@ -55,7 +55,10 @@ mod tests {
         assert!(err.contains("line 3"), "{err}");
         let p = parse("[effects.bond_fatigue]\nenabled = true\n").unwrap();
         assert!(p.effects.bond_fatigue.enabled);
-        assert_eq!(p.effects.bond_fatigue.threshold, 0.5, "its defaults fill the rest");
+        assert_eq!(
+            p.effects.bond_fatigue.threshold, 0.5,
+            "its defaults fill the rest"
+        );
         let p = parse("[specimen]\nangle_deg = 30.0\n").unwrap();
         assert_eq!(p.specimen.angle_deg, 30.0);
         assert_eq!(p.material.joint_friction, 0.3, "defaults fill the rest");
