@@ -208,7 +208,8 @@ impl Resolution {
     }
 }
 
-/// DEM micro-effects beyond the paper's model (issue 4), each off by default.
+/// DEM micro-effects beyond the paper's model (issue 4); each leaves the paper's model
+/// when at its default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EffectsParams {
@@ -216,6 +217,17 @@ pub struct EffectsParams {
     pub bond_fatigue: BondFatigueParams,
     /// `joint_dilation` ([`crate::contact::smooth_joint`]).
     pub joint_dilation: JointDilationParams,
+    /// `strength_scatter` ([`crate::specimen::strength_scatter`]): on (normal) by default,
+    /// as Table 3 has it.
+    pub strength_scatter: StrengthScatterParams,
+}
+
+/// How bond strengths scatter (Table 3: +-5 MPa, distribution not stated).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StrengthScatterParams {
+    /// `normal` (default), `uniform` or `none`.
+    pub distribution: crate::specimen::strength_scatter::Distribution,
 }
 
 /// Smooth-joint dilation angle `psi` (PFC's smooth joint; Table 4 has none).

@@ -56,8 +56,6 @@ pub struct SpecimenArgs {
 
 /// The DEM micro-effects `--effects` can switch on.
 pub const DEM_EFFECTS: [&str; 2] = ["bond_fatigue", "joint_dilation"];
-/// Named in issue 4, not built yet.
-const PLANNED_DEM_EFFECTS: [&str; 1] = ["strength_scatter"];
 
 /// Switches on the named DEM micro-effects.
 pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), UsageError> {
@@ -65,11 +63,13 @@ pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), UsageErr
         match name.trim() {
             "bond_fatigue" => p.effects.bond_fatigue.enabled = true,
             "joint_dilation" => p.effects.joint_dilation.enabled = true,
-            n if PLANNED_DEM_EFFECTS.contains(&n) => {
-                return Err(UsageError(format!(
-                    "--effects: `{n}` is not built yet (available: {})",
-                    DEM_EFFECTS.join(", ")
-                )))
+            "strength_scatter" => {
+                return Err(UsageError(
+                    "--effects: strength_scatter is on by default (normal, Table 3); choose \
+                     its distribution in the config: [effects.strength_scatter] \
+                     distribution = \"normal\" | \"uniform\" | \"none\""
+                        .into(),
+                ))
             }
             n => {
                 return Err(UsageError(format!(

@@ -106,7 +106,7 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
     );
     fails_with(
         &["shear", "--effects", "strength_scatter", "--out", o],
-        "not built yet",
+        "distribution",
     );
     let garbage = Path::new(TMP).join("cli-garbage.rjck");
     std::fs::write(&garbage, b"RJCKPT01 but not really").unwrap();

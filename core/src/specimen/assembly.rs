@@ -8,12 +8,14 @@
 //!    for memory locality. The order is a pure function of the packing.
 //! 3. Contacts are searched; every same-side pair with a gap of at most
 //!    `bond_gap_ratio * min(R_A, R_B)` gets a parallel bond, every pair across the profile
-//!    a smooth joint. Bond strengths are drawn per bond, in contact order, from a normal
-//!    distribution with the Table 3 mean and standard deviation, truncated at +-2 standard
-//!    deviations (and at 10 % of the mean), from the seeded [`Rng`].
+//!    a smooth joint. Bond strengths are drawn per bond, in contact order, from the seeded
+//!    [`Rng`], with the Table 3 mean and standard deviation, by default from a normal
+//!    distribution truncated at +-2 standard deviations and at 10 % of the mean
+//!    ([`super::strength_scatter`]).
 //! 4. The stable timestep (with density scaling) fixes `dt^2/m` and `dt^2/I` of every particle
 //!    and `dt^2/M` of the upper frame; the CNL target becomes a force.
 
+use super::strength_scatter::{draw, Distribution};
 use crate::boundary::shear_box::{role_of, FrameGeometry};
 use crate::boundary::Containment;
 use crate::boundary::FrameState;
@@ -134,34 +136,30 @@ pub fn grid_cells(p: &RunParams) -> usize {
     nx * ny
 }
 
-/// A strength drawn from N(mean, sd) truncated at +-2 sd and at 10 % of the mean.
-pub fn draw_strength(rng: &mut Rng, mean: f64, sd: f64) -> f64 {
-    if sd <= 0.0 {
-        return mean;
-    }
-    loop {
-        // Box-Muller (set-up only; libm keeps it identical on every target).
-        let u1 = rng.unit_f64().max(1e-300);
-        let u2 = rng.unit_f64();
-        let z = libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2);
-        let x = mean + sd * z;
-        if z.abs() <= 2.0 && x >= 0.1 * mean {
-            return x;
-        }
-    }
-}
-
-fn bond_spec(m: &MaterialParams, t: f64, ra: f64, rb: f64, rng: &mut Rng) -> BondSpec {
+fn bond_spec(
+    m: &MaterialParams,
+    scatter: Distribution,
+    t: f64,
+    ra: f64,
+    rb: f64,
+    rng: &mut Rng,
+) -> BondSpec {
     let (tensile, shear) = if m.bonds_unbreakable {
         (f64::INFINITY, f64::INFINITY)
     } else {
         (
-            draw_strength(
+            draw(
                 rng,
+                scatter,
                 m.bond_tensile_strength_pa,
                 m.bond_tensile_strength_sd_pa,
             ),
-            draw_strength(rng, m.bond_shear_strength_pa, m.bond_shear_strength_sd_pa),
+            draw(
+                rng,
+                scatter,
+                m.bond_shear_strength_pa,
+                m.bond_shear_strength_sd_pa,
+            ),
         )
     };
     BondSpec {
@@ -310,7 +308,14 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<Assembl
         let dist = libm::hypot(convert::length_m(d[0]), convert::length_m(d[1]));
         let (ra, rb) = (convert::length_m(pa.radius), convert::length_m(pb.radius));
         if dist - ra - rb <= gap_ratio * ra.min(rb) {
-            let spec = bond_spec(&p.material, sp.thickness_m, ra, rb, &mut rng);
+            let spec = bond_spec(
+                &p.material,
+                p.effects.strength_scatter.distribution,
+                sp.thickness_m,
+                ra,
+                rb,
+                &mut rng,
+            );
             let bond = BondState::new(&spec).ok_or(Error::InvalidParameter {
                 name: "material.bond_modulus_pa",
                 reason: "bond constants out of the fixed-point range",

@@ -2,3 +2,4 @@
 
 pub mod assembly;
 pub mod packing;
+pub mod strength_scatter;

@@ -59,6 +59,13 @@ mod tests {
             p.effects.bond_fatigue.threshold, 0.5,
             "its defaults fill the rest"
         );
+        let p = parse("[effects.strength_scatter]\ndistribution = \"uniform\"\n").unwrap();
+        assert_eq!(
+            p.effects.strength_scatter.distribution,
+            rockjoint_core::specimen::strength_scatter::Distribution::Uniform
+        );
+        let err = parse("[effects.strength_scatter]\ndistribution = \"triangular\"\n").unwrap_err();
+        assert!(err.contains("line 2"), "{err}");
         let p = parse("[specimen]\nangle_deg = 30.0\n").unwrap();
         assert_eq!(p.specimen.angle_deg, 30.0);
         assert_eq!(p.material.joint_friction, 0.3, "defaults fill the rest");
