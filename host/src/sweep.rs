@@ -96,14 +96,19 @@ pub struct RunRecord {
 
 /// What identifies a specimen's direct test.
 fn direct_key(c: &Condition) -> String {
-    format!(
+    let mut key = format!(
         "{}deg-{}mpa-seed{}-{}-{}mm",
         c.angle_deg,
         c.normal_stress_mpa,
         c.seed,
         c.resolution.replace(' ', "_"),
         c.max_disp_mm
-    )
+    );
+    for e in &c.effects {
+        key.push('-');
+        key.push_str(e);
+    }
+    key
 }
 
 fn parse_shard(s: &str) -> Result<[usize; 2], UsageError> {
@@ -126,6 +131,7 @@ fn params(base: &RunParams, c: &Condition) -> Result<RunParams, UsageError> {
     p.specimen.seed = c.seed;
     p.specimen.radius_factor = parse_resolution(&c.resolution)?.0;
     p.loading.max_disp_m = c.max_disp_mm * 1e-3;
+    shear::apply_effects(&mut p, &c.effects)?;
     p.validate()
         .map_err(|e| UsageError(format!("condition {}: {e}", c.test_id)))?;
     Ok(p)
@@ -414,6 +420,7 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
         "cracks_tensile",
         "cracks_shear",
         "specimen",
+        "effects",
     ])?;
     let mut sorted: Vec<&RunRecord> = records.iter().filter(|r| r.status == "complete").collect();
     sorted.sort_by(|a, b| a.condition.test_id.cmp(&b.condition.test_id));
@@ -430,6 +437,7 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
             r.cracks_tensile.to_string(),
             r.cracks_shear.to_string(),
             format!("{} seed {}", c.resolution, c.seed),
+            c.effects.join("+"),
         ])?;
     }
     Ok(w.into_inner()?)

@@ -23,8 +23,9 @@
 //!
 //! Conditions are numbered in plan order: the grid first (last key varying fastest, in the
 //! order angle, normal stress, amplitude, cycles, seed, resolution), then the runs. Unknown
-//! keys are errors with line and column. DEM micro-effects (`effects`) are not yet part of
-//! the DEM; a plan that asks for one is refused.
+//! keys are errors with line and column. `effects` (in `[defaults]` or a `[[run]]`) lists
+//! DEM micro-effects to switch on (`bond_fatigue`, `joint_dilation`; their parameters come
+//! from the `config` file's `[effects.NAME]`).
 
 use crate::shear::parse_resolution;
 use crate::UsageError;
@@ -87,6 +88,9 @@ pub struct Condition {
     pub seed: u64,
     pub resolution: String,
     pub max_disp_mm: f64,
+    /// DEM micro-effects switched on (sorted, no duplicates).
+    #[serde(default)]
+    pub effects: Vec<String>,
 }
 
 /// A checked plan.
@@ -114,19 +118,6 @@ impl Plan {
     pub fn parse(path: &Path, text: &str) -> Result<Plan, UsageError> {
         let file: PlanFile = crate::io::config::parse_as(text).map_err(|e| bad(path, e))?;
         let d = &file.defaults;
-        if d.effects.as_ref().is_some_and(|e| !e.is_empty())
-            || file
-                .run
-                .iter()
-                .any(|r| r.effects.as_ref().is_some_and(|e| !e.is_empty()))
-        {
-            return Err(bad(
-                path,
-                "effects: the DEM has no micro-effects yet (bond_fatigue, joint_dilation, \
-                 strength_scatter are planned); remove the key"
-                    .into(),
-            ));
-        }
         let mut raw: Vec<RunEntry> = Vec::new();
         if let Some(g) = &file.grid {
             let list = |v: &Option<Vec<f64>>| {
@@ -225,6 +216,12 @@ impl Plan {
                 .or(d.resolution.clone())
                 .unwrap_or_else(|| "coarse".into());
             parse_resolution(&resolution).map_err(|e| at("resolution", e.0))?;
+            let mut effects = r.effects.clone().or(d.effects.clone()).unwrap_or_default();
+            effects.sort();
+            effects.dedup();
+            let mut probe = rockjoint_core::params::RunParams::default();
+            crate::shear::apply_effects(&mut probe, &effects)
+                .map_err(|e| at("effects", e.0.trim_start_matches("--effects: ").into()))?;
             let max_disp_mm = d.max_disp_mm.unwrap_or(10.0);
             if !(max_disp_mm.is_finite() && max_disp_mm > 0.0 && max_disp_mm <= 50.0) {
                 return Err(bad(
@@ -241,6 +238,7 @@ impl Plan {
                 seed: r.seed.or(d.seed).unwrap_or(1),
                 resolution,
                 max_disp_mm,
+                effects,
             });
         }
         let config = d.config.as_ref().map(|c| {
@@ -288,6 +286,13 @@ mod tests {
             ("S0005", 45.0, 0)
         );
         assert_eq!(c[4].resolution, "coarse");
+        assert!(c[4].effects.is_empty());
+        let p = parse(
+            "[defaults]\neffects = [\"joint_dilation\", \"bond_fatigue\"]\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\neffects = []\n",
+        )
+        .unwrap();
+        assert_eq!(p.conditions[0].effects, ["bond_fatigue", "joint_dilation"]);
+        assert!(p.conditions[1].effects.is_empty(), "a run's own list wins");
     }
 
     #[test]
@@ -300,7 +305,7 @@ mod tests {
             ("[defaults]\namplitude = 1.5\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = 5\n", "amplitude"),
             ("[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = -1\n", "cycles"),
             ("[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\nresolution = \"ultra\"\n", "resolution"),
-            ("[defaults]\neffects = [\"bond_fatigue\"]\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "effects"),
+            ("[defaults]\neffects = [\"moonlight\"]\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "effects"),
             ("[defaults]\nseed = 1\n", "no conditions"),
         ] {
             let e = parse(text).unwrap_err().0;
