@@ -64,15 +64,8 @@ pub struct CyclicArgs {
     /// measures it first.
     #[arg(long = "peak-mpa", allow_negative_numbers = true)]
     pub peak_mpa: Option<f64>,
-    /// Shear displacement at which the test stops, in mm (default 10).
-    #[arg(long = "max-disp-mm", allow_negative_numbers = true)]
-    pub max_disp_mm: Option<f64>,
-    /// Output directory (must be new or empty unless --force).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Replace the results in an existing non-empty --out directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub run: shear::RunArgs,
 }
 
 /// The `cyclic` section of `summary.json`.
@@ -386,11 +379,11 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
         return resume(args, path);
     }
     let (mut p, resolution) = args.specimen.params()?;
-    shear::set_max_disp(&mut p, args.max_disp_mm)?;
+    shear::set_max_disp(&mut p, args.run.max_disp_mm)?;
     p.validate().map_err(|e| UsageError(e.to_string()))?;
     // Check every option before any work: a placeholder peak when it is to be measured.
     let mut spec = cyclic_spec(args, args.peak_mpa.unwrap_or(1.0))?;
-    let out = OutputDir::check(&args.out, args.force)?;
+    let out = OutputDir::check(&args.run.out, args.run.force)?;
     let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;
     let started = Instant::now();
     let cache = args.specimen.cache();
@@ -491,7 +484,7 @@ fn resume(args: &CyclicArgs, path: &std::path::Path) -> anyhow::Result<()> {
         (sa.config.is_some(), "--config"),
         (args.amplitude.is_some(), "--amplitude"),
         (args.peak_mpa.is_some(), "--peak-mpa"),
-        (args.max_disp_mm.is_some(), "--max-disp-mm"),
+        (args.run.max_disp_mm.is_some(), "--max-disp-mm"),
         (args.lower_bound.is_some(), "--lower-bound"),
         (sa.effects.is_some(), "--effects"),
     ];
@@ -503,7 +496,7 @@ fn resume(args: &CyclicArgs, path: &std::path::Path) -> anyhow::Result<()> {
         .into());
     }
     let ck = Checkpoint::load(path).map_err(|e| UsageError(format!("--resume: {e:#}")))?;
-    let out = OutputDir::check(&args.out, args.force)?;
+    let out = OutputDir::check(&args.run.out, args.run.force)?;
     let exec = Rayon::new(sa.threads.unwrap_or(0))?;
     let started = Instant::now();
     let mut specimen = ck

@@ -86,6 +86,13 @@ pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), UsageErr
 pub struct ShearArgs {
     #[command(flatten)]
     pub specimen: SpecimenArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Options shared by the commands that run one test into a directory.
+#[derive(Args, Debug)]
+pub struct RunArgs {
     /// Shear displacement at which the test stops, in mm (default 10).
     #[arg(long = "max-disp-mm", allow_negative_numbers = true)]
     pub max_disp_mm: Option<f64>,
@@ -454,9 +461,9 @@ pub fn set_max_disp(p: &mut RunParams, max_disp_mm: Option<f64>) -> Result<(), U
 /// The `shear` subcommand.
 pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
     let (mut p, resolution) = args.specimen.params()?;
-    set_max_disp(&mut p, args.max_disp_mm)?;
+    set_max_disp(&mut p, args.run.max_disp_mm)?;
     p.validate().map_err(|e| UsageError(e.to_string()))?;
-    let out = OutputDir::check(&args.out, args.force)?;
+    let out = OutputDir::check(&args.run.out, args.run.force)?;
     let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;
     let started = Instant::now();
 

@@ -293,11 +293,6 @@ impl CyclicShear {
         Ok(())
     }
 
-    /// Upper and lower reversal forces (force units).
-    pub fn bounds(&self) -> (i64, i64) {
-        (self.upper_force, self.lower_force)
-    }
-
     /// Runs until the next [`Event`].
     pub fn advance<S: Store, E: Executor>(
         &mut self,
