@@ -260,7 +260,7 @@ fn run_case<'s>(
                     curve: Vec::new(),
                 };
                 sink.lock()
-                    .map_err(|_| anyhow::anyhow!("poisoned"))?
+                    .map_err(|_| anyhow::anyhow!("a worker panicked"))?
                     .push((k, row, file));
                 done.inc(1);
             }
@@ -479,7 +479,7 @@ fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {
         w.serialize(c)?;
     }
     out.write("cyclic.csv", &w.into_inner()?)?;
-    let mut json = r_json(r)?;
+    let mut json = serde_json::to_string_pretty(r)?;
     json.push('\n');
     out.write("paper.json", json.as_bytes())?;
     std::fs::create_dir_all(out.path().join("runs"))?;
@@ -494,11 +494,6 @@ fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {
         out.write("cyclic.svg", cyclic_svg(r)?.as_bytes())?;
     }
     Ok(())
-}
-
-fn r_json(r: &Report) -> anyhow::Result<String> {
-    // elapsed_s varies run to run; the file keeps it (the tables do not).
-    Ok(serde_json::to_string_pretty(r)?)
 }
 
 const COLORS: [RGBColor; 3] = [
