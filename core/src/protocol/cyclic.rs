@@ -28,12 +28,12 @@
 //! range its speed is `v sqrt(gap / band)` (at least `v / MIN_SPEED_DIVISOR`), `gap` being
 //! the distance of the smoothed force to the bound. On a linear stress-displacement branch
 //! that is a uniform deceleration: the band takes twice the steps it would at full speed
-//! (a speed proportional to `gap` would approach the bound exponentially, ~4x). Measured at coarse resolution (15 deg,
-//! 1 MPa, A = 0.5): the upper extreme of the smoothed stress is 0.4 % above its bound, the
-//! swing past the zero bound 0.07 MPa (4 % of the amplitude); a cycle of 0.16 mm of
-//! travel takes 1.2x the steps it would at full speed. A cycle runs from one lower
-//! reversal to the next, so the swing past the lower bound that ended cycle `k` is in the
-//! extremes of cycle `k + 1`.
+//! (a speed proportional to `gap` would approach the bound exponentially, ~4x). Measured
+//! at coarse resolution (15 deg, 1 MPa, A = 0.5): the upper extreme of the smoothed stress
+//! is 0.4 % above its bound, the swing past the zero bound 0.07 MPa (4 % of the
+//! amplitude); a cycle of 0.16 mm of travel takes 1.2x the steps it would at full speed.
+//! A cycle runs from one lower reversal to the next, so the swing past the lower bound
+//! that ended cycle `k` is in the extremes of cycle `k + 1`.
 //!
 //! A bound that is never reached is an error, not an endless loop: loading that carries
 //! the frame to `max_disp` without reaching `A tau_peak` (the specimen is weaker than the
@@ -48,8 +48,8 @@ use crate::units::{convert, isqrt_u128};
 use crate::world::{Store, World};
 
 /// Target time constant of the trigger's moving average (s): about the P-wave transit time
-/// through the 120 mm specimen (`h / sqrt(E / rho)`, 0.12 m / 2,300 m/s = 52 us, with
-/// the paper's 13.63 GPa and 2,650 kg/m^3).
+/// through the 120 mm specimen, `h / sqrt(E / rho)` = 0.12 m / 2,210 m/s = 54 us with the
+/// sandstone's 13.63 GPa and 2,780 kg/m^3 (paper section 2).
 pub const TRIGGER_SMOOTHING_S: f64 = 50e-6;
 /// The velocity swings from `+v` to `-v` (or back) over `ramp_steps / 4` steps.
 pub const REVERSAL_RAMP_DIVISOR: u32 = 4;
