@@ -409,19 +409,15 @@ fn condition_run(
 /// `table.csv`: the measurement format, completed runs only, in plan order.
 pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "test_id",
-        "angle_deg",
-        "normal_stress_mpa",
-        "amplitude",
-        "cycles",
-        "peak_mpa",
+    // The measurement format's columns, then what a run adds.
+    let extra = [
         "residual_mpa",
         "cracks_tensile",
         "cracks_shear",
         "specimen",
         "effects",
-    ])?;
+    ];
+    w.write_record(crate::io::measurements::REQUIRED.iter().chain(&extra))?;
     let mut sorted: Vec<&RunRecord> = records.iter().filter(|r| r.status == "complete").collect();
     sorted.sort_by(|a, b| a.condition.test_id.cmp(&b.condition.test_id));
     for r in sorted {

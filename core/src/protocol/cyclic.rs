@@ -40,7 +40,7 @@
 //! peak it was given), or unloading that travels `max_disp` back without reaching the
 //! lower bound.
 
-use super::direct::{CurvePoint, DirectShear, Event as DirectEvent};
+use super::direct::{CurvePoint, DirectShear, Event as DirectEvent, RowMean};
 use crate::error::Error;
 use crate::exec::Executor;
 use crate::params::RunParams;
@@ -182,10 +182,9 @@ pub struct CyclicShear {
     smoothing_shift: u32,
     origin: [i64; 2],
     smoothed_force: i64,
-    /// Travel since the last curve row, and the force sums over it.
+    /// Travel since the last curve row, and the mean reaction over it.
     travel: i64,
-    sum_force: [i64; 2],
-    sum_steps: i64,
+    row: RowMean,
     /// Frame position where the current half-cycle began.
     half_start: i64,
     cycle_min: i64,
@@ -244,8 +243,7 @@ impl CyclicShear {
             origin: [0, 0],
             smoothed_force: 0,
             travel: 0,
-            sum_force: [0, 0],
-            sum_steps: 0,
+            row: RowMean::default(),
             half_start: 0,
             cycle_min: 0,
             cycle_max: 0,
@@ -350,12 +348,9 @@ impl CyclicShear {
         world.state.frame.shear_velocity = v + dv;
         let before = world.state.frame.offset[0];
         world.step(exec)?;
-        let r = world.state.frame.reaction;
-        let force = -r[0];
+        let force = -world.state.frame.reaction[0];
         self.smoothed_force += (force - self.smoothed_force) >> self.smoothing_shift;
-        self.sum_force[0] = self.sum_force[0].wrapping_add(force);
-        self.sum_force[1] = self.sum_force[1].wrapping_add(r[1]);
-        self.sum_steps += 1;
+        self.row.add(world);
         self.travel += (world.state.frame.offset[0] - before).abs();
         let interval = match self.stage {
             Stage::Cycling { .. } => (self.record_interval / CYCLING_RECORD_DIVISOR).max(1),
@@ -364,21 +359,8 @@ impl CyclicShear {
         if self.travel < interval {
             return Ok(None);
         }
-        let n = self.sum_steps.max(1);
-        let off = world.state.frame.offset;
-        let point = CurvePoint {
-            step: world.state.step,
-            shear_disp: off[0] - self.origin[0],
-            normal_disp: off[1] - self.origin[1],
-            shear_force: self.sum_force[0] / n,
-            normal_force: self.sum_force[1] / n,
-            cracks_tensile: world.state.cracks.tensile,
-            cracks_shear: world.state.cracks.shear,
-        };
         self.travel = 0;
-        self.sum_force = [0, 0];
-        self.sum_steps = 0;
-        Ok(Some(point))
+        Ok(Some(self.row.take(world, self.origin)))
     }
 
     fn cycle<S: Store, E: Executor>(

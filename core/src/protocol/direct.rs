@@ -50,6 +50,42 @@ pub struct CurvePoint {
     pub cracks_shear: u64,
 }
 
+/// The running mean of the frame's reaction between two curve rows (shared by the
+/// direct and cyclic protocols).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct RowMean {
+    /// Sums of the shear force the frame applies (`-R_x`) and of the normal reaction.
+    sum_force: [i64; 2],
+    steps: i64,
+}
+
+impl RowMean {
+    /// Adds the reaction of the step just taken.
+    pub fn add<S: Store>(&mut self, world: &World<S>) {
+        let r = world.state.frame.reaction;
+        self.sum_force[0] = self.sum_force[0].wrapping_add(-r[0]);
+        self.sum_force[1] = self.sum_force[1].wrapping_add(r[1]);
+        self.steps += 1;
+    }
+
+    /// The row at the world's current state (displacements from `origin`), and a fresh mean.
+    pub fn take<S: Store>(&mut self, world: &World<S>, origin: [i64; 2]) -> CurvePoint {
+        let n = self.steps.max(1);
+        let off = world.state.frame.offset;
+        let point = CurvePoint {
+            step: world.state.step,
+            shear_disp: off[0] - origin[0],
+            normal_disp: off[1] - origin[1],
+            shear_force: self.sum_force[0] / n,
+            normal_force: self.sum_force[1] / n,
+            cracks_tensile: world.state.cracks.tensile,
+            cracks_shear: world.state.cracks.shear,
+        };
+        *self = RowMean::default();
+        point
+    }
+}
+
 /// What [`DirectShear::advance`] stopped for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Event {
@@ -75,8 +111,7 @@ pub struct DirectShear {
     next_record: i64,
     shear_steps: u64,
     consolidation_steps: u64,
-    sum_force: [i64; 2],
-    sum_steps: i64,
+    row: RowMean,
     settle_tolerance: i64,
 }
 
@@ -102,8 +137,7 @@ impl DirectShear {
             next_record: 0,
             shear_steps: 0,
             consolidation_steps: 0,
-            sum_force: [0, 0],
-            sum_steps: 0,
+            row: RowMean::default(),
             settle_tolerance: convert::length(CONSOLIDATION_SETTLE_M).unwrap_or(1),
         })
     }
@@ -172,25 +206,10 @@ impl DirectShear {
             world.state.frame.shear_velocity = v;
             world.step(exec)?;
             self.shear_steps += 1;
-            let r = world.state.frame.reaction;
-            self.sum_force[0] = self.sum_force[0].wrapping_add(-r[0]);
-            self.sum_force[1] = self.sum_force[1].wrapping_add(r[1]);
-            self.sum_steps += 1;
-            let off = world.state.frame.offset;
-            let disp = off[0] - self.origin[0];
+            self.row.add(world);
+            let disp = world.state.frame.offset[0] - self.origin[0];
             if disp >= self.next_record {
-                let n = self.sum_steps.max(1);
-                let point = CurvePoint {
-                    step: world.state.step,
-                    shear_disp: disp,
-                    normal_disp: off[1] - self.origin[1],
-                    shear_force: self.sum_force[0] / n,
-                    normal_force: self.sum_force[1] / n,
-                    cracks_tensile: world.state.cracks.tensile,
-                    cracks_shear: world.state.cracks.shear,
-                };
-                self.sum_force = [0, 0];
-                self.sum_steps = 0;
+                let point = self.row.take(world, self.origin);
                 while self.next_record <= disp {
                     self.next_record += self.record_interval;
                 }
