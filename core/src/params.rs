@@ -50,6 +50,11 @@ pub struct MaterialParams {
     pub joint_shear_stiffness_pa_m: f64,
     /// Smooth-joint friction coefficient `mu_j` (Table 4: 0.3).
     pub joint_friction: f64,
+    /// Half-width of the stretch of profile a smooth joint takes its plane from, in
+    /// multiples of the contact radius `R = lambda min(R_A, R_B)`: the plane is the mean
+    /// of the profile over the contact's own width (see `contact::smooth_joint`).
+    /// 0 = the segment nearest to the contact (a point sample of the profile).
+    pub joint_plane_window: f64,
     /// Local non-viscous damping coefficient (PFC default 0.7; DESIGN.md section 3).
     pub damping: f64,
 }
@@ -75,6 +80,7 @@ impl Default for MaterialParams {
             joint_normal_stiffness_pa_m: 100e9,
             joint_shear_stiffness_pa_m: 100e9,
             joint_friction: 0.3,
+            joint_plane_window: 0.0,
             damping: 0.7,
         }
     }
@@ -375,6 +381,11 @@ impl RunParams {
             m.joint_friction.is_finite() && (0.0..=10.0).contains(&m.joint_friction),
             "material.joint_friction",
             "must be in [0, 10]",
+        )?;
+        check(
+            m.joint_plane_window.is_finite() && (0.0..=10.0).contains(&m.joint_plane_window),
+            "material.joint_plane_window",
+            "must be in [0, 10] contact radii",
         )?;
         check(
             m.damping.is_finite() && (0.0..1.0).contains(&m.damping),

@@ -139,6 +139,9 @@ pub struct Constants {
     /// gets stiffness `coef * min(R_A, R_B)`.
     pub joint_normal_coef: i64,
     pub joint_shear_coef: i64,
+    /// Half-width of a new joint's plane window per unit of min radius (2^16 fraction;
+    /// 0 = the nearest profile segment).
+    pub joint_plane_window: i64,
     /// Local damping coefficient (2^16 fraction).
     pub damping: i64,
     /// Neighbour-search margin (length units).
@@ -335,7 +338,9 @@ pub fn contact_step(
             // First step of touch: the plane is the profile segment nearest to where the
             // discs meet (a joint is only ever made when there is a profile).
             if let Some(prof) = profile {
-                j.normal = smooth_joint::plane_normal(prof, pa.pos, pb.pos);
+                let half_width = ((k.joint_plane_window as i128 * pa.radius.min(pb.radius) as i128)
+                    >> crate::units::FRACTION_SHIFT) as i64;
+                j.normal = smooth_joint::plane_normal(prof, pa.pos, pb.pos, half_width);
             }
         }
         let disp = |p: &Particle, k: usize| sub(p.pos[k], p.origin[k], Quantity::Length);
@@ -731,6 +736,10 @@ impl<S: Store> World<S> {
                         b.shear_capacity,
                     ] {
                         h.i64(v);
+                    }
+                    // Only with bond_fatigue on: the base DEM's hashes stay as they were.
+                    if !b.fatigue.at_rest() {
+                        h.i64(b.fatigue.peak as i64);
                     }
                 }
                 Model::Joint(j) => {

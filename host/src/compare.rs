@@ -54,9 +54,31 @@ pub struct TrendOut {
     pub correlation: f64,
 }
 
+/// The model a report scores.
+#[derive(Serialize)]
+#[serde(untagged)]
+pub enum ModelOut {
+    Rom(SavedRom),
+    Dem(DemOut),
+}
+
+/// The DEM as `--model dem` ran it.
+#[derive(Serialize)]
+pub struct DemOut {
+    pub kind: &'static str,
+    pub resolution: String,
+    pub seed: u64,
+    pub max_disp_mm: f64,
+    pub config: Option<String>,
+    /// Micro-effects switched on, each with its parameters.
+    pub effects: Vec<(String, String)>,
+    /// The DEM's own outcome of every test, in table order.
+    pub simulations: Vec<crate::dem_model::Prediction>,
+}
+
 #[derive(Serialize)]
 pub struct Report {
-    pub model: SavedRom,
+    pub model: ModelOut,
     pub model_source: String,
     pub model_description: String,
     pub data_file: String,
@@ -85,23 +107,111 @@ fn trend_out(t: &CovariateTrend) -> TrendOut {
     }
 }
 
-/// Builds the report (no output written).
-pub fn report(chosen: &Chosen, table: &crate::io::measurements::Table) -> Report {
+/// A model's predictions for a table, ready to be scored.
+pub struct Scored {
+    pub model: ModelOut,
+    /// For the ledger: `calibrated`, `rom:<file>`, `dem`, ...
+    pub source: String,
+    pub description: String,
+    /// For the ledger and the plot title: the effects, `+`-joined.
+    pub effects: String,
+    /// For the ledger: the parameters.
+    pub params: String,
+    /// (peak, residual strength) per row of the table.
+    pub predictions: Vec<(f64, f64)>,
+    pub trends: Vec<CovariateTrend>,
+}
+
+/// The ROM chosen by the options, on every row.
+pub fn rom_scored(chosen: &Chosen, table: &crate::io::measurements::Table) -> Scored {
     let rom = &chosen.rom;
+    let saved = rom.to_saved(None);
+    Scored {
+        source: chosen.source.clone(),
+        description: chosen.description.clone(),
+        effects: effects_key(&rom.spec),
+        params: params_key(&saved),
+        model: ModelOut::Rom(saved),
+        predictions: table
+            .rows
+            .iter()
+            .map(|r| {
+                let p = predict(&rom.spec, &rom.params, &r.observation.condition);
+                (p.peak_mpa, p.residual_mpa)
+            })
+            .collect(),
+        trends: trends(rom, table),
+    }
+}
+
+/// The DEM (`--model dem`) run on every row.
+pub fn dem_scored(
+    args: &ModelArgs,
+    table: &crate::io::measurements::Table,
+) -> anyhow::Result<Scored> {
+    let names = crate::model_choice::effect_names(args.effects.as_deref());
+    let model = args.dem.model(&names)?;
+    let bar = crate::shear::progress_bar(0, "simulations");
+    bar.set_message("compare --model dem");
+    let sims = crate::dem_model::predict_table(&model, table, &bar)?;
+    bar.finish_and_clear();
+    let residuals: Vec<f64> = table
+        .rows
+        .iter()
+        .zip(&sims)
+        .map(|(r, p)| r.observation.peak_mpa - p.peak_mpa)
+        .collect();
+    let effects: Vec<(String, String)> = model
+        .effects
+        .iter()
+        .map(|e| (e.clone(), crate::dem_model::effect_params(&model.base, e)))
+        .collect();
+    let params = effects
+        .iter()
+        .map(|(e, p)| format!("{e}: {p}"))
+        .chain(std::iter::once(format!(
+            "{}; seed {}; {} mm; strength_scatter {}",
+            model.resolution,
+            model.base.specimen.seed,
+            model.base.loading.max_disp_m * 1e3,
+            crate::dem_model::effect_params(&model.base, "strength_scatter")
+        )))
+        .collect::<Vec<_>>()
+        .join("; ");
+    Ok(Scored {
+        source: model.key(),
+        description: format!("{}, run on every test", model.describe()),
+        effects: model.key(),
+        params,
+        predictions: sims.iter().map(|p| (p.peak_mpa, p.residual_mpa)).collect(),
+        // The DEM reads all four condition columns.
+        trends: crate::model_choice::trends_of(&residuals, |_| true, table),
+        model: ModelOut::Dem(DemOut {
+            kind: "dem",
+            resolution: model.resolution.clone(),
+            seed: model.base.specimen.seed,
+            max_disp_mm: model.base.loading.max_disp_m * 1e3,
+            config: model.config.as_ref().map(|c| c.display().to_string()),
+            effects,
+            simulations: sims,
+        }),
+    })
+}
+
+/// Builds the report (no output written).
+pub fn report(scored: Scored, table: &crate::io::measurements::Table) -> Report {
     let tests: Vec<TestRow> = table
         .rows
         .iter()
-        .map(|r| {
-            let p = predict(&rom.spec, &rom.params, &r.observation.condition);
-            TestRow {
-                test_id: r.test_id.clone(),
-                line: r.line,
-                measured_mpa: r.observation.peak_mpa,
-                predicted_mpa: p.peak_mpa,
-                residual_mpa: r.observation.peak_mpa - p.peak_mpa,
-                measured_residual_strength_mpa: r.observation.residual_mpa,
-                predicted_residual_strength_mpa: p.residual_mpa,
-            }
+        .zip(&scored.predictions)
+        .map(|(r, &(peak, residual))| TestRow {
+            test_id: r.test_id.clone(),
+            line: r.line,
+            measured_mpa: r.observation.peak_mpa,
+            predicted_mpa: peak,
+            residual_mpa: r.observation.peak_mpa - peak,
+            measured_residual_strength_mpa: r.observation.residual_mpa,
+            predicted_residual_strength_mpa: residual,
         })
         .collect();
     let peak = errors(tests.iter().map(|t| (t.measured_mpa, t.predicted_mpa)));
@@ -123,9 +233,9 @@ pub fn report(chosen: &Chosen, table: &crate::io::measurements::Table) -> Report
         .map(|&i| tests[i].clone())
         .collect();
     Report {
-        model: rom.to_saved(None),
-        model_source: chosen.source.clone(),
-        model_description: chosen.description.clone(),
+        model: scored.model,
+        model_source: scored.source,
+        model_description: scored.description,
         data_file: table.path.display().to_string(),
         data_hash: table.hash.clone(),
         rows: tests.len(),
@@ -133,7 +243,7 @@ pub fn report(chosen: &Chosen, table: &crate::io::measurements::Table) -> Report
         mape_pct: peak.mape_pct,
         residual_strength_rmse_mpa: (res.count > 0).then_some(res.rmse_mpa),
         worst,
-        trends: trends(rom, table).iter().map(trend_out).collect(),
+        trends: scored.trends.iter().map(trend_out).collect(),
         text_columns: table.text_columns.clone(),
         tests,
         ledger: String::new(),
@@ -153,7 +263,14 @@ pub fn params_key(saved: &SavedRom) -> String {
 
 fn print_text(r: &Report) {
     println!("model: {}", r.model_description);
-    print!("{}", r.model.params_table());
+    match &r.model {
+        ModelOut::Rom(saved) => print!("{}", saved.params_table()),
+        ModelOut::Dem(dem) => {
+            for (e, p) in &dem.effects {
+                println!("  {e}: {p}");
+            }
+        }
+    }
     println!();
     println!(
         "{:<10} {:>9} {:>10} {:>10} {:>9}",
@@ -218,8 +335,14 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         None => None,
     };
     let table = args.model.table()?;
-    let chosen = args.model.choose(&table)?;
-    let mut r = report(&chosen, &table);
+    let scored = if args.model.is_dem() {
+        dem_scored(&args.model, &table)?
+    } else {
+        args.model.refuse_dem_options()?;
+        rom_scored(&args.model.choose(&table)?, &table)
+    };
+    let (effects, params) = (scored.effects.clone(), scored.params.clone());
+    let mut r = report(scored, &table);
 
     if let Some(out) = &out {
         out.create()?;
@@ -230,7 +353,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
             .collect();
         let hi = parity.iter().map(|p| p.0.max(p.1)).fold(0.0, f64::max);
         let svg = plot::scatter(
-            &format!("parity: {}", effects_key(&chosen.rom.spec)),
+            &format!("parity: {effects}"),
             "measured peak strength (MPa)",
             "predicted peak strength (MPa)",
             &parity,
@@ -318,8 +441,8 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
             data_file: r.data_file.clone(),
             data_hash: r.data_hash.clone(),
             model: r.model_source.clone(),
-            effects: effects_key(&chosen.rom.spec),
-            params: params_key(&r.model),
+            effects,
+            params,
             rows: r.rows,
             rmse_mpa: r.rmse_mpa,
             mape_pct: r.mape_pct,

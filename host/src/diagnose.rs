@@ -41,6 +41,22 @@ pub struct CandidateOut {
     /// Rank by cross-validated RMSE (1 = best); the list itself is ordered by AICc.
     pub cv_rank: usize,
     pub mechanism: String,
+    /// The parameter fitted by search (DEM micro-effects only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fitted: Option<FittedOut>,
+}
+
+/// A DEM micro-effect's parameter as its search fitted it.
+#[derive(Serialize, Clone, Debug)]
+pub struct FittedOut {
+    /// The config key.
+    pub param: String,
+    pub unit: String,
+    pub value: f64,
+    /// The value as the config spells it (a number, or a distribution's name).
+    pub label: String,
+    /// Every value tried, in order of value.
+    pub tried: Vec<crate::dem_model::search::Tried>,
 }
 
 #[derive(Serialize)]
@@ -169,6 +185,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> Result<Report, UsageError> {
             delta_ic: c.delta_ic,
             significant: c.significant,
             mechanism: CATALOGUE[c.effect].mechanism().into(),
+            fitted: None,
         })
         .collect();
     let explanation = match v.kind {
@@ -231,21 +248,31 @@ pub fn report(args: &ModelArgs, table: &Table) -> Result<Report, UsageError> {
             covariate: v.covariate.map(|i| trends[i].name.clone()),
             explanation,
         },
-        trends: trends
-            .iter()
-            .map(|t| TrendOut {
-                covariate: t.name.clone(),
-                in_model: t.in_model,
-                slope_mpa_per_unit: t.trend.slope,
-                p_value: t.trend.p_value,
-            })
-            .collect(),
+        trends: trend_outs(&trends),
     })
+}
+
+/// The trends as reported.
+pub fn trend_outs(trends: &[crate::model_choice::CovariateTrend]) -> Vec<TrendOut> {
+    trends
+        .iter()
+        .map(|t| TrendOut {
+            covariate: t.name.clone(),
+            in_model: t.in_model,
+            slope_mpa_per_unit: t.trend.slope,
+            p_value: t.trend.p_value,
+        })
+        .collect()
 }
 
 pub fn run(args: &DiagnoseArgs) -> anyhow::Result<()> {
     let table = args.model.table()?;
-    let r = report(&args.model, &table)?;
+    let r = if args.model.is_dem() {
+        crate::dem_model::search::report(&args.model, &table)?
+    } else {
+        args.model.refuse_dem_options()?;
+        report(&args.model, &table)?
+    };
     if args.model.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(());
@@ -262,17 +289,46 @@ pub fn run(args: &DiagnoseArgs) -> anyhow::Result<()> {
     );
     for c in &r.candidates {
         println!(
-            "{:<28} {:>9.3} {:>9.3} {:>9.1} {:>8}  {}",
+            "{:<28} {:>9.3} {:>9.3} {:>9.1} {:>8}  {}{}",
             c.effect,
             c.rmse_mpa,
             c.cv_rmse_mpa,
             c.delta_ic,
             c.cv_rank,
-            if c.significant { "yes" } else { "no" }
+            if c.significant { "yes" } else { "no" },
+            c.fitted.as_ref().map_or(String::new(), |f| format!(
+                "  (fitted {} = {})",
+                f.param, f.label
+            ))
         );
     }
     println!();
     println!("verdict: {}", r.verdict.explanation);
+    if args.model.is_dem() {
+        let fitted = r
+            .candidates
+            .iter()
+            .find(|c| Some(&c.effect) == r.verdict.effect.as_ref())
+            .and_then(|c| c.fitted.as_ref());
+        if let (Some(e), Some(f)) = (&r.verdict.effect, fitted) {
+            let (section, key) = f.param.rsplit_once('.').unwrap_or(("effects", &f.param));
+            let value = if f.label.parse::<f64>().is_ok() {
+                f.label.clone()
+            } else {
+                format!("\"{}\"", f.label)
+            };
+            let mut list = r.model.effects.clone();
+            if e != "strength_scatter" {
+                list.push(e.clone());
+            }
+            println!(
+                "next: put `[{section}] {key} = {value}` in the config and run\n  rockjoint compare --measurements {} --model dem{} --config CONFIG.toml",
+                args.model.measurements.display(),
+                if list.is_empty() { String::new() } else { format!(" --effects {}", list.join(",")) }
+            );
+        }
+        return Ok(());
+    }
     if let Some(e) = &r.verdict.effect {
         let mut list = r.model.effects.clone();
         list.push(e.clone());

@@ -14,6 +14,7 @@
 
 pub mod compare;
 pub mod cyclic;
+pub mod dem_model;
 pub mod diagnose;
 pub mod effects;
 pub mod exec;
@@ -23,6 +24,7 @@ pub mod ledger;
 pub mod model_choice;
 pub mod paper;
 pub mod predict;
+pub mod series;
 pub mod shear;
 pub mod sim;
 pub mod store;

@@ -18,16 +18,18 @@ use rockjoint_core::rom::{ModelSpec, Params};
 use std::path::PathBuf;
 
 /// Options naming the model and the data.
-#[derive(Args, Debug, Clone)]
+#[derive(Args, Debug, Clone, Default)]
 pub struct ModelArgs {
     /// Strength table (CSV, DESIGN.md section 5).
     #[arg(long, value_name = "FILE.csv")]
     pub measurements: PathBuf,
-    /// Effects added to the baseline (comma-separated; see `rockjoint effects`).
+    /// Effects added to the baseline (comma-separated; see `rockjoint effects`); with
+    /// --model dem, DEM micro-effects (bond_fatigue, joint_dilation).
     #[arg(long, value_name = "A,B")]
     pub effects: Option<String>,
-    /// A ROM saved by `rockjoint fit` (used as it is unless --calibrate).
-    #[arg(long, value_name = "rom.json")]
+    /// A ROM saved by `rockjoint fit` (used as it is unless --calibrate), or `dem`: the
+    /// DEM itself runs every test of the table.
+    #[arg(long, value_name = "rom.json|dem")]
     pub model: Option<PathBuf>,
     /// Refit the --model's parameters to the measurements.
     #[arg(long)]
@@ -35,6 +37,9 @@ pub struct ModelArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Options of `--model dem`.
+    #[command(flatten)]
+    pub dem: crate::dem_model::DemArgs,
 }
 
 /// The model chosen, with its parameters for this data.
@@ -71,6 +76,21 @@ pub fn calibrate(spec: &ModelSpec, start: &Params, table: &Table) -> Result<FitR
 }
 
 impl ModelArgs {
+    /// `--model dem`: the DEM is the model (a file named `dem` is `./dem`).
+    pub fn is_dem(&self) -> bool {
+        self.model.as_deref() == Some(std::path::Path::new(crate::dem_model::DEM))
+    }
+
+    /// The DEM's options are errors with a ROM.
+    pub fn refuse_dem_options(&self) -> Result<(), UsageError> {
+        match self.dem.first_given() {
+            Some(flag) => Err(UsageError(format!(
+                "{flag}: an option of --model dem (the ROM runs no simulation)"
+            ))),
+            None => Ok(()),
+        }
+    }
+
     pub fn table(&self) -> Result<Table, UsageError> {
         Table::read(&self.measurements)
     }
@@ -196,10 +216,15 @@ pub fn residuals(rom: &Rom, table: &Table) -> Vec<f64> {
         .collect()
 }
 
-/// Trends of the peak residuals against the four condition columns and every numeric
-/// extra column.
+/// Trends of the peak residuals of `rom` against the four condition columns and every
+/// numeric extra column.
 pub fn trends(rom: &Rom, table: &Table) -> Vec<CovariateTrend> {
-    let e = residuals(rom, table);
+    trends_of(&residuals(rom, table), |c| reads(&rom.spec, c), table)
+}
+
+/// Trends of the peak residuals `e` (one per row) against the four condition columns and
+/// every numeric extra column; `in_model` says which columns the model reads.
+pub fn trends_of(e: &[f64], in_model: impl Fn(&str) -> bool, table: &Table) -> Vec<CovariateTrend> {
     let conditions: [(&str, fn(&crate::io::measurements::Row) -> f64); 4] = [
         ("angle_deg", |r| r.observation.condition.angle_deg),
         ("normal_stress_mpa", |r| {
@@ -212,8 +237,8 @@ pub fn trends(rom: &Rom, table: &Table) -> Vec<CovariateTrend> {
         .iter()
         .map(|(name, f)| CovariateTrend {
             name: name.to_string(),
-            in_model: reads(&rom.spec, name),
-            trend: trend(table.rows.iter().zip(&e).map(|(r, &e)| (f(r), e))),
+            in_model: in_model(name),
+            trend: trend(table.rows.iter().zip(e).map(|(r, &e)| (f(r), e))),
         })
         .collect();
     for c in &table.covariates {

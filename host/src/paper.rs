@@ -17,9 +17,10 @@
 //! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
 //! `runs/<name>/curve.csv` into `--out`.
 
-use crate::cyclic::{CyclicResult, CyclicRun, Stop};
+use crate::cyclic::CyclicResult;
 use crate::io::output::OutputDir;
 use crate::io::plot::{self, Panel, Series};
+use crate::series;
 use crate::shear::{self, SpecimenArgs};
 use crate::sim::build_specimen;
 use crate::UsageError;
@@ -242,46 +243,27 @@ fn run_case<'s>(
         cycles: cycles[0],
         lower_bound: LowerBound::Zero,
     };
-    let mut chain = pristine;
-    let mut run = CyclicRun::new(p, &spec_c, chain.assembly.timestep_s)?;
-    for (k, &n) in cycles.iter().enumerate() {
-        if k > 0 {
-            run.protocol.extend_cycles(n, &chain.world)?;
+    let (case, params, done) = (c.clone(), *p, done.clone());
+    let on_result = move |k: usize, n: u32, result: &CyclicResult| {
+        let row = cyclic_row(&case, n, result);
+        let curve = match &result.run.error {
+            // A failed chain: one report for each count it did not reach, no curve.
+            Some(_) if result.cycles.len() < n as usize => Vec::new(),
+            _ => shear::curve_csv(&result.run.curve, &params).unwrap_or_default(),
+        };
+        let file = RunFile {
+            name: format!(
+                "cyclic-{}deg-{}mpa-N{n}",
+                case.angle_deg, case.normal_stress_mpa
+            ),
+            curve,
+        };
+        if let Ok(mut s) = sink.lock() {
+            s.push((k, row, file));
         }
-        let stop = run.drive(&mut chain.world, &Serial, true, |_, _| {});
-        if stop != Stop::CyclingDone {
-            // The chain failed: report it for this and every longer series.
-            let mut world = chain.world.clone();
-            let result = run.clone().finish(&mut world, p, stop);
-            for &m in &cycles[k..] {
-                let row = cyclic_row(c, m, &result);
-                let file = RunFile {
-                    name: format!("cyclic-{}deg-{}mpa-N{m}", c.angle_deg, c.normal_stress_mpa),
-                    curve: Vec::new(),
-                };
-                sink.lock()
-                    .map_err(|_| anyhow::anyhow!("a worker panicked"))?
-                    .push((k, row, file));
-                done.inc(1);
-            }
-            break;
-        }
-        let (mut branch, mut branch_run) = (chain.clone(), run.clone());
-        let (c, p, done) = (c.clone(), *p, done.clone());
-        scope.spawn(move |_| {
-            let stop = branch_run.drive(&mut branch.world, &Serial, false, |_, _| {});
-            let result = branch_run.finish(&mut branch.world, &p, stop);
-            let row = cyclic_row(&c, n, &result);
-            let file = RunFile {
-                name: format!("cyclic-{}deg-{}mpa-N{n}", c.angle_deg, c.normal_stress_mpa),
-                curve: shear::curve_csv(&result.run.curve, &p).unwrap_or_default(),
-            };
-            if let Ok(mut s) = sink.lock() {
-                s.push((k, row, file));
-            }
-            done.inc(1);
-        });
-    }
+        done.inc(1);
+    };
+    series::grow_chain(pristine, p, &spec_c, cycles, scope, on_result)?;
     Ok((direct, file, particles))
 }
 

@@ -63,3 +63,20 @@ fn generate(
     }
     Ok(report)
 }
+
+/// Generates (or checks in the cache) the packing of every parameter set, one at a time
+/// and each in parallel inside: runs that share a packing then read it from the cache
+/// instead of generating it side by side.
+pub fn warm_packings<'a>(
+    params: impl IntoIterator<Item = &'a RunParams>,
+    exec: &Rayon,
+    cache: &PackingCache,
+) -> anyhow::Result<()> {
+    let mut seen = std::collections::BTreeSet::new();
+    for p in params {
+        if seen.insert(crate::io::packing_cache::key(p)) {
+            exec.install(|| build_specimen(p, exec, Some(cache)))?;
+        }
+    }
+    Ok(())
+}

@@ -19,7 +19,7 @@ use crate::io::output::{write_atomic, OutputDir};
 use crate::io::packing_cache::PackingCache;
 use crate::io::plan::{Condition, Plan};
 use crate::shear::{self, parse_resolution};
-use crate::sim::build_specimen;
+use crate::sim::{build_specimen, warm_packings};
 use crate::UsageError;
 use clap::{Args, Subcommand};
 use rockjoint_core::exec::Serial;
@@ -267,16 +267,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let bar = shear::progress_bar((directs_todo.len() + todo.len()) as u64, "runs");
     bar.set_message("sweep");
 
-    // Packings first, one at a time (each in parallel inside): runs that share one then
-    // read it from the cache instead of generating it side by side.
-    let warm = Rayon::new(args.threads.unwrap_or(0))?;
-    let mut seen = std::collections::BTreeSet::new();
-    for (_, c) in &directs_todo {
-        let p = params(&base, c)?;
-        if seen.insert(crate::io::packing_cache::key(&p)) {
-            warm.install(|| build_specimen(&p, &warm, Some(&cache)))?;
-        }
-    }
+    let warm: Vec<RunParams> = directs_todo
+        .iter()
+        .map(|(_, c)| params(&base, c))
+        .collect::<Result<_, _>>()?;
+    warm_packings(&warm, &Rayon::new(args.threads.unwrap_or(0))?, &cache)?;
 
     let errors = Mutex::new(Vec::<String>::new());
     // Phase 1: the direct test of every specimen.

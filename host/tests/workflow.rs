@@ -338,3 +338,95 @@ fn bad_tables_name_file_line_and_column() {
     // Nothing was written next to the bad tables: no ledger line for a refused compare.
     assert!(!dir.join("rockjoint-ledger.csv").exists());
 }
+
+#[test]
+fn dem_model_runs_the_table_and_refuses_rows_it_cannot_run() {
+    let dir = scratch("dem-model");
+    let header = "test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa\n";
+    let write = |name: &str, body: &str| {
+        let f = dir.join(name);
+        std::fs::write(&f, format!("{header}{body}")).unwrap();
+        f.display().to_string()
+    };
+    let half = write("half.csv", "a,30,2,0,0,4\nb,30,2,0.5,2.5,4\n");
+    fails_with(
+        &["compare", "--measurements", &half, "--model", "dem"],
+        "half.csv:3: cycles: a whole number",
+    );
+    let no_amp = write("noamp.csv", "a,30,2,0,3,4\n");
+    fails_with(
+        &["diagnose", "--measurements", &no_amp, "--model", "dem"],
+        "noamp.csv:2: amplitude",
+    );
+    let good = write("good.csv", "a,30,2,0,0,4.5\nb,30,2,0.5,1,4.2\n");
+    fails_with(
+        &["compare", "--measurements", &good, "--resolution", "coarse"],
+        "--resolution: an option of --model dem",
+    );
+    fails_with(
+        &[
+            "compare",
+            "--measurements",
+            &good,
+            "--model",
+            "dem",
+            "--effects",
+            "moisture",
+        ],
+        "--effects: unknown DEM effect `moisture`",
+    );
+    fails_with(
+        &[
+            "compare",
+            "--measurements",
+            &good,
+            "--model",
+            "dem",
+            "--max-disp-mm",
+            "-1",
+        ],
+        "--max-disp-mm",
+    );
+
+    // A direct and a one-cycle test, sheared 0.3 mm: the DEM's own numbers, in the ledger.
+    let ledger = dir.join("ledger.csv");
+    let cache = Path::new(TMP).join("cli-cache").display().to_string();
+    let run = |threads: &str| {
+        json(&ok(&[
+            "compare",
+            "--measurements",
+            &good,
+            "--model",
+            "dem",
+            "--max-disp-mm",
+            "0.3",
+            "--threads",
+            threads,
+            "--cache-dir",
+            &cache,
+            "--json",
+            "--ledger",
+            ledger.to_str().unwrap(),
+        ]))
+    };
+    let r = run("2");
+    assert_eq!(r["model"]["kind"], "dem");
+    assert_eq!(r["model_source"], "dem");
+    let sims = r["model"]["simulations"].as_array().expect("simulations");
+    assert_eq!(sims.len(), 2);
+    for (t, s) in r["tests"].as_array().unwrap().iter().zip(sims) {
+        let p = s["peak_mpa"].as_f64().unwrap();
+        assert!(p > 0.5 && p < 20.0, "{s}");
+        assert_eq!(t["predicted_mpa"].as_f64(), Some(p));
+    }
+    // The cyclic test is bounded by the direct peak: cycled at half of it, then sheared on.
+    assert_ne!(sims[0]["state_hash"], sims[1]["state_hash"]);
+    // Deterministic whatever the thread count.
+    assert_eq!(run("1")["model"]["simulations"], r["model"]["simulations"]);
+    let lines = std::fs::read_to_string(&ledger).unwrap();
+    assert_eq!(
+        lines.lines().filter(|l| l.contains(",dem,")).count(),
+        2,
+        "{lines}"
+    );
+}

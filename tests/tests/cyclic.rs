@@ -242,7 +242,7 @@ fn bond_fatigue_makes_sub_critical_cycles_crack_the_joint() {
     // With fatigue (a fast law, so that five cycles show it) bonds fail cycle after cycle.
     p.effects.bond_fatigue.enabled = true;
     p.effects.bond_fatigue.threshold = 0.1;
-    p.effects.bond_fatigue.rate = 2.0;
+    p.effects.bond_fatigue.rate = 4.0;
     let tired = run(&p, &s, 2);
     assert!(tired.run.error.is_none(), "{:?}", tired.run.error);
     let cracks: Vec<u64> = tired

@@ -187,6 +187,7 @@ fn diagnose_command_reads_the_table_and_names_effect_or_column() {
         model: None,
         calibrate: false,
         json: true,
+        dem: Default::default(),
     };
     for (hidden, kind, effect, covariate) in [
         (

@@ -21,7 +21,7 @@
 //! Both criteria are evaluated in force units: `sigma_max A = -F_n + |M| (3/R)` is
 //! compared with `sigma_c A`, so no division happens in the loop.
 
-use super::bond_fatigue::BondFatigue;
+use super::bond_fatigue::{BondFatigue, CycleCounter};
 use super::{BreakKind, Kinematics};
 use crate::units::{
     Checked, Narrowing, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
@@ -49,6 +49,8 @@ pub struct BondState {
     pub shear_capacity: i64,
     /// `3/R` converting |M| to an equivalent normal force: `F = |M| q >> 32`.
     pub moment_to_force: i64,
+    /// Load cycles of the micro-effect `bond_fatigue` (at rest in the base DEM).
+    pub fatigue: CycleCounter,
 }
 
 /// Shift of `moment_to_force`.
@@ -101,6 +103,7 @@ impl BondState {
             tensile_capacity: cap(s.tensile_strength_pa)?,
             shear_capacity: cap(s.shear_strength_pa)?,
             moment_to_force: crate::units::convert::scaled(q, 0)?,
+            fatigue: CycleCounter::default(),
         })
     }
 
@@ -128,17 +131,14 @@ impl BondState {
     }
 
     /// [`Self::update`] with the products narrowed by `N` (see [`crate::units::Narrowing`]).
-    /// With `fatigue` on, the strengths degrade while the loads rise above its threshold
-    /// ([`super::bond_fatigue`]) before the break test.
+    /// With `fatigue` on, a completed load cycle costs strength ([`super::bond_fatigue`])
+    /// before the break test.
     #[inline(always)]
     pub fn update_with<N: Narrowing>(
         &mut self,
         kin: &Kinematics,
         fatigue: &BondFatigue,
     ) -> Result<Option<BreakKind>, Overflow> {
-        let before = fatigue
-            .is_on()
-            .then(|| (self.tensile_load(), self.shear_load()));
         let d_fn = N::mul_shift(
             self.normal_stiffness,
             kin.d_normal,
@@ -164,10 +164,13 @@ impl BondState {
             .moment
             .checked_sub(d_m)
             .ok_or(Overflow(Quantity::Moment))?;
-        if let Some((tensile, shear)) = before {
-            self.tensile_capacity =
-                fatigue.degrade(self.tensile_capacity, tensile, self.tensile_load());
-            self.shear_capacity = fatigue.degrade(self.shear_capacity, shear, self.shear_load());
+        if fatigue.is_on() {
+            let load = [self.tensile_load(), self.shear_load()];
+            [self.tensile_capacity, self.shear_capacity] = fatigue.step(
+                &mut self.fatigue,
+                [self.tensile_capacity, self.shear_capacity],
+                load,
+            );
         }
         if self.tensile_load() >= self.tensile_capacity {
             return Ok(Some(BreakKind::Tensile));

@@ -73,11 +73,13 @@ const K_SHIFT: u32 = LENGTH_SHIFT - FORCE_SHIFT;
 /// The joint normal of a contact whose discs are not touching: no plane yet.
 pub const UNASSIGNED: [i64; 2] = [0, 0];
 
-/// Normal of the profile segment nearest to the midpoint of two centres (lower to upper).
-pub fn plane_normal(profile: &JointProfile, a: [i64; 2], b: [i64; 2]) -> [i64; 2] {
+/// The joint plane of two discs meeting (lower to upper normal): the profile's mean
+/// normal over `half_width` either side of the point nearest to the midpoint of the
+/// centres; with `half_width = 0`, the nearest segment's normal.
+pub fn plane_normal(profile: &JointProfile, a: [i64; 2], b: [i64; 2], half_width: i64) -> [i64; 2] {
     // Half-differences: no overflow for any two positions.
     let mid = [a[0] / 2 + b[0] / 2, a[1] / 2 + b[1] / 2];
-    profile.nearest(mid).1
+    profile.mean_normal(mid, half_width)
 }
 
 impl JointState {

@@ -50,9 +50,15 @@ pub struct Diagnosis {
 
 /// The corrected Akaike information criterion of a fit.
 pub fn aicc(fit: &FitReport) -> f64 {
-    let n = fit.points as f64;
-    let k = fit.free_params as f64 + 1.0;
-    let rss = fit.rss.max(f64::MIN_POSITIVE * n);
+    aicc_of(fit.points, fit.free_params, fit.rss)
+}
+
+/// AICc of any model fitted to `points` data points with `free_params` parameters and
+/// residual sum of squares `rss` (also used for the DEM's micro-effects).
+pub fn aicc_of(points: usize, free_params: usize, rss: f64) -> f64 {
+    let n = points as f64;
+    let k = free_params as f64 + 1.0;
+    let rss = rss.max(f64::MIN_POSITIVE * n);
     let correction = if n - k - 1.0 > 0.0 {
         2.0 * k * (k + 1.0) / (n - k - 1.0)
     } else {

@@ -49,7 +49,25 @@ pub struct Verdict {
 
 /// True when a candidate is supported by both criteria.
 pub fn supports(model: &Evaluated, candidate: &Evaluated, delta_ic: f64) -> bool {
-    delta_ic < -SIGNIFICANT_DELTA_IC && candidate.cv_rmse_mpa < model.cv_rmse_mpa
+    significant(delta_ic, candidate.cv_rmse_mpa, model.cv_rmse_mpa)
+}
+
+/// Rule 1 on plain numbers: AICc lower by more than [`SIGNIFICANT_DELTA_IC`] and a lower
+/// cross-validated error.
+pub fn significant(delta_ic: f64, candidate_cv_rmse: f64, model_cv_rmse: f64) -> bool {
+    delta_ic < -SIGNIFICANT_DELTA_IC && candidate_cv_rmse < model_cv_rmse
+}
+
+/// Rule 2: the covariate whose trend is significant after the Bonferroni correction, the
+/// smallest p-value first (index into `trends`).
+pub fn strongest_trend(trends: &[Trend]) -> Option<usize> {
+    let alpha = TREND_ALPHA / trends.len().max(1) as f64;
+    trends
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t.p_value < alpha)
+        .min_by(|a, b| a.1.p_value.total_cmp(&b.1.p_value).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| i)
 }
 
 /// The verdict from a diagnosis and the trends of the current model's residuals against
@@ -62,14 +80,8 @@ pub fn verdict(d: &Diagnosis, trends: &[Trend]) -> Verdict {
             covariate: None,
         };
     }
-    let alpha = TREND_ALPHA / trends.len().max(1) as f64;
-    let strongest = trends
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| t.p_value < alpha)
-        .min_by(|a, b| a.1.p_value.total_cmp(&b.1.p_value).then(a.0.cmp(&b.0)));
-    match strongest {
-        Some((i, _)) => Verdict {
+    match strongest_trend(trends) {
+        Some(i) => Verdict {
             kind: VerdictKind::UnexplainedStructure,
             effect: None,
             covariate: Some(i),

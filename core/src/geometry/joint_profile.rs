@@ -168,12 +168,12 @@ impl JointProfile {
         crossings % 2 == 0
     }
 
-    /// Distance from the point to the profile (length units) and the upward unit normal
-    /// of the nearest segment (unit-vector scale).
-    pub fn nearest(&self, p: [i64; 2]) -> (i64, [i64; 2]) {
-        let (px, _) = self.reduce(p[0]);
+    /// The foot of the perpendicular from `p` on the nearest segment: squared distance,
+    /// segment index, the period shift of that segment and the foot point.
+    fn foot(&self, p: [i64; 2]) -> Option<(u128, usize, i64, [i128; 2])> {
+        let (px, base) = self.reduce(p[0]);
         let py = p[1];
-        let mut best: Option<(u128, [i64; 2])> = None;
+        let mut best: Option<(u128, usize, i64, [i128; 2])> = None;
         for shift in [-self.period, 0, self.period] {
             for (k, w) in self.vertices.windows(2).enumerate() {
                 let (ax, ay) = ((w[0][0] + shift) as i128, w[0][1] as i128);
@@ -195,16 +195,98 @@ impl JointProfile {
                 };
                 let (dx, dy) = (px as i128 - fx, py as i128 - fy);
                 let d2 = (dx * dx + dy * dy) as u128;
-                if best.is_none_or(|(b, _)| d2 < b) {
-                    best = Some((d2, self.normals[k]));
+                if best.is_none_or(|(b, ..)| d2 < b) {
+                    best = Some((d2, k, shift + base, [fx + base as i128, fy]));
                 }
             }
         }
-        match best {
-            Some((d2, n)) => (isqrt_u128(d2) as i64, n),
+        best
+    }
+
+    /// Distance from the point to the profile (length units) and the upward unit normal
+    /// of the nearest segment (unit-vector scale).
+    pub fn nearest(&self, p: [i64; 2]) -> (i64, [i64; 2]) {
+        match self.foot(p) {
+            Some((d2, k, ..)) => (isqrt_u128(d2) as i64, self.normals[k]),
             // A profile always has at least one segment (two vertices are pushed above).
             None => (0, [0, 1 << UNIT_SHIFT]),
         }
+    }
+
+    /// The point reached from `from` on segment `k` (shifted by `shift`) by walking
+    /// `distance` along the profile, forwards or backwards, across period boundaries.
+    fn walk(
+        &self,
+        mut k: usize,
+        mut shift: i64,
+        from: [i128; 2],
+        distance: i128,
+        forward: bool,
+    ) -> [i128; 2] {
+        let n = self.segments();
+        let vertex = |k: usize, shift: i64| -> [i128; 2] {
+            let v = self.vertices[k];
+            [(v[0] + shift) as i128, v[1] as i128]
+        };
+        let (mut at, mut left) = (from, distance);
+        // At most a few periods: the window is a few particle radii, a period 40 mm.
+        for _ in 0..4 * n.max(1) {
+            let to = if forward {
+                vertex(k + 1, shift)
+            } else {
+                vertex(k, shift)
+            };
+            let (ex, ey) = (to[0] - at[0], to[1] - at[1]);
+            let len = isqrt_u128((ex * ex + ey * ey) as u128) as i128;
+            if len >= left {
+                return if len == 0 {
+                    at
+                } else {
+                    [at[0] + ex * left / len, at[1] + ey * left / len]
+                };
+            }
+            left -= len;
+            at = to;
+            if forward {
+                k += 1;
+                if k == n {
+                    k = 0;
+                    shift += self.period;
+                }
+            } else if k == 0 {
+                k = n - 1;
+                shift -= self.period;
+            } else {
+                k -= 1;
+            }
+        }
+        at
+    }
+
+    /// Upward unit normal (unit-vector scale) of the profile averaged over `half_width`
+    /// (length units) of its length on either side of the point nearest to `p`: the
+    /// normal of the chord between the two ends of that stretch, which is the
+    /// length-weighted mean of the segment normals. `half_width = 0` is [`Self::nearest`]'s
+    /// normal.
+    pub fn mean_normal(&self, p: [i64; 2], half_width: i64) -> [i64; 2] {
+        let Some((_, k, shift, foot)) = self.foot(p) else {
+            return [0, 1 << UNIT_SHIFT];
+        };
+        if half_width <= 0 {
+            return self.normals[k];
+        }
+        let ahead = self.walk(k, shift, foot, half_width as i128, true);
+        let behind = self.walk(k, shift, foot, half_width as i128, false);
+        let (cx, cy) = (ahead[0] - behind[0], ahead[1] - behind[1]);
+        let len = isqrt_u128((cx * cx + cy * cy) as u128) as i128;
+        if len == 0 {
+            return self.normals[k];
+        }
+        // The chord runs in +x along the profile; its upward normal is (-c_y, c_x).
+        [
+            ((-cy << UNIT_SHIFT) / len) as i64,
+            ((cx << UNIT_SHIFT) / len) as i64,
+        ]
     }
 }
 
@@ -249,6 +331,41 @@ mod tests {
         // Point 1 mm above the 45 deg slope at its midpoint: distance 1/sqrt2 mm.
         assert!((length_m(d) - 1e-3 / libm::sqrt(2.0)).abs() < 1e-9);
         assert!(n[0] < 0 && n[1] > 0, "upward normal of a rising slope");
+    }
+
+    #[test]
+    fn mean_normal_averages_the_teeth_out_over_a_tooth_and_keeps_them_over_a_point() {
+        let (teeth, plain) = (
+            JointProfile::new(&spec(30.0, 5)).unwrap(),
+            JointProfile::new(&spec(30.0, 0)).unwrap(),
+        );
+        let angle = |n: [i64; 2]| libm::atan2(-(n[0] as f64), n[1] as f64).to_degrees();
+        let ls_mm = 20.0 / libm::cos(30f64.to_radians()) / 5.0;
+        // Points along the rising slope (23.1 mm long), 0.2 mm above it, a tooth away
+        // from its ends.
+        for i in 0..14 {
+            let s_mm = 5.0 + i as f64;
+            let (c, sn) = (libm::cos(30f64.to_radians()), libm::sin(30f64.to_radians()));
+            let trough_mm = 60.0 - 10.0 * libm::tan(30f64.to_radians());
+            let at = p(s_mm * c - 0.2 * sn, trough_mm + s_mm * sn + 0.2 * c);
+            // No window: the tooth face (30 +- 45 deg), as `nearest`.
+            assert_eq!(teeth.mean_normal(at, 0), teeth.nearest(at).1);
+            // A window of one whole tooth (the window is measured along the profile: half
+            // a tooth's two 45 deg faces, L_s / sqrt 2): the chord spans one tooth period,
+            // so the primary slope's 30 deg comes back.
+            let w = length(ls_mm / libm::sqrt(2.0) * 1e-3).unwrap();
+            let a = angle(teeth.mean_normal(at, w));
+            assert!((a - 30.0).abs() < 0.5, "at {s_mm} mm: {a} deg");
+            // On a plain sawtooth any window inside the slope is the slope.
+            assert!((angle(plain.mean_normal(at, w)) - 30.0).abs() < 1e-6);
+        }
+        // Across the crest of the plain sawtooth a wide window gives a level plane.
+        let crest = p(20.0, 60.0 + 10.0 * libm::tan(30f64.to_radians()) + 0.1);
+        let n = plain.mean_normal(crest, length(2e-3).unwrap());
+        assert!(angle(n).abs() < 0.5, "{}", angle(n));
+        // And periodically: the same plane one period further (40 mm).
+        let far = [crest[0] + plain.period(), crest[1]];
+        assert_eq!(plain.mean_normal(far, length(2e-3).unwrap()), n);
     }
 
     #[test]

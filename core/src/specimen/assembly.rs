@@ -84,6 +84,11 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
         },
         joint_normal_coef: coef(m.joint_normal_stiffness_pa_m),
         joint_shear_coef: coef(m.joint_shear_stiffness_pa_m),
+        // lambda min(R_A, R_B) per unit of min radius.
+        joint_plane_window: frac(
+            m.joint_plane_window * m.bond_radius_multiplier,
+            "material.joint_plane_window",
+        )?,
         damping: frac(m.damping, "material.damping")?,
         skin: len(tol, "material.bond_gap_ratio")?,
         max_radius,

@@ -21,6 +21,7 @@ const MAGIC: &[u8; 8] = b"RJPACK01";
 pub const GENESIS_VERSION: u64 = 2;
 
 /// A directory of cached packings.
+#[derive(Clone, Debug)]
 pub struct PackingCache {
     dir: PathBuf,
 }

@@ -1,0 +1,458 @@
+//! `diagnose --model dem`: which micro-effect is the DEM missing?
+//!
+//! The current model is the DEM as configured (`--config`, `--effects`): nothing of it is
+//! fitted. Every micro-effect not switched on is a candidate, with one parameter fitted
+//! by a small deterministic search ([`KNOBS`]): a log-spaced grid over the parameter's
+//! range, then the two geometric midpoints beside the best grid value; for
+//! `strength_scatter`, each distribution other than the current one. All simulations of a
+//! stage run side by side.
+//!
+//! Scores as for the ROM ([`rockjoint_core::diagnose`]): the residual sum of squares over
+//! the peak strengths and the residual strengths where the table has them; AICc with
+//! `k = fitted parameters + 1` (the current DEM: 0); cross-validated RMSE over
+//! `K = min(rows, 10)` folds (row `i` in fold `i mod K`), where each fold takes the
+//! searched value that fits the other folds best. The verdict follows the same rules:
+//! `missing_effect` when the best candidate lowers AICc by more than 10 and lowers the
+//! cross-validated error, otherwise `unexplained_structure` when the current residuals
+//! follow a column, otherwise `no_missing_effect`.
+
+use super::{predict, tests_of, DemModel, Outcome};
+use crate::diagnose::{CandidateOut, FittedOut, ModelOut, Report, VerdictOut};
+use crate::io::measurements::Table;
+use crate::model_choice::{effect_names, trends_of, ModelArgs};
+use crate::shear::progress_bar;
+use crate::UsageError;
+use rockjoint_core::diagnose::select::{aicc_of, CV_FOLDS};
+use rockjoint_core::diagnose::verdict::{significant, strongest_trend, SIGNIFICANT_DELTA_IC};
+use rockjoint_core::params::RunParams;
+use rockjoint_core::specimen::strength_scatter::Distribution;
+
+/// What the search varies.
+#[derive(Clone, Copy, Debug)]
+pub enum Values {
+    /// `points` log-spaced values over `[lo, hi]`, then the midpoints beside the best.
+    Log { lo: f64, hi: f64, points: usize },
+    /// The strength-scatter distributions other than the current one.
+    Distributions,
+}
+
+/// A candidate micro-effect and the parameter its search fits.
+#[derive(Clone, Copy, Debug)]
+pub struct Knob {
+    pub effect: &'static str,
+    /// The config key of the parameter.
+    pub param: &'static str,
+    pub unit: &'static str,
+    pub mechanism: &'static str,
+    pub values: Values,
+}
+
+/// The DEM micro-effects `diagnose --model dem` tries, with their search ranges. Ranges:
+/// `rate` from a loss of 0.5 % per cycle at full over-stress (0.01: nothing visible in
+/// tens of cycles) to failure in the first cycle that over-stresses a bond by a third of
+/// its margin (100); `psi` from 1 deg to 30 deg (sandstone joints dilate at up to ~30 deg
+/// at low stress; Barton & Choubey 1977).
+pub const KNOBS: [Knob; 3] = [
+    Knob {
+        effect: "bond_fatigue",
+        param: "effects.bond_fatigue.rate",
+        unit: "- (strength loss 2 Delta K / K per cycle at full over-stress)",
+        mechanism: "parallel bonds lose strength with every load cycle above an endurance threshold (Miner-type fatigue), so the joint weakens with the number of cycles",
+        values: Values::Log {
+            lo: 0.01,
+            hi: 100.0,
+            points: 5,
+        },
+    },
+    Knob {
+        effect: "joint_dilation",
+        param: "effects.joint_dilation.angle_deg",
+        unit: "deg",
+        mechanism: "the smooth joint opens as it slides (a dilation angle), so a sliding joint climbs and, under constant normal load, shears at a different stress",
+        values: Values::Log {
+            lo: 1.0,
+            hi: 30.0,
+            points: 3,
+        },
+    },
+    Knob {
+        effect: "strength_scatter",
+        param: "effects.strength_scatter.distribution",
+        unit: "-",
+        mechanism: "the bond strengths scatter otherwise than Table 3's normal +-5 MPa, which moves where and when the first bonds fail",
+        values: Values::Distributions,
+    },
+];
+
+const DISTRIBUTIONS: [(Distribution, &str); 3] = [
+    (Distribution::Normal, "normal"),
+    (Distribution::Uniform, "uniform"),
+    (Distribution::None, "none"),
+];
+
+/// One value a search tried.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Tried {
+    pub value: f64,
+    pub label: String,
+    /// `None` when a simulation failed at this value.
+    pub rmse_mpa: Option<f64>,
+}
+
+/// A parameter set of the search and what it is.
+#[derive(Clone, Debug)]
+struct Setting {
+    knob: usize,
+    value: f64,
+    label: String,
+    params: RunParams,
+}
+
+fn set(knob: &Knob, base: &RunParams, value: f64) -> RunParams {
+    let mut p = *base;
+    match knob.effect {
+        "bond_fatigue" => {
+            p.effects.bond_fatigue.enabled = true;
+            p.effects.bond_fatigue.rate = value;
+        }
+        "joint_dilation" => {
+            p.effects.joint_dilation.enabled = true;
+            p.effects.joint_dilation.angle_deg = value;
+        }
+        _ => {
+            // Distributions: `value` indexes DISTRIBUTIONS (set by `first_settings`).
+            let i = (value as usize).min(DISTRIBUTIONS.len() - 1);
+            p.effects.strength_scatter.distribution = DISTRIBUTIONS[i].0;
+        }
+    }
+    p
+}
+
+fn setting(k: usize, base: &RunParams, value: f64, label: String) -> Setting {
+    Setting {
+        knob: k,
+        value,
+        label,
+        params: set(&KNOBS[k], base, value),
+    }
+}
+
+/// The grid of every candidate (stage 1).
+fn first_settings(base: &RunParams, candidates: &[usize]) -> Vec<Setting> {
+    let mut out = Vec::new();
+    for &k in candidates {
+        match KNOBS[k].values {
+            Values::Log { lo, hi, points } => {
+                for i in 0..points {
+                    let v = lo * (hi / lo).powf(i as f64 / (points - 1).max(1) as f64);
+                    let v = round3(v);
+                    out.push(setting(k, base, v, format!("{v}")));
+                }
+            }
+            Values::Distributions => {
+                let current = base.effects.strength_scatter.distribution;
+                for (i, (d, name)) in DISTRIBUTIONS.iter().enumerate() {
+                    if *d != current {
+                        out.push(setting(k, base, i as f64, (*name).to_string()));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Three significant digits (values a person can type into a config).
+fn round3(v: f64) -> f64 {
+    if v <= 0.0 || !v.is_finite() {
+        return v;
+    }
+    let e = 10f64.powi(v.log10().floor() as i32 - 2);
+    (v / e).round() * e
+}
+
+/// Squared errors and point counts per row (peak, and residual strength where measured).
+fn row_errors(table: &Table, outcomes: &[Outcome]) -> Option<Vec<(f64, usize)>> {
+    table
+        .rows
+        .iter()
+        .zip(outcomes)
+        .map(|(r, o)| {
+            let p = o.as_ref().ok()?;
+            let e = r.observation.peak_mpa - p.peak_mpa;
+            let mut sq = (e * e, 1);
+            if let Some(m) = r.observation.residual_mpa {
+                let e = m - p.residual_mpa;
+                sq = (sq.0 + e * e, 2);
+            }
+            Some(sq)
+        })
+        .collect()
+}
+
+fn rss(errors: &[(f64, usize)]) -> (f64, usize) {
+    errors
+        .iter()
+        .fold((0.0, 0), |(s, n), &(e, k)| (s + e, n + k))
+}
+
+/// Cross-validated RMSE of a search: each fold takes the setting fitting the others best.
+fn cross_validated(settings: &[Vec<(f64, usize)>]) -> f64 {
+    let rows = settings.first().map_or(0, Vec::len);
+    let folds = rows.min(CV_FOLDS).max(1);
+    let (mut sq, mut n) = (0.0, 0usize);
+    for fold in 0..folds {
+        let train = |errs: &Vec<(f64, usize)>| -> f64 {
+            errs.iter()
+                .enumerate()
+                .filter(|(i, _)| i % folds != fold)
+                .map(|(_, e)| e.0)
+                .sum()
+        };
+        let Some(best) = settings.iter().min_by(|a, b| train(a).total_cmp(&train(b))) else {
+            return f64::INFINITY;
+        };
+        for (_, e) in best.iter().enumerate().filter(|(i, _)| i % folds == fold) {
+            sq += e.0;
+            n += e.1;
+        }
+    }
+    (sq / n.max(1) as f64).sqrt()
+}
+
+/// What a candidate's search found.
+struct Searched {
+    knob: usize,
+    tried: Vec<Tried>,
+    /// Index into `tried` and the errors of each valid setting, in `tried` order.
+    best: Option<usize>,
+    errors: Vec<Option<Vec<(f64, usize)>>>,
+}
+
+/// Diagnoses `table` with the DEM named by `args` (`--model dem`).
+pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
+    let names = effect_names(args.effects.as_deref());
+    let model: DemModel = args.dem.model(&names)?;
+    let tests = tests_of(table)?;
+    let candidates: Vec<usize> = (0..KNOBS.len())
+        .filter(|&k| !model.effects.iter().any(|e| e == KNOBS[k].effect))
+        .collect();
+    let bar = progress_bar(0, "simulations");
+    bar.set_message("diagnose --model dem");
+    let run = |variants: &[RunParams]| {
+        predict(variants, &tests, model.threads, model.cache.as_ref(), &bar)
+    };
+
+    // Stage 1: the current DEM and every candidate's grid, side by side.
+    let mut settings = first_settings(&model.base, &candidates);
+    let mut variants = vec![model.base];
+    variants.extend(settings.iter().map(|s| s.params));
+    let mut outcomes = run(&variants)?;
+    let current = outcomes.remove(0);
+    let current_errors = row_errors(table, &current).ok_or_else(|| {
+        let (row, why) = table
+            .rows
+            .iter()
+            .zip(&current)
+            .find_map(|(r, o)| o.as_ref().err().map(|e| (r, e.clone())))
+            .map_or((None, String::new()), |(r, e)| (Some(r), e));
+        UsageError(format!(
+            "{}:{}: the current DEM's run of test {} failed ({why}): nothing to diagnose",
+            table.path.display(),
+            row.map_or(0, |r| r.line),
+            row.map_or("?", |r| r.test_id.as_str())
+        ))
+    })?;
+
+    // Stage 2: the midpoints beside the best grid value of each log-spaced search.
+    let mut refine = Vec::new();
+    for &k in &candidates {
+        let Values::Log { lo, hi, points } = KNOBS[k].values else {
+            continue;
+        };
+        let mine: Vec<usize> = (0..settings.len())
+            .filter(|&i| settings[i].knob == k)
+            .collect();
+        let scored: Vec<Option<f64>> = mine
+            .iter()
+            .map(|&i| row_errors(table, &outcomes[i]).map(|e| rss(&e).0))
+            .collect();
+        let Some(best) = (0..mine.len())
+            .filter(|&j| scored[j].is_some())
+            .min_by(|&a, &b| {
+                scored[a]
+                    .unwrap_or(f64::INFINITY)
+                    .total_cmp(&scored[b].unwrap_or(f64::INFINITY))
+            })
+        else {
+            continue;
+        };
+        let step = (hi / lo).powf(0.5 / (points - 1).max(1) as f64);
+        let v = settings[mine[best]].value;
+        for (side, exists) in [(1.0 / step, best > 0), (step, best + 1 < mine.len())] {
+            if exists {
+                let m = round3(v * side);
+                refine.push(setting(k, &model.base, m, format!("{m}")));
+            }
+        }
+    }
+    if !refine.is_empty() {
+        let more = run(&refine.iter().map(|s| s.params).collect::<Vec<_>>())?;
+        settings.extend(refine);
+        outcomes.extend(more);
+    }
+    bar.finish_and_clear();
+
+    let searched: Vec<Searched> = candidates
+        .iter()
+        .map(|&k| {
+            let mut idx: Vec<usize> = (0..settings.len())
+                .filter(|&i| settings[i].knob == k)
+                .collect();
+            idx.sort_by(|&a, &b| settings[a].value.total_cmp(&settings[b].value));
+            let errors: Vec<Option<Vec<(f64, usize)>>> = idx
+                .iter()
+                .map(|&i| row_errors(table, &outcomes[i]))
+                .collect();
+            let tried: Vec<Tried> = idx
+                .iter()
+                .zip(&errors)
+                .map(|(&i, e)| Tried {
+                    value: settings[i].value,
+                    label: settings[i].label.clone(),
+                    rmse_mpa: e.as_ref().map(|e| {
+                        let (s, n) = rss(e);
+                        (s / n.max(1) as f64).sqrt()
+                    }),
+                })
+                .collect();
+            let best = (0..tried.len())
+                .filter(|&j| errors[j].is_some())
+                .min_by(|&a, &b| {
+                    let r = |j: usize| errors[j].as_ref().map_or(f64::INFINITY, |e| rss(e).0);
+                    r(a).total_cmp(&r(b)).then(a.cmp(&b))
+                });
+            Searched {
+                knob: k,
+                tried,
+                best,
+                errors,
+            }
+        })
+        .collect();
+
+    let (rss0, n) = rss(&current_errors);
+    let rmse0 = (rss0 / n.max(1) as f64).sqrt();
+    let aicc0 = aicc_of(n, 0, rss0);
+    let mut cands: Vec<CandidateOut> = searched
+        .iter()
+        .filter_map(|s| {
+            let best = s.best?;
+            let knob = &KNOBS[s.knob];
+            let valid: Vec<Vec<(f64, usize)>> = s.errors.iter().flatten().cloned().collect();
+            let (r, n) = rss(s.errors[best].as_ref()?);
+            let aicc = aicc_of(n, 1, r);
+            let cv = cross_validated(&valid);
+            let delta = aicc - aicc0;
+            Some(CandidateOut {
+                effect: knob.effect.into(),
+                rmse_mpa: (r / n.max(1) as f64).sqrt(),
+                cv_rmse_mpa: cv,
+                delta_ic: delta,
+                significant: significant(delta, cv, rmse0),
+                cv_rank: 0,
+                mechanism: knob.mechanism.into(),
+                fitted: Some(FittedOut {
+                    param: knob.param.into(),
+                    unit: knob.unit.into(),
+                    value: s.tried[best].value,
+                    label: s.tried[best].label.clone(),
+                    tried: s.tried.clone(),
+                }),
+            })
+        })
+        .collect();
+    cands.sort_by(|a, b| {
+        a.delta_ic
+            .total_cmp(&b.delta_ic)
+            .then(a.cv_rmse_mpa.total_cmp(&b.cv_rmse_mpa))
+    });
+    let mut by_cv: Vec<usize> = (0..cands.len()).collect();
+    by_cv.sort_by(|&a, &b| cands[a].cv_rmse_mpa.total_cmp(&cands[b].cv_rmse_mpa));
+    for (rank, &i) in by_cv.iter().enumerate() {
+        cands[i].cv_rank = rank + 1;
+    }
+
+    let residuals: Vec<f64> = table
+        .rows
+        .iter()
+        .zip(&current)
+        .map(|(r, o)| r.observation.peak_mpa - o.as_ref().map_or(f64::NAN, |p| p.peak_mpa))
+        .collect();
+    // The DEM reads all four condition columns.
+    let trends = trends_of(&residuals, |_| true, table);
+    let core_trends: Vec<_> = trends.iter().map(|t| t.trend).collect();
+    let verdict = match cands.first().filter(|c| c.significant) {
+        Some(best) => {
+            let f = best.fitted.as_ref();
+            VerdictOut {
+                kind: "missing_effect".into(),
+                effect: Some(best.effect.clone()),
+                covariate: None,
+                explanation: format!(
+                    "missing DEM micro-effect `{}` ({} = {}): {}. Switching it on takes the RMSE from {rmse0:.3} to {:.3} MPa ({:+.0} %), cross-validated {rmse0:.3} -> {:.3} MPa, AICc {:+.1}.",
+                    best.effect,
+                    f.map_or("", |f| f.param.as_str()),
+                    f.map_or("", |f| f.label.as_str()),
+                    best.mechanism,
+                    best.rmse_mpa,
+                    100.0 * (best.rmse_mpa - rmse0) / rmse0,
+                    best.cv_rmse_mpa,
+                    best.delta_ic
+                ),
+            }
+        }
+        None => match strongest_trend(&core_trends) {
+            Some(i) => {
+                let t = &trends[i];
+                VerdictOut {
+                    kind: "unexplained_structure".into(),
+                    effect: None,
+                    covariate: Some(t.name.clone()),
+                    explanation: format!(
+                        "unexplained structure: the DEM's residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}), and no micro-effect in the search explains it.",
+                        t.name, t.trend.slope, t.trend.p_value
+                    ),
+                }
+            }
+            None => VerdictOut {
+                kind: "no_missing_effect".into(),
+                effect: None,
+                covariate: None,
+                explanation: format!(
+                    "no missing micro-effect: none lowers AICc by more than {SIGNIFICANT_DELTA_IC} with a lower cross-validated error, and the residuals follow no column; RMSE {rmse0:.3} MPa."
+                ),
+            },
+        },
+    };
+    Ok(Report {
+        data_file: table.path.display().to_string(),
+        rows: table.rows.len(),
+        replicate_scatter_mpa: crate::diagnose::replicate_scatter(table),
+        model: ModelOut {
+            effects: model.effects.clone(),
+            rmse_mpa: rmse0,
+            cv_rmse_mpa: rmse0,
+            aicc: aicc0,
+            description: format!(
+                "{}, as configured (nothing fitted), on {} ({} rows)",
+                model.describe(),
+                table.path.display(),
+                table.rows.len()
+            ),
+        },
+        candidates: cands,
+        verdict,
+        trends: crate::diagnose::trend_outs(&trends),
+    })
+}
