@@ -56,6 +56,7 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
         joint_dilation: 0,
         joint_normal_coef: 220_000_000_000,
         joint_shear_coef: 220_000_000_000,
+        joint_plane_window: 0,
         damping: 0,
         skin: convert::length(0.1 * MM).unwrap(),
         max_radius: convert::length(1.5 * MM).unwrap(),
