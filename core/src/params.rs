@@ -5,6 +5,16 @@
 //! the stepping loop). Every default cites its source in Liu et al. (the seed paper):
 //! Table 3 (particles and parallel bonds), Table 4 (smooth joint), section 2 and 4.3
 //! (specimen and loading).
+//!
+//! Calibrated away from the paper (issue 4), two smooth-joint parameters:
+//!
+//! | parameter | paper | default | why |
+//! |---|---|---|---|
+//! | `material.joint_plane_window` | 0 (the joint plane of a contact is the profile segment nearest to it) | 2 contact radii | a contact cannot resolve profile features smaller than itself: at coarse resolution a disc (radius 1.4-2 mm) is as wide as a secondary tooth (base 4.1-5.7 mm), and the point-sampled tooth faces (45 deg on the slope) lock the joint: 15 deg / 1 MPa peaked at 3.95 MPa against 1.09 measured (+263 %) |
+//! | `material.joint_friction` | 0.3 (Table 4) | 0.27 | with the window alone the three Table 2 cases are +8 %, -5 %, +17 %; 0.27 brings them to +2 %, -10 %, +3 % |
+//!
+//! (coarse resolution, seed 1, 10 mm; `rockjoint paper --quick`). The paper's set stays
+//! available: `--config data/paper-parameters.toml`.
 
 use crate::error::Error;
 
@@ -48,12 +58,14 @@ pub struct MaterialParams {
     pub joint_normal_stiffness_pa_m: f64,
     /// Smooth-joint shear stiffness `k_sj` (Table 4: 100 GPa/m).
     pub joint_shear_stiffness_pa_m: f64,
-    /// Smooth-joint friction coefficient `mu_j` (Table 4: 0.3).
+    /// Smooth-joint friction coefficient `mu_j` (Table 4: 0.3; calibrated default 0.27,
+    /// see the module docs).
     pub joint_friction: f64,
     /// Half-width of the stretch of profile a smooth joint takes its plane from, in
     /// multiples of the contact radius `R = lambda min(R_A, R_B)`: the plane is the mean
     /// of the profile over the contact's own width (see `contact::smooth_joint`).
-    /// 0 = the segment nearest to the contact (a point sample of the profile).
+    /// 0 = the segment nearest to the contact (a point sample of the profile, the paper's
+    /// model); calibrated default 2 (see the module docs).
     pub joint_plane_window: f64,
     /// Local non-viscous damping coefficient (PFC default 0.7; DESIGN.md section 3).
     pub damping: f64,
@@ -79,8 +91,10 @@ impl Default for MaterialParams {
             bond_gap_ratio: 0.05,
             joint_normal_stiffness_pa_m: 100e9,
             joint_shear_stiffness_pa_m: 100e9,
-            joint_friction: 0.3,
-            joint_plane_window: 0.0,
+            // Calibrated (module docs); Table 4: 0.3.
+            joint_friction: 0.27,
+            // Calibrated (module docs); the paper's model: 0.
+            joint_plane_window: 2.0,
             damping: 0.7,
         }
     }

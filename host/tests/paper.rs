@@ -107,3 +107,31 @@ fn paper_refuses_what_it_does_not_take() {
         assert!(!Path::new(TMP).join("paper-bad").exists());
     }
 }
+
+/// The calibration targets of issue 4, at the job's default resolution (coarse) with the
+/// default (calibrated) parameters, sheared 10 mm as the paper's tests: each direct peak
+/// within 15 % of the Table 2 mean and each failure mode as the paper classifies it. With
+/// the paper's own smooth joint (`data/paper-parameters.toml`) the 15 deg case is +263 %.
+#[test]
+fn direct_cases_are_within_15_percent_of_table_2_with_the_paper_modes() {
+    let (code, out, err) = paper("2", "paper-calibration", &["--quick", "--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).expect("JSON on stdout");
+    assert_eq!(r["resolution"], "coarse");
+    for d in r["direct"].as_array().expect("direct") {
+        let err = d["error_pct"].as_f64().unwrap();
+        assert!(
+            err.abs() <= 15.0,
+            "{} deg / {} MPa: {} MPa vs {} measured ({err:+.1} %)",
+            d["angle_deg"],
+            d["normal_stress_mpa"],
+            d["peak_mpa"],
+            d["measured_mpa"]
+        );
+        assert_eq!(
+            d["failure_mode"], d["paper_mode"],
+            "{} deg: climbing index {}",
+            d["angle_deg"], d["climbing_index"]
+        );
+    }
+}

@@ -18,6 +18,11 @@ pub fn verification_params(angle_deg: f64, normal_stress_mpa: f64, max_disp_mm: 
     p.specimen.angle_deg = angle_deg;
     p.specimen.secondary_teeth = 0;
     p.material.bonds_unbreakable = true;
+    // The smooth joint of Table 4 (mu_j = 0.3), whose law the verification checks, on
+    // the exact sawtooth (planes not averaged over the contact width, which would round
+    // its crests and troughs).
+    p.material.joint_friction = 0.3;
+    p.material.joint_plane_window = 0.0;
     p.loading.normal_stress_pa = normal_stress_mpa * 1e6;
     p.loading.max_disp_m = max_disp_mm * 1e-3;
     p

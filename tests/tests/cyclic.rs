@@ -13,8 +13,13 @@ use rockjoint_tests::cache;
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 
+/// 15 deg / 1 MPa at coarse resolution, on the paper's smooth joint (point-sampled plane,
+/// mu_j = 0.3): the protocol's mechanics are tested on a specimen whose direct peak
+/// (3.4-4 MPa) the bounds below are set from.
 fn params(max_disp_mm: f64) -> RunParams {
     let mut p = RunParams::default();
+    p.material.joint_plane_window = 0.0;
+    p.material.joint_friction = 0.3;
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.angle_deg = 15.0;
     p.loading.normal_stress_pa = 1.0e6;

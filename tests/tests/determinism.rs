@@ -13,8 +13,11 @@ use rockjoint_core::protocol::direct::{DirectShear, Event};
 use rockjoint_core::specimen::{assembly, packing};
 use rockjoint_core::world::{Store, World};
 
-/// Golden state hash (see module docs).
-const GOLDEN: u64 = 0xcf61_8d06_82d2_cda4;
+/// Golden state hash (see module docs). History: `cf618d0682d2cda4` until the calibrated
+/// smooth joint became the default (2026-12-15: joint planes averaged over two contact
+/// radii, mu_j = 0.27; the paper's set, `data/paper-parameters.toml`, still gives the
+/// old hash).
+const GOLDEN: u64 = 0xa6f2_2a71_ec38_8821;
 
 fn params() -> RunParams {
     let mut p = RunParams::default();
@@ -27,7 +30,11 @@ fn params() -> RunParams {
 }
 
 fn run<E: Executor>(exec: &E) -> (u64, u64, u64) {
-    let p = params();
+    run_with(&params(), exec)
+}
+
+fn run_with<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64, u64) {
+    let p = *p;
     let n = packing::particle_count(&p);
     let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(&p));
     let mut world = World::new(store, packing::packing_constants(&p).expect("constants"));
@@ -53,6 +60,17 @@ fn same_bits_for_every_executor_and_the_golden_hash() {
     assert_eq!(serial, two, "two threads");
     assert_eq!(serial, odd, "chunks of 97 in reverse order");
     assert_eq!(serial.0, GOLDEN, "golden hash changed: {:016x}", serial.0);
+}
+
+/// The paper's parameter set (the bundled `data/paper-parameters.toml`) keeps the bits it
+/// had before the calibrated defaults.
+#[test]
+fn the_paper_parameter_set_keeps_its_golden_hash() {
+    let mut p = params();
+    p.material.joint_friction = 0.3;
+    p.material.joint_plane_window = 0.0;
+    let (hash, ..) = run_with(&p, &Rayon::new(2).expect("pool"));
+    assert_eq!(hash, 0xcf61_8d06_82d2_cda4, "paper-set hash: {hash:016x}");
 }
 
 /// Positions, velocities, rotations and roles of every particle, the frame and the crack

@@ -80,15 +80,20 @@ fn sawtooth_follows_patton() {
 
 /// DESIGN.md section 3: the shear rate is quasi-static when halving it moves the peak by
 /// under 2 %. One specimen's peak moves by several per cent with any perturbation of its
-/// history (measured at 15 deg / 1 MPa, 1.5 mm: coarse seeds 1-3 +1.7, -1.4, -2.6 % on
-/// halving the rate; medium seed 1: 3.69, 3.39, 3.52 MPa at 0.2, 0.1, 0.05 m/s, not a
-/// trend), so the check compares the mean over three packings, at the paper's 0.2 m/s.
+/// history (measured with the paper's parameters at 15 deg / 1 MPa, 1.5 mm: coarse seeds
+/// 1-3 +1.7, -1.4, -2.6 % on halving the rate; medium seed 1: 3.69, 3.39, 3.52 MPa at 0.2,
+/// 0.1, 0.05 m/s, not a trend), so the check compares the mean over five packings, at the
+/// paper's 0.2 m/s.
 #[test]
 fn the_default_shear_rate_is_quasi_static() {
     let peak = |seed: u64, velocity: f64| {
         let mut p = rockjoint_core::RunParams::default();
         p.specimen.radius_factor = rockjoint_core::params::Resolution::Coarse.radius_factor();
         p.specimen.seed = seed;
+        // 30 deg / 2 MPa peaks within the first millimetre (15 deg / 1 MPa, which climbs
+        // its primary asperity, only after several: its 1.2 mm value is a pre-peak one).
+        p.specimen.angle_deg = 30.0;
+        p.loading.normal_stress_pa = 2.0e6;
         p.loading.max_disp_m = 1.2e-3;
         p.loading.shear_velocity_m_s = velocity;
         direct_shear(&p, TMP).peak_mpa
@@ -96,7 +101,7 @@ fn the_default_shear_rate_is_quasi_static() {
     let default = rockjoint_core::RunParams::default()
         .loading
         .shear_velocity_m_s;
-    let mean = |v: f64| (1..=3).map(|s| peak(s, v)).sum::<f64>() / 3.0;
+    let mean = |v: f64| (1..=5).map(|s| peak(s, v)).sum::<f64>() / 5.0;
     let (fast, slow) = (mean(default), mean(default / 2.0));
     println!("mean peak {fast:.3} MPa at {default} m/s, {slow:.3} MPa at half the rate");
     assert!(

@@ -15,9 +15,9 @@
 //! ```
 //!
 //! The two thresholds are placed between the values of the paper's three cases at coarse
-//! resolution with the default parameters (15 deg / 1 MPa: 0.72; 30 deg / 2 MPa: 0.40;
-//! 45 deg / 4 MPa: 0.13): a rule fixed on three points, to be revisited with the
-//! calibration (issue 4). A planar joint (`i_w = 0`) has no asperities to climb or gnaw:
+//! resolution (paper's parameters: 15 deg / 1 MPa 0.72, 30 deg / 2 MPa 0.40, 45 deg /
+//! 4 MPa 0.13; calibrated defaults: 0.75, 0.45, 0.17): a rule fixed on three points, which
+//! both parameter sets satisfy. A planar joint (`i_w = 0`) has no asperities to climb or gnaw:
 //! its mode is `sliding`. The crack shares by region and kind are reported beside the mode
 //! (they do not enter it: at the default parameters they do not separate the three cases).
 

@@ -68,6 +68,21 @@ mod tests {
         assert!(err.contains("line 2"), "{err}");
         let p = parse("[specimen]\nangle_deg = 30.0\n").unwrap();
         assert_eq!(p.specimen.angle_deg, 30.0);
-        assert_eq!(p.material.joint_friction, 0.3, "defaults fill the rest");
+        assert_eq!(
+            p.material,
+            RunParams::default().material,
+            "defaults fill the rest"
+        );
+    }
+
+    #[test]
+    fn the_bundled_paper_parameters_restore_table_4() {
+        let p = parse(include_str!("../../../data/paper-parameters.toml")).unwrap();
+        assert_eq!(p.material.joint_friction, 0.3, "Table 4");
+        assert_eq!(p.material.joint_plane_window, 0.0);
+        let mut calibrated = RunParams::default();
+        calibrated.material.joint_friction = 0.3;
+        calibrated.material.joint_plane_window = 0.0;
+        assert_eq!(p, calibrated, "nothing else differs from the defaults");
     }
 }
