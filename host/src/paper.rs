@@ -11,7 +11,11 @@
 //! run in parallel with the chain.
 //!
 //! Every simulation runs on one thread with the serial executor; simulations run side by
-//! side on `--threads` workers. Results do not depend on the schedule (each simulation is
+//! side on `--threads` workers, in a FIFO scope: the cases (each a direct test, then its
+//! chain) are spawned first and so taken before the post-cycling copies their chains spawn,
+//! which keeps the long chains off the end of the job (LIFO: 10 min 21 s, FIFO: 8 min 51 s
+//! on 2 cores). The job prints, and `paper.json` holds under `cost`, the seconds of one
+//! thread spent in direct tests, cycling and post-cycling shear. Results do not depend on the schedule (each simulation is
 //! deterministic and independent), so the tables are the same bytes on any thread count.
 //!
 //! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
@@ -135,6 +139,20 @@ pub struct DirectRow {
     pub state_hash: String,
     /// `complete` or `failed: <why>`.
     pub status: String,
+    /// Seconds of one thread the direct test took (varies by run: not in the rows' JSON).
+    #[serde(skip)]
+    pub cost_s: f64,
+}
+
+/// Where the job's time went, in seconds of one thread (the profile of the job).
+#[derive(serde::Serialize, Clone, Debug, Default)]
+pub struct JobCost {
+    pub direct_s: f64,
+    /// Consolidation and cycles of the series' chains.
+    pub cycling_s: f64,
+    /// The monotonic shear of every post-cycling copy.
+    pub monotonic_after_cycling_s: f64,
+    pub wall_s: f64,
 }
 
 /// A cyclic run's row of the report.
@@ -152,6 +170,9 @@ pub struct CyclicRow {
     pub cycling_cracks: u64,
     pub state_hash: String,
     pub status: String,
+    /// Seconds of one thread this member took (not part of the results: varies by run).
+    #[serde(skip)]
+    pub cost: series::Cost,
 }
 
 /// `paper.json`.
@@ -162,6 +183,7 @@ pub struct Report {
     pub direct: Vec<DirectRow>,
     pub cyclic: Vec<CyclicRow>,
     pub elapsed_s: f64,
+    pub cost: JobCost,
 }
 
 fn case_params(base: &RunParams, c: &Case) -> RunParams {
@@ -192,14 +214,16 @@ fn run_case<'s>(
     cycles: &[u32],
     quick: bool,
     cache: Option<&crate::io::packing_cache::PackingCache>,
-    scope: &rayon::Scope<'s>,
+    scope: &rayon::ScopeFifo<'s>,
     sink: &'s Mutex<Vec<(usize, CyclicRow, RunFile)>>,
     done: &indicatif::ProgressBar,
 ) -> anyhow::Result<(DirectRow, RunFile, u32)> {
     let pool1 = crate::exec::Rayon::new(1)?;
     let mut spec = build_specimen(p, &pool1, cache)?;
     let pristine = spec.clone();
+    let started = Instant::now();
     let r = shear::run_direct(&mut spec, p, &Serial, |_| {})?;
+    let cost_s = started.elapsed().as_secs_f64();
     done.inc(1);
     let max_dil = r
         .curve
@@ -227,6 +251,7 @@ fn run_case<'s>(
         cracks_bulk: tally.by_region[2],
         state_hash: format!("{:016x}", r.state_hash),
         status: status(&r.error),
+        cost_s,
     };
     let file = RunFile {
         name,
@@ -244,8 +269,9 @@ fn run_case<'s>(
         lower_bound: LowerBound::Zero,
     };
     let (case, params, done) = (c.clone(), *p, done.clone());
-    let on_result = move |k: usize, n: u32, result: &CyclicResult| {
-        let row = cyclic_row(&case, n, result);
+    let on_result = move |k: usize, n: u32, result: &CyclicResult, cost: series::Cost| {
+        let mut row = cyclic_row(&case, n, result);
+        row.cost = cost;
         let curve = match &result.run.error {
             // A failed chain: one report for each count it did not reach, no curve.
             Some(_) if result.cycles.len() < n as usize => Vec::new(),
@@ -282,6 +308,7 @@ fn cyclic_row(c: &Case, n: u32, r: &CyclicResult) -> CyclicRow {
         cycling_cracks: after.map_or(0, |a| a.cracks_tensile + a.cracks_shear),
         state_hash: format!("{:016x}", r.run.state_hash),
         status: status(&r.run.error),
+        cost: series::Cost::default(),
     }
 }
 
@@ -334,11 +361,11 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     let sink = Mutex::new(Vec::new());
     let results: Mutex<Vec<(usize, anyhow::Result<(DirectRow, RunFile, u32)>)>> =
         Mutex::new(Vec::new());
-    pool.scope(|s| {
+    pool.scope_fifo(|s| {
         for (i, c) in cases.iter().enumerate() {
             let (sink, results, bar, cache, cycles) = (&sink, &results, &bar, &cache, &cycles);
             let p = case_params(&base, c);
-            s.spawn(move |s| {
+            s.spawn_fifo(move |s| {
                 let r = run_case(c, &p, cycles, args.quick, cache.as_ref(), s, sink, bar);
                 if let Ok(mut v) = results.lock() {
                     v.push((i, r));
@@ -379,12 +406,19 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
             files.push(file);
         }
     }
+    let cost = JobCost {
+        direct_s: direct.iter().map(|d| d.cost_s).sum(),
+        cycling_s: cyclic.iter().map(|c| c.cost.cycling_s).sum(),
+        monotonic_after_cycling_s: cyclic.iter().map(|c| c.cost.monotonic_s).sum(),
+        wall_s: elapsed,
+    };
     let report = Report {
         resolution,
         particles,
         direct,
         cyclic,
         elapsed_s: elapsed,
+        cost,
     };
     write(&out, &report, &files)?;
     if args.json {
@@ -446,7 +480,15 @@ fn print_tables(r: &Report) {
             );
         }
     }
-    println!("{:.1} s", r.elapsed_s);
+    let c = &r.cost;
+    println!(
+        "{:.1} s ({:.0} s of one thread: direct tests {:.0}, cycling {:.0}, monotonic after cycling {:.0})",
+        r.elapsed_s,
+        c.direct_s + c.cycling_s + c.monotonic_after_cycling_s,
+        c.direct_s,
+        c.cycling_s,
+        c.monotonic_after_cycling_s
+    );
 }
 
 fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {

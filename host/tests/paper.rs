@@ -32,6 +32,7 @@ fn paper(threads: &str, out: &str, extra: &[&str]) -> (Option<i32>, String, Stri
 
 fn without_elapsed(mut v: serde_json::Value) -> serde_json::Value {
     v.as_object_mut().unwrap().remove("elapsed_s");
+    v.as_object_mut().unwrap().remove("cost");
     v
 }
 

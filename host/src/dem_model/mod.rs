@@ -346,7 +346,7 @@ pub fn predict(
             m.insert(key, o);
         }
     };
-    pool.scope(|s| {
+    pool.scope_fifo(|s| {
         for (&(v, angle, sigma), chains) in &plan {
             let (record, failures) = (&record, &failures);
             let p = params_for(
@@ -358,7 +358,7 @@ pub fn predict(
                     cycles: 0,
                 },
             );
-            s.spawn(move |s| {
+            s.spawn_fifo(move |s| {
                 let run = move || -> anyhow::Result<()> {
                     let mut spec = build_specimen(&p, &Rayon::new(1)?, cache)?;
                     let pristine = spec.clone();
@@ -385,7 +385,7 @@ pub fn predict(
                             cycles: counts[0],
                             lower_bound: LowerBound::Zero,
                         };
-                        let on_result = move |_: usize, n: u32, r: &CyclicResult| {
+                        let on_result = move |_: usize, n: u32, r: &CyclicResult, _| {
                             record(key(n), cyclic_outcome(r));
                             bar.inc(1);
                         };
