@@ -358,7 +358,10 @@ fn dem_model_runs_the_table_and_refuses_rows_it_cannot_run() {
         &["diagnose", "--measurements", &no_amp, "--model", "dem"],
         "noamp.csv:2: amplitude",
     );
-    let good = write("good.csv", "a,30,2,0,0,4.5\nb,30,2,0.5,1,4.2\n");
+    let good = write(
+        "good.csv",
+        "a,30,2,0,0,4.5\nb,30,2,0.5,1,4.2\nc,30,2,0.3,1,4.3\n",
+    );
     fails_with(
         &["compare", "--measurements", &good, "--resolution", "coarse"],
         "--resolution: an option of --model dem",
@@ -388,7 +391,8 @@ fn dem_model_runs_the_table_and_refuses_rows_it_cannot_run() {
         "--max-disp-mm",
     );
 
-    // A direct and a one-cycle test, sheared 0.3 mm: the DEM's own numbers, in the ledger.
+    // A direct and two one-cycle tests (two chains of one specimen), sheared 0.3 mm: the
+    // DEM's own numbers, in the ledger.
     let ledger = dir.join("ledger.csv");
     let cache = Path::new(TMP).join("cli-cache").display().to_string();
     let run = |threads: &str| {
@@ -413,14 +417,16 @@ fn dem_model_runs_the_table_and_refuses_rows_it_cannot_run() {
     assert_eq!(r["model"]["kind"], "dem");
     assert_eq!(r["model_source"], "dem");
     let sims = r["model"]["simulations"].as_array().expect("simulations");
-    assert_eq!(sims.len(), 2);
+    assert_eq!(sims.len(), 3);
     for (t, s) in r["tests"].as_array().unwrap().iter().zip(sims) {
         let p = s["peak_mpa"].as_f64().unwrap();
         assert!(p > 0.5 && p < 20.0, "{s}");
         assert_eq!(t["predicted_mpa"].as_f64(), Some(p));
     }
-    // The cyclic test is bounded by the direct peak: cycled at half of it, then sheared on.
+    // The cyclic tests are bounded by the direct peak (cycled at half and at 30 % of it),
+    // then sheared on: three different simulations.
     assert_ne!(sims[0]["state_hash"], sims[1]["state_hash"]);
+    assert_ne!(sims[1]["state_hash"], sims[2]["state_hash"]);
     // Deterministic whatever the thread count.
     assert_eq!(run("1")["model"]["simulations"], r["model"]["simulations"]);
     let lines = std::fs::read_to_string(&ledger).unwrap();

@@ -246,10 +246,11 @@ fn test_key(variant: usize, t: &Test) -> TestKey {
     )
 }
 
-fn params_for(base: &RunParams, t: &Test) -> RunParams {
-    let mut p = *base;
-    p.specimen.angle_deg = t.angle_deg;
-    p.loading.normal_stress_pa = t.normal_stress_mpa * 1e6;
+/// The parameters of a specimen's tests.
+fn specimen_params(variants: &[RunParams], &(v, angle, sigma): &SpecimenKey) -> RunParams {
+    let mut p = variants[v];
+    p.specimen.angle_deg = f64::from_bits(angle);
+    p.loading.normal_stress_pa = f64::from_bits(sigma) * 1e6;
     p
 }
 
@@ -302,16 +303,18 @@ pub fn predict(
             }
         }
     }
-    for (&(v, angle, sigma), _) in &plan {
-        let t = Test {
-            angle_deg: f64::from_bits(angle),
-            normal_stress_mpa: f64::from_bits(sigma),
-            amplitude: 0.0,
-            cycles: 0,
-        };
-        params_for(&variants[v], &t)
-            .validate()
-            .map_err(|e| UsageError(format!("a DEM test at {angle:?}: {e}")))?;
+    let specimens: Vec<(SpecimenKey, RunParams)> = plan
+        .keys()
+        .map(|key| (*key, specimen_params(variants, key)))
+        .collect();
+    for ((_, angle, sigma), p) in &specimens {
+        p.validate().map_err(|e| {
+            UsageError(format!(
+                "the DEM test at {} deg / {} MPa: {e}",
+                f64::from_bits(*angle),
+                f64::from_bits(*sigma)
+            ))
+        })?;
     }
     let sims: usize = plan
         .values()
@@ -319,20 +322,7 @@ pub fn predict(
         .sum();
     bar.inc_length(sims as u64);
     if let Some(cache) = cache {
-        let all: Vec<RunParams> = plan
-            .keys()
-            .map(|&(v, a, s)| {
-                params_for(
-                    &variants[v],
-                    &Test {
-                        angle_deg: f64::from_bits(a),
-                        normal_stress_mpa: f64::from_bits(s),
-                        amplitude: 0.0,
-                        cycles: 0,
-                    },
-                )
-            })
-            .collect();
+        let all: Vec<RunParams> = specimens.iter().map(|(_, p)| *p).collect();
         warm_packings(&all, &Rayon::new(threads)?, cache)?;
     }
     let pool = rayon::ThreadPoolBuilder::new()
@@ -346,18 +336,15 @@ pub fn predict(
             m.insert(key, o);
         }
     };
+    let fail = |e: anyhow::Error| {
+        if let Ok(mut f) = failures.lock() {
+            f.push(format!("{e:#}"));
+        }
+    };
     pool.scope_fifo(|s| {
-        for (&(v, angle, sigma), chains) in &plan {
-            let (record, failures) = (&record, &failures);
-            let p = params_for(
-                &variants[v],
-                &Test {
-                    angle_deg: f64::from_bits(angle),
-                    normal_stress_mpa: f64::from_bits(sigma),
-                    amplitude: 0.0,
-                    cycles: 0,
-                },
-            );
+        for ((key, chains), (_, p)) in plan.iter().zip(&specimens) {
+            let (record, fail, p) = (&record, &fail, *p);
+            let (v, angle, sigma) = *key;
             s.spawn_fifo(move |s| {
                 let run = move || -> anyhow::Result<()> {
                     let mut spec = build_specimen(&p, &Rayon::new(1)?, cache)?;
@@ -389,21 +376,21 @@ pub fn predict(
                             record(key(n), cyclic_outcome(r));
                             bar.inc(1);
                         };
-                        crate::series::grow_chain(
-                            pristine.clone(),
-                            &p,
-                            &cyclic,
-                            counts,
-                            s,
-                            on_result,
-                        )?;
+                        // Each chain its own task: the chains of several amplitudes of
+                        // one specimen run side by side.
+                        let chain = pristine.clone();
+                        s.spawn_fifo(move |s| {
+                            let r =
+                                crate::series::grow_chain(chain, &p, &cyclic, counts, s, on_result);
+                            if let Err(e) = r {
+                                fail(e);
+                            }
+                        });
                     }
                     Ok(())
                 };
                 if let Err(e) = run() {
-                    if let Ok(mut f) = failures.lock() {
-                        f.push(format!("{e:#}"));
-                    }
+                    fail(e);
                 }
             });
         }
