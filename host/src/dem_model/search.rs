@@ -223,9 +223,11 @@ fn cross_validated(settings: &[Vec<(f64, usize)>]) -> f64 {
 /// What a candidate's search found.
 struct Searched {
     knob: usize,
+    /// Every value tried, in order of value.
     tried: Vec<Tried>,
-    /// Index into `tried` and the errors of each valid setting, in `tried` order.
+    /// Index into `tried` of the best value (none when every run failed).
     best: Option<usize>,
+    /// Per value tried: the squared errors per row, or none when a run failed.
     errors: Vec<Option<Vec<(f64, usize)>>>,
 }
 
