@@ -275,7 +275,8 @@ pub struct BondFatigueParams {
     pub enabled: bool,
     /// Endurance threshold `rho_e`: load ratios below it never damage a bond.
     pub threshold: f64,
-    /// Rate `C`: strength loss `C (rho_max - rho_e)^2 / (2 (1 - rho_e))` per cycle.
+    /// Rate `C`: strength loss `(C / 2) ((rho_p - rho_e) / (1 - rho_e))^2` per cycle to a
+    /// peak load ratio `rho_p`.
     pub rate: f64,
 }
 

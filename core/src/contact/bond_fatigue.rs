@@ -42,9 +42,9 @@
 use crate::units::{FRACTION_ONE, FRACTION_SHIFT};
 
 /// Reversal band `h` (2^16 fraction of a bond's strength, 0.05): an excursion ends when
-/// the load ratio is this far below the threshold. Above the load oscillations of the
-/// damped dynamic relaxation (under 1 % of the strength for a bond at rest), far below the
-/// swing of a pre-peak cycle, which unloads the joint completely.
+/// the load ratio is this far below the threshold. Meant to sit above the load jitter of
+/// the damped dynamic relaxation and far below the swing of a pre-peak cycle, which
+/// unloads the joint completely (a constant, not fitted; not measured per bond).
 pub const REVERSAL_BAND: i32 = (FRACTION_ONE / 20) as i32;
 
 /// Fatigue constants of a run (in [`crate::world::Constants`]).
