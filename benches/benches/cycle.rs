@@ -8,6 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rockjoint::cyclic::{CyclicRun, Stop};
 use rockjoint::exec::Rayon;
 use rockjoint::io::packing_cache::PackingCache;
+use rockjoint::paper::table2_cases;
 use rockjoint::sim::build_specimen;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::{Resolution, RunParams};
@@ -26,9 +27,16 @@ fn cycle(c: &mut Criterion) {
         );
         let exec = Rayon::new(0).expect("pool");
         let mut spec = build_specimen(&p, &exec, Some(&cache)).expect("specimen");
+        // The cycle's upper bound from the measured 15/1 mean of the bundled Table 2
+        // (1.086 MPa) rather than a simulated peak: the bench then needs no direct run, and
+        // A x 1.086 MPa stays below the simulated peak (coarse: 1.106 MPa).
+        let measured = table2_cases()
+            .into_iter()
+            .find(|c| c.angle_deg == 15.0 && c.normal_stress_mpa == 1.0)
+            .expect("the bundled Table 2 has the 15 deg / 1 MPa case (unit-tested in paper.rs)");
         let cyclic = CyclicSpec {
             amplitude: 0.5,
-            direct_peak_pa: 3.4e6,
+            direct_peak_pa: measured.measured_mpa * 1.0e6,
             cycles: 1,
             lower_bound: LowerBound::Zero,
         };
