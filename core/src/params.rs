@@ -41,6 +41,10 @@ pub struct MaterialParams {
     pub bond_stiffness_ratio: f64,
     /// Parallel-bond radius multiplier `lambda bar` (Table 3: 1.1), eq. (5).
     pub bond_radius_multiplier: f64,
+    /// Moment-contribution factor `beta` of the bond's tensile criterion
+    /// ([`crate::contact::parallel_bond`]; PFC 5's `pb_mcf`). 1 = beam theory, the PFC2D
+    /// bond of the paper (Table 3 names none).
+    pub bond_moment_factor: f64,
     /// Mean parallel-bond tensile strength `sigma_c bar` (Table 3: 22.5 MPa).
     pub bond_tensile_strength_pa: f64,
     /// Standard deviation of the tensile strength (Table 3: +-5 MPa).
@@ -83,6 +87,7 @@ impl Default for MaterialParams {
             bond_modulus_pa: 13.5e9,
             bond_stiffness_ratio: 2.0,
             bond_radius_multiplier: 1.1,
+            bond_moment_factor: 1.0,
             bond_tensile_strength_pa: 22.5e6,
             bond_tensile_strength_sd_pa: 5.0e6,
             bond_shear_strength_pa: 36.5e6,
@@ -363,6 +368,11 @@ impl RunParams {
                 && m.bond_radius_multiplier <= 2.0,
             "material.bond_radius_multiplier",
             "must be in (0, 2]",
+        )?;
+        check(
+            (0.0..=1.0).contains(&m.bond_moment_factor),
+            "material.bond_moment_factor",
+            "must be in [0, 1]",
         )?;
         positive(
             m.bond_tensile_strength_pa,

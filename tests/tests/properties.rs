@@ -116,6 +116,7 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
                 modulus_pa: 13.5e9,
                 stiffness_ratio: 2.0,
                 radius_multiplier: 1.1,
+                moment_factor: 1.0,
                 thickness_m: 1.0,
                 tensile_strength_pa: bond_strength_mpa * 1e6,
                 shear_strength_pa: bond_strength_mpa * 1.6e6,

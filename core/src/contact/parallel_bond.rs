@@ -18,6 +18,10 @@
 //! (Table 3: `22.5 +- 5` and `36.5 +- 5` MPa, normal scatter; see
 //! [`crate::specimen::assembly`]).
 //!
+//! PFC 5's parallel bond scales the moment term by a moment-contribution factor `beta`
+//! (`sigma_max = -F_n/A + beta |M| R / I`, Itasca's `pb_mcf`); `beta = 1` (default,
+//! `material.bond_moment_factor`) is the PFC2D bond the paper used.
+//!
 //! Both criteria are evaluated in force units: `sigma_max A = -F_n + |M| (3/R)` is
 //! compared with `sigma_c A`, so no division happens in the loop.
 
@@ -66,6 +70,8 @@ pub struct BondSpec {
     pub modulus_pa: f64,
     pub stiffness_ratio: f64,
     pub radius_multiplier: f64,
+    /// Moment-contribution factor `beta` of the tensile criterion (1 = beam theory).
+    pub moment_factor: f64,
     pub thickness_m: f64,
     /// Tensile strength of this bond (Pa); `f64::INFINITY` for unbreakable.
     pub tensile_strength_pa: f64,
@@ -88,7 +94,7 @@ impl BondState {
                 crate::units::convert::force(stress * area)
             }
         };
-        let q = 3.0 / r
+        let q = s.moment_factor * 3.0 / r
             * libm::ldexp(
                 1.0,
                 (MOMENT_TO_FORCE_SHIFT + FORCE_SHIFT) as i32 - MOMENT_SHIFT as i32,
@@ -197,6 +203,7 @@ mod tests {
             modulus_pa: 13.5e9,
             stiffness_ratio: 2.0,
             radius_multiplier: 1.1,
+            moment_factor: 1.0,
             thickness_m: 1.0,
             tensile_strength_pa: 22.5e6,
             shear_strength_pa: 36.5e6,
@@ -330,5 +337,44 @@ mod tests {
         let steps_free = broke.unwrap().0;
         let ratio = (steps_pre + 1) as f64 / (steps_free + 1) as f64;
         assert!((ratio - (22.5 + 10.0) / 22.5).abs() < 1e-3, "ratio {ratio}");
+    }
+
+    #[test]
+    fn moment_factor_scales_the_bending_tension() {
+        // beta = 0.5: the bending moment at a tensile break is twice beam theory's.
+        let dtheta = crate::units::convert::scaled(1e-7, crate::units::ANGLE_SHIFT).unwrap();
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_rotation: dtheta,
+            ..Default::default()
+        };
+        let (full, broke) = load(kin, 1_000_000);
+        let steps_full = broke.expect("bending breaks the bond").0;
+        let mut b = BondState::new(&BondSpec {
+            moment_factor: 0.5,
+            ..spec()
+        })
+        .unwrap();
+        let kind = loop {
+            if let Some(kind) = b.update(&kin).unwrap() {
+                break kind;
+            }
+        };
+        assert_eq!(kind, BreakKind::Tensile);
+        let ratio = moment_nm(b.moment) / moment_nm(full.moment);
+        assert!((ratio - 2.0).abs() < 1e-3, "moment ratio {ratio}");
+        // beta = 0: bending alone does not break the bond (four times the rotation).
+        let (mut b, mut broke) = (
+            BondState::new(&BondSpec {
+                moment_factor: 0.0,
+                ..spec()
+            })
+            .unwrap(),
+            None,
+        );
+        for _ in 0..4 * steps_full {
+            broke = broke.or(b.update(&kin).unwrap());
+        }
+        assert_eq!(broke, None);
     }
 }

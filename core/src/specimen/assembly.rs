@@ -173,6 +173,7 @@ fn bond_spec(
         modulus_pa: m.bond_modulus_pa,
         stiffness_ratio: m.bond_stiffness_ratio,
         radius_multiplier: m.bond_radius_multiplier,
+        moment_factor: m.bond_moment_factor,
         thickness_m: t,
         tensile_strength_pa: tensile,
         shear_strength_pa: shear,
