@@ -30,8 +30,9 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// Bump when [`Checkpoint`] or anything in it changes shape (2: micro-effect constants,
-/// joint dilation state; 3: the bonds' fatigue cycle counters).
-pub const FORMAT_VERSION: u32 = 3;
+/// joint dilation state; 3: the bonds' fatigue cycle counters; 4: the bond moment factor in
+/// the parameters).
+pub const FORMAT_VERSION: u32 = 4;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 
 /// Everything a resumed cyclic run needs.
