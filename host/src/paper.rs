@@ -408,8 +408,9 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     }
     let cost = JobCost {
         direct_s: direct.iter().map(|d| d.cost_s).sum(),
-        cycling_s: cyclic.iter().map(|c| c.cost.cycling_s).sum(),
-        monotonic_after_cycling_s: cyclic.iter().map(|c| c.cost.monotonic_s).sum(),
+        // fold from +0: an empty f64 sum is -0, printed "-0" by --quick.
+        cycling_s: cyclic.iter().fold(0.0, |s, c| s + c.cost.cycling_s),
+        monotonic_after_cycling_s: cyclic.iter().fold(0.0, |s, c| s + c.cost.monotonic_s),
         wall_s: elapsed,
     };
     let report = Report {
