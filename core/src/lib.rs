@@ -37,6 +37,7 @@ pub mod exec;
 pub mod geometry;
 pub mod params;
 pub mod protocol;
+pub mod reference;
 pub mod rng;
 pub mod rom;
 pub mod specimen;

@@ -126,6 +126,13 @@ pub trait Store {
     fn slices(&mut self) -> Slices<'_>;
 }
 
+/// A borrowed store (firmware keeps its arrays in a `static` and lends them).
+impl<S: Store + ?Sized> Store for &mut S {
+    fn slices(&mut self) -> Slices<'_> {
+        (**self).slices()
+    }
+}
+
 /// Integer constants of the stepping loop, compiled from [`crate::params::RunParams`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Constants {

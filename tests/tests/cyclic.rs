@@ -264,3 +264,70 @@ fn bond_fatigue_makes_sub_critical_cycles_crack_the_joint() {
         base.run.peak_mpa
     );
 }
+
+/// A coarse specimen's checkpoint after one cycle (built once for the property test).
+fn checkpoint_bytes() -> &'static [u8] {
+    static BYTES: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    BYTES.get_or_init(|| {
+        let p = params(0.2);
+        let s = spec(3.4, 1, LowerBound::Zero);
+        let (mut specimen, cycled) = to_cycling_done(&p, &s);
+        Checkpoint::capture(&mut specimen, &p, "coarse", &s, "--peak-mpa", &cycled)
+            .encode()
+            .expect("encode")
+    })
+}
+
+/// How a checkpoint file is damaged.
+#[derive(Debug, Clone)]
+enum Damage {
+    /// One bit flipped at a fraction of the file.
+    Flip { at: f64, bit: u8 },
+    /// Cut to a fraction of its length.
+    Truncate { at: f64 },
+    /// Bytes appended.
+    Pad { bytes: Vec<u8> },
+    /// A run of bytes overwritten.
+    Overwrite { at: f64, bytes: Vec<u8> },
+}
+
+fn damage() -> impl proptest::strategy::Strategy<Value = Damage> {
+    use proptest::prelude::*;
+    prop_oneof![
+        (0.0..1.0f64, 0..8u8).prop_map(|(at, bit)| Damage::Flip { at, bit }),
+        (0.0..1.0f64).prop_map(|at| Damage::Truncate { at }),
+        proptest::collection::vec(any::<u8>(), 1..64).prop_map(|bytes| Damage::Pad { bytes }),
+        (0.0..1.0f64, proptest::collection::vec(any::<u8>(), 1..64))
+            .prop_map(|(at, bytes)| Damage::Overwrite { at, bytes }),
+    ]
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+
+    /// Any damage to a checkpoint file is refused with an error (never a panic, never a
+    /// silently different state): the header, the length and the checksum cover every byte.
+    #[test]
+    fn damaged_checkpoints_are_always_refused(d in damage()) {
+        let good = checkpoint_bytes();
+        let mut bad = good.to_vec();
+        let pos = |at: f64| ((at * good.len() as f64) as usize).min(good.len() - 1);
+        match &d {
+            Damage::Flip { at, bit } => bad[pos(*at)] ^= 1 << bit,
+            Damage::Truncate { at } => bad.truncate(pos(*at)),
+            Damage::Pad { bytes } => bad.extend_from_slice(bytes),
+            Damage::Overwrite { at, bytes } => {
+                let start = pos(*at);
+                for (k, b) in bytes.iter().enumerate() {
+                    if let Some(slot) = bad.get_mut(start + k) {
+                        *slot = *b;
+                    }
+                }
+            }
+        }
+        proptest::prop_assume!(bad != good);
+        let result = std::panic::catch_unwind(|| Checkpoint::decode(&bad).map(|_| ()));
+        let refused = result.expect("decode panicked on a damaged file");
+        proptest::prop_assert!(refused.is_err(), "damage {d:?} accepted");
+    }
+}
