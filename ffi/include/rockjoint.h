@@ -81,6 +81,11 @@ typedef enum rj_event_kind {
 typedef struct rj_direct_test rj_direct_test;
 
 /**
+ * An opaque fitted ROM.
+ */
+typedef struct rj_rom rj_rom;
+
+/**
  * Observables at an event (SI-derived units in the names).
  */
 typedef struct rj_point {
@@ -101,6 +106,36 @@ typedef struct rj_point {
   uint64_t cracks_tensile;
   uint64_t cracks_shear;
 } rj_point;
+
+/**
+ * A test condition (the columns of the measurement format).
+ */
+typedef struct rj_condition {
+  /**
+   * Primary asperity angle, in [0, 90) degrees.
+   */
+  double angle_deg;
+  /**
+   * Constant normal stress, > 0.
+   */
+  double normal_stress_mpa;
+  /**
+   * Cyclic amplitude, a fraction of the direct peak in [0, 1] (0: direct shear).
+   */
+  double amplitude;
+  /**
+   * Pre-peak cycles, >= 0 (0: direct shear).
+   */
+  double cycles;
+} rj_condition;
+
+/**
+ * Peak and residual strength.
+ */
+typedef struct rj_prediction {
+  double peak_mpa;
+  double residual_mpa;
+} rj_prediction;
 
 #ifdef __cplusplus
 extern "C" {
@@ -176,6 +211,35 @@ enum rj_status rj_direct_state_hash(struct rj_direct_test *test, uint64_t *hash)
 enum rj_status rj_last_error(char *buf, size_t len, size_t *written);
 
 /**
+ * Loads a ROM from the JSON text of a ROM file. On success `*rom` owns a new handle
+ * (release it with [`rj_rom_free`]).
+ *
+ * # Safety
+ * `json` must point to `json_len` readable bytes; `rom` to a writable `rj_rom *`.
+ */
+enum rj_status rj_rom_load_json(const char *json, size_t json_len, struct rj_rom **rom);
+
+/**
+ * Predicts the strength of a condition. Out-of-range conditions are refused with
+ * `RJ_STATUS_INVALID_ARGUMENT` and the field named.
+ *
+ * # Safety
+ * `rom` must be a live handle; `condition` a readable `rj_condition`; `prediction` a
+ * writable `rj_prediction`.
+ */
+enum rj_status rj_rom_predict(const struct rj_rom *rom,
+                              const struct rj_condition *condition,
+                              struct rj_prediction *prediction);
+
+/**
+ * Releases a ROM (NULL is ignored).
+ *
+ * # Safety
+ * `rom` must be NULL or a handle from [`rj_rom_load_json`] not yet freed.
+ */
+void rj_rom_free(struct rj_rom *rom);
+
+/**
  * Copies the message of the last failed call on this thread into `buf` (`len` bytes,
  * NUL-terminated) and stores its length without the NUL in `*written` (may be NULL).
  * A message longer than `len - 1` is truncated and `RJ_STATUS_BUFFER_TOO_SMALL` returned;
@@ -238,6 +302,35 @@ enum rj_status rj_direct_advance(struct rj_direct_test *test,
  * `test` must be a live handle; `hash` must point to a writable `uint64_t`.
  */
 enum rj_status rj_direct_state_hash(struct rj_direct_test *test, uint64_t *hash);
+
+/**
+ * Loads a ROM from the JSON text of a ROM file. On success `*rom` owns a new handle
+ * (release it with [`rj_rom_free`]).
+ *
+ * # Safety
+ * `json` must point to `json_len` readable bytes; `rom` to a writable `rj_rom *`.
+ */
+enum rj_status rj_rom_load_json(const char *json, size_t json_len, struct rj_rom **rom);
+
+/**
+ * Predicts the strength of a condition. Out-of-range conditions are refused with
+ * `RJ_STATUS_INVALID_ARGUMENT` and the field named.
+ *
+ * # Safety
+ * `rom` must be a live handle; `condition` a readable `rj_condition`; `prediction` a
+ * writable `rj_prediction`.
+ */
+enum rj_status rj_rom_predict(const struct rj_rom *rom,
+                              const struct rj_condition *condition,
+                              struct rj_prediction *prediction);
+
+/**
+ * Releases a ROM (NULL is ignored).
+ *
+ * # Safety
+ * `rom` must be NULL or a handle from [`rj_rom_load_json`] not yet freed.
+ */
+void rj_rom_free(struct rj_rom *rom);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -24,6 +24,27 @@ pub(crate) unsafe fn out<'a, T>(p: *mut T, name: &str) -> Result<&'a mut T, Fail
     Ok(unsafe { &mut *p })
 }
 
+/// `*const T` -> `&T`, refusing NULL and misaligned pointers.
+///
+/// # Safety
+/// A non-NULL, aligned `p` must point to a valid `T` for `'a`.
+pub(crate) unsafe fn input<'a, T>(p: *const T, name: &str) -> Result<&'a T, Failure> {
+    if p.is_null() {
+        return Err(Failure::new(
+            rj_status::NullArgument,
+            format!("{name} is NULL"),
+        ));
+    }
+    if !p.is_aligned() {
+        return Err(Failure::new(
+            rj_status::InvalidArgument,
+            format!("{name} is misaligned"),
+        ));
+    }
+    // SAFETY: non-NULL and aligned; validity is the caller's contract.
+    Ok(unsafe { &*p })
+}
+
 /// `len` bytes at `p` as UTF-8 text (`len = 0` is the empty text, `p` may then be NULL).
 ///
 /// # Safety

@@ -13,8 +13,8 @@
 //!
 //! Coverage (ABI version 1): version, last error, resolution radius factors, a direct shear
 //! test built from TOML text and driven event by event (a host loop interleaves its own
-//! I/O), its state hash. Cyclic stages, checkpoints, the ROM and compare/diagnose are not
-//! exposed yet.
+//! I/O), its state hash; a ROM loaded from its JSON text, and predictions. Cyclic stages,
+//! checkpoints and compare/diagnose are not exposed yet.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 #![allow(non_camel_case_types)]
@@ -22,9 +22,11 @@
 mod args;
 mod direct;
 mod error;
+mod rom;
 
 pub use direct::*;
 pub use error::*;
+pub use rom::*;
 
 /// Version of this ABI: bumped whenever a signature or a `#[repr(C)]` layout changes.
 pub const RJ_ABI_VERSION: u32 = 1;
@@ -44,7 +46,7 @@ mod header {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml");
         let mut builder = cbindgen::Builder::new().with_config(config);
-        for file in ["lib.rs", "error.rs", "direct.rs"] {
+        for file in ["lib.rs", "error.rs", "direct.rs", "rom.rs"] {
             builder = builder.with_src(dir.join("src").join(file));
         }
         let mut generated = Vec::new();

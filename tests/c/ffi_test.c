@@ -2,7 +2,10 @@
  * short direct shear test whose state hash it prints (run_ffi_test.sh compares it with
  * the same run from the CLI).
  *
- * Usage: ffi_test CONFIG_OUT.toml   (writes the configuration it ran, for the CLI) */
+ * Usage: ffi_test CONFIG_OUT.toml ROM.json
+ *   CONFIG_OUT.toml: written with the configuration it ran, for the CLI;
+ *   ROM.json: a model from `rockjoint fit`, whose prediction for 30 deg / 2 MPa, A = 0.5,
+ *   N = 100 it prints (compared with `rockjoint predict`). */
 
 #include "rockjoint.h"
 
@@ -144,13 +147,58 @@ static void test_direct_run(const char *config_path) {
     rj_direct_free(t);
 }
 
+static void test_rom(const char *rom_path) {
+    static char json[1 << 16];
+    FILE *f = fopen(rom_path, "r");
+    CHECK(f != NULL, "cannot read %s", rom_path);
+    if (f == NULL) {
+        return;
+    }
+    size_t n = fread(json, 1, sizeof json, f);
+    fclose(f);
+    CHECK(n > 0 && n < sizeof json, "%zu bytes of ROM JSON", n);
+
+    rj_rom *rom = NULL;
+    const char *bad = "{\"format\": \"nothing\"}";
+    CHECK(rj_rom_load_json(bad, strlen(bad), &rom) == RJ_STATUS_INVALID_CONFIG, "bad ROM accepted");
+    CHECK(strstr(last_error(), "ROM JSON") != NULL, "message: %s", last_error());
+    CHECK(rom == NULL, "handle written on failure");
+    CHECK(rj_rom_load_json(json, n, NULL) == RJ_STATUS_NULL_ARGUMENT, "NULL out handle");
+    rj_status s = rj_rom_load_json(json, n, &rom);
+    CHECK(s == RJ_STATUS_OK && rom != NULL, "rj_rom_load_json: %s", last_error());
+    if (rom == NULL) {
+        return;
+    }
+    rj_condition c = {.angle_deg = 30.0, .normal_stress_mpa = 2.0, .amplitude = 0.5, .cycles = 100.0};
+    rj_prediction p = {0.0, 0.0};
+    CHECK(rj_rom_predict(rom, &c, &p) == RJ_STATUS_OK, "predict: %s", last_error());
+    CHECK(p.peak_mpa > 0.0 && p.residual_mpa > 0.0 && p.residual_mpa <= p.peak_mpa, "prediction %g / %g",
+          p.peak_mpa, p.residual_mpa);
+    printf("rom_peak_mpa %.17g\n", p.peak_mpa);
+
+    rj_condition steep = c;
+    steep.angle_deg = 95.0;
+    CHECK(rj_rom_predict(rom, &steep, &p) == RJ_STATUS_INVALID_ARGUMENT, "95 deg accepted");
+    CHECK(strstr(last_error(), "angle_deg") != NULL, "message: %s", last_error());
+    rj_condition tensile = c;
+    tensile.normal_stress_mpa = -1.0;
+    CHECK(rj_rom_predict(rom, &tensile, &p) == RJ_STATUS_INVALID_ARGUMENT, "negative stress accepted");
+    CHECK(strstr(last_error(), "normal_stress_mpa") != NULL, "message: %s", last_error());
+    CHECK(rj_rom_predict(rom, NULL, &p) == RJ_STATUS_NULL_ARGUMENT, "NULL condition");
+    CHECK(rj_rom_predict(rom, &c, NULL) == RJ_STATUS_NULL_ARGUMENT, "NULL prediction");
+    CHECK(rj_rom_predict(NULL, &c, &p) == RJ_STATUS_NULL_ARGUMENT, "NULL rom");
+    rj_rom_free(rom);
+    rj_rom_free(NULL);
+}
+
 int main(int argc, char **argv) {
-    if (argc != 2) {
-        fprintf(stderr, "usage: %s CONFIG_OUT.toml\n", argv[0]);
+    if (argc != 3) {
+        fprintf(stderr, "usage: %s CONFIG_OUT.toml ROM.json\n", argv[0]);
         return 2;
     }
     test_version_and_errors();
     test_bad_configs();
+    test_rom(argv[2]);
     test_direct_run(argv[1]);
     if (failures > 0) {
         fprintf(stderr, "%d checks failed\n", failures);
