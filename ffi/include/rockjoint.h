@@ -24,6 +24,11 @@
 #define RJ_RESOLUTION_PAPER 2
 
 /**
+ * Most worker threads a test may ask for (a typo like 100000 would otherwise spawn them).
+ */
+#define RJ_MAX_THREADS 1024
+
+/**
  * Outcome of a call.
  */
 typedef enum rj_status {
@@ -158,8 +163,8 @@ enum rj_status rj_resolution_radius_factor(uint32_t resolution, double *factor);
 /**
  * Builds a specimen from configuration text (the TOML of `rockjoint --config`: every
  * parameter of DESIGN.md section 3, defaults for the rest) and prepares its direct shear
- * test. The packing is generated (no cache). `threads` = 0 uses all cores; the results do
- * not depend on it. On success `*test` owns a new handle (release it with
+ * test. The packing is generated (no cache). `threads` = 0 uses all cores, at most
+ * [`RJ_MAX_THREADS`]; the results do not depend on it. On success `*test` owns a new handle (release it with
  * [`rj_direct_free`]); on failure `*test` is left unchanged.
  *
  * # Safety
@@ -209,99 +214,6 @@ enum rj_status rj_direct_state_hash(struct rj_direct_test *test, uint64_t *hash)
  * `buf` must point to `len` writable bytes; `written` must be NULL or point to a `size_t`.
  */
 enum rj_status rj_last_error(char *buf, size_t len, size_t *written);
-
-/**
- * Loads a ROM from the JSON text of a ROM file. On success `*rom` owns a new handle
- * (release it with [`rj_rom_free`]).
- *
- * # Safety
- * `json` must point to `json_len` readable bytes; `rom` to a writable `rj_rom *`.
- */
-enum rj_status rj_rom_load_json(const char *json, size_t json_len, struct rj_rom **rom);
-
-/**
- * Predicts the strength of a condition. Out-of-range conditions are refused with
- * `RJ_STATUS_INVALID_ARGUMENT` and the field named.
- *
- * # Safety
- * `rom` must be a live handle; `condition` a readable `rj_condition`; `prediction` a
- * writable `rj_prediction`.
- */
-enum rj_status rj_rom_predict(const struct rj_rom *rom,
-                              const struct rj_condition *condition,
-                              struct rj_prediction *prediction);
-
-/**
- * Releases a ROM (NULL is ignored).
- *
- * # Safety
- * `rom` must be NULL or a handle from [`rj_rom_load_json`] not yet freed.
- */
-void rj_rom_free(struct rj_rom *rom);
-
-/**
- * Copies the message of the last failed call on this thread into `buf` (`len` bytes,
- * NUL-terminated) and stores its length without the NUL in `*written` (may be NULL).
- * A message longer than `len - 1` is truncated and `RJ_STATUS_BUFFER_TOO_SMALL` returned;
- * `*written` is then the length needed. An empty string when no call has failed.
- *
- * # Safety
- * `buf` must point to `len` writable bytes; `written` must be NULL or point to a `size_t`.
- */
-enum rj_status rj_last_error(char *buf, size_t len, size_t *written);
-
-/**
- * The `specimen.radius_factor` of a resolution (`RJ_RESOLUTION_*`), for configuration
- * text.
- *
- * # Safety
- * `factor` must be NULL or point to a writable `double`.
- */
-enum rj_status rj_resolution_radius_factor(uint32_t resolution, double *factor);
-
-/**
- * Builds a specimen from configuration text (the TOML of `rockjoint --config`: every
- * parameter of DESIGN.md section 3, defaults for the rest) and prepares its direct shear
- * test. The packing is generated (no cache). `threads` = 0 uses all cores; the results do
- * not depend on it. On success `*test` owns a new handle (release it with
- * [`rj_direct_free`]); on failure `*test` is left unchanged.
- *
- * # Safety
- * `config_toml` must point to `config_len` readable bytes (or be NULL with length 0);
- * `test` must point to a writable `rj_direct_test *`.
- */
-enum rj_status rj_direct_new(const char *config_toml,
-                             size_t config_len,
-                             uint32_t threads,
-                             struct rj_direct_test **test);
-
-/**
- * Releases a test (NULL is ignored).
- *
- * # Safety
- * `test` must be NULL or a handle from [`rj_direct_new`] not yet freed.
- */
-void rj_direct_free(struct rj_direct_test *test);
-
-/**
- * Runs the test to its next event and reports it. After `RJ_EVENT_KIND_FINISHED`, further
- * calls report `FINISHED` again. A stopped simulation returns
- * `RJ_STATUS_SIMULATION_FAILED` (now and on every later call).
- *
- * # Safety
- * `test` must be a live handle; `kind` and `point` must point to writable values.
- */
-enum rj_status rj_direct_advance(struct rj_direct_test *test,
-                                 enum rj_event_kind *kind,
-                                 struct rj_point *point);
-
-/**
- * The state hash of the test's integer state (the `state_hash` of `summary.json`).
- *
- * # Safety
- * `test` must be a live handle; `hash` must point to a writable `uint64_t`.
- */
-enum rj_status rj_direct_state_hash(struct rj_direct_test *test, uint64_t *hash);
 
 /**
  * Loads a ROM from the JSON text of a ROM file. On success `*rom` owns a new handle

@@ -26,6 +26,9 @@ pub const RJ_RESOLUTION_COARSE: u32 = 0;
 pub const RJ_RESOLUTION_MEDIUM: u32 = 1;
 pub const RJ_RESOLUTION_PAPER: u32 = 2;
 
+/// Most worker threads a test may ask for (a typo like 100000 would otherwise spawn them).
+pub const RJ_MAX_THREADS: u32 = 1024;
+
 /// What [`rj_direct_advance`] stopped for.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,8 +98,8 @@ pub unsafe extern "C" fn rj_resolution_radius_factor(
 
 /// Builds a specimen from configuration text (the TOML of `rockjoint --config`: every
 /// parameter of DESIGN.md section 3, defaults for the rest) and prepares its direct shear
-/// test. The packing is generated (no cache). `threads` = 0 uses all cores; the results do
-/// not depend on it. On success `*test` owns a new handle (release it with
+/// test. The packing is generated (no cache). `threads` = 0 uses all cores, at most
+/// [`RJ_MAX_THREADS`]; the results do not depend on it. On success `*test` owns a new handle (release it with
 /// [`rj_direct_free`]); on failure `*test` is left unchanged.
 ///
 /// # Safety
@@ -122,6 +125,12 @@ pub unsafe extern "C" fn rj_direct_new(
         params
             .validate()
             .map_err(|e| Failure::new(rj_status::InvalidConfig, format!("config: {e}")))?;
+        if threads > RJ_MAX_THREADS {
+            return Err(Failure::new(
+                rj_status::InvalidArgument,
+                format!("threads: {threads} is more than {RJ_MAX_THREADS}"),
+            ));
+        }
         let exec = Rayon::new(threads as usize)
             .map_err(|e| Failure::new(rj_status::InvalidArgument, format!("threads: {e}")))?;
         let specimen = build_specimen(&params, &exec, None).map_err(|e| {

@@ -45,12 +45,12 @@ mod header {
     fn checked_in_header_is_fresh() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml");
-        let mut builder = cbindgen::Builder::new().with_config(config);
-        for file in ["lib.rs", "error.rs", "direct.rs", "rom.rs"] {
-            builder = builder.with_src(dir.join("src").join(file));
-        }
         let mut generated = Vec::new();
-        builder
+        // cbindgen follows the `mod` items from lib.rs (listing the modules too would
+        // declare every function twice).
+        cbindgen::Builder::new()
+            .with_config(config)
+            .with_src(dir.join("src/lib.rs"))
             .generate()
             .expect("cbindgen parses the ffi sources")
             .write(&mut generated);

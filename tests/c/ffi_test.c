@@ -79,6 +79,9 @@ static void test_bad_configs(void) {
     CHECK(rj_direct_new(not_utf8, 3, 1, &t) == RJ_STATUS_INVALID_ARGUMENT, "bytes not UTF-8");
     CHECK(rj_direct_new(NULL, 5, 1, &t) == RJ_STATUS_NULL_ARGUMENT, "NULL config with a length");
     CHECK(rj_direct_new(typo, strlen(typo), 1, NULL) == RJ_STATUS_NULL_ARGUMENT, "NULL out handle");
+    const char *empty = "";
+    CHECK(rj_direct_new(empty, 0, RJ_MAX_THREADS + 1, &t) == RJ_STATUS_INVALID_ARGUMENT, "too many threads");
+    CHECK(strstr(last_error(), "threads") != NULL, "message: %s", last_error());
     CHECK(t == NULL, "handle written on failure");
 
     rj_event_kind kind;
