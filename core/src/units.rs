@@ -39,6 +39,9 @@ pub const ANGLE_SHIFT: u32 = 48;
 pub const FORCE_SHIFT: u32 = 24;
 /// Binary scale of moments: 1 unit = 2^-40 N m.
 pub const MOMENT_SHIFT: u32 = 40;
+/// Shift that turns a length times a force (`r F`, `d x F`, formed in `i128`) into moment
+/// units: `2^-56 m * 2^-24 N = 2^-80 N m`, moments are `2^-40 N m`.
+pub const LENGTH_FORCE_TO_MOMENT_SHIFT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
 /// Binary scale of rotational stiffness: 1 unit = 2^-16 N m/rad.
 pub const ROT_STIFFNESS_SHIFT: u32 = 16;
 /// Binary scale of unit-vector components: 1.0 = 2^30.

@@ -34,7 +34,7 @@ use crate::protocol::cracks::{CrackEvent, CrackTally};
 use crate::state_hash::StateHasher;
 use crate::units::{
     abs_below, distance_and_reciprocal, isqrt_u128, Checked, Narrowing, Overflow, Proven, Quantity,
-    ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT, RECIP_SHIFT, UNIT_ONE, UNIT_SHIFT,
+    ANGLE_SHIFT, LENGTH_FORCE_TO_MOMENT_SHIFT, RECIP_SHIFT, UNIT_ONE, UNIT_SHIFT,
 };
 
 /// What a particle belongs to in the shear box.
@@ -292,8 +292,6 @@ pub fn separation(a: [i64; 2], b: [i64; 2], periodic: Option<[i64; 2]>) -> [i64;
     d
 }
 
-const R_TIMES_F_TO_MOMENT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
-
 /// One contact, one step: kinematics, model update, force and moments.
 /// Returns `true` when a bond broke.
 #[inline]
@@ -485,7 +483,7 @@ fn touching<N: Narrowing>(
     // Moments formed exactly in i128 (|R f_s| < 2^126) and bounded once. Radii are
     // positive (assembly), so `-r` cannot wrap and the product is one 64x64 multiply.
     let moment = |r: i64, bm: i128| -> Result<i64, Overflow> {
-        let m = ((r.wrapping_neg() as i128 * f_s as i128) >> R_TIMES_F_TO_MOMENT) + bm;
+        let m = ((r.wrapping_neg() as i128 * f_s as i128) >> LENGTH_FORCE_TO_MOMENT_SHIFT) + bm;
         if !abs_below(m, contact::CONTACT_LIMIT_LOG2) {
             return Err(Overflow(Quantity::Moment));
         }

@@ -34,16 +34,29 @@ fn run<E: Executor>(exec: &E) -> (u64, u64, u64) {
 }
 
 fn run_with<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64, u64) {
-    let p = *p;
-    let n = packing::particle_count(&p);
-    let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(&p));
-    let mut world = World::new(store, packing::packing_constants(&p).expect("constants"));
-    packing::generate(&mut world, &p, exec).expect("packing");
-    let report = assembly::assemble(&mut world, &p).expect("assembly");
-    let mut proto = DirectShear::new(&p, report.timestep_s).expect("protocol");
-    while proto.advance(&mut world, exec).expect("step") != Event::Finished {}
+    let mut world = sheared(p, exec, |_| {});
     let cracks = world.state.cracks.tensile + world.state.cracks.shear;
     (world.state_hash(), world.state.step, cracks)
+}
+
+type TestWorld = World<rockjoint::store::VecStore>;
+
+/// Packing genesis, assembly, then `before_shear` (a test's change to the assembled world)
+/// and the direct shear of `p` to its end.
+fn sheared<E: Executor>(
+    p: &RunParams,
+    exec: &E,
+    before_shear: impl FnOnce(&mut TestWorld),
+) -> TestWorld {
+    let n = packing::particle_count(p);
+    let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(p));
+    let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
+    packing::generate(&mut world, p, exec).expect("packing");
+    let report = assembly::assemble(&mut world, p).expect("assembly");
+    before_shear(&mut world);
+    let mut proto = DirectShear::new(p, report.timestep_s).expect("protocol");
+    while proto.advance(&mut world, exec).expect("step") != Event::Finished {}
+    world
 }
 
 #[test]
@@ -79,7 +92,7 @@ fn the_paper_parameter_set_keeps_its_golden_hash() {
 
 /// Positions, velocities, rotations and roles of every particle, the frame and the crack
 /// tally: the physical state, without the neighbour-search bookkeeping.
-fn motion(world: &mut World<rockjoint::store::VecStore>) -> Vec<i64> {
+fn motion(world: &mut TestWorld) -> Vec<i64> {
     let n = world.state.particles as usize;
     let mut out = vec![
         world.state.cracks.tensile as i64,
@@ -103,16 +116,12 @@ fn physics_does_not_depend_on_the_verlet_skin() {
     let run_with = |skin_num: i64, skin_den: i64| {
         let mut p = params();
         p.loading.max_disp_m = 0.5e-3;
-        let n = packing::particle_count(&p);
-        let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(&p));
-        let mut world = World::new(store, packing::packing_constants(&p).expect("constants"));
-        packing::generate(&mut world, &p, &Serial).expect("packing");
-        let report = assembly::assemble(&mut world, &p).expect("assembly");
-        world.constants.skin = world.constants.skin * skin_num / skin_den;
-        world.state.needs_rebuild = true;
-        let searches = world.state.rebuilds;
-        let mut proto = DirectShear::new(&p, report.timestep_s).expect("protocol");
-        while proto.advance(&mut world, &Serial).expect("step") != Event::Finished {}
+        let mut searches = 0;
+        let mut world = sheared(&p, &Serial, |world| {
+            world.constants.skin = world.constants.skin * skin_num / skin_den;
+            world.state.needs_rebuild = true;
+            searches = world.state.rebuilds;
+        });
         (motion(&mut world), world.state.rebuilds - searches)
     };
     let (base, base_searches) = run_with(1, 4);
@@ -138,15 +147,7 @@ fn joint_contact_moment_turns_the_discs_on_the_joint() {
     let run = |on: bool, threads: usize| {
         let mut p = params();
         p.material.joint_contact_moment = on;
-        let p = &p;
-        let exec = Rayon::new(threads).expect("pool");
-        let n = packing::particle_count(p);
-        let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(p));
-        let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
-        packing::generate(&mut world, p, &exec).expect("packing");
-        let report = assembly::assemble(&mut world, p).expect("assembly");
-        let mut proto = DirectShear::new(p, report.timestep_s).expect("protocol");
-        while proto.advance(&mut world, &exec).expect("step") != Event::Finished {}
+        let mut world = sheared(&p, &Rayon::new(threads).expect("pool"), |_| {});
         let k = world.state.contacts as usize;
         let s = world.store.slices();
         let moments: Vec<[i64; 2]> = s.contacts[..k]

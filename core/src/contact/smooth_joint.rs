@@ -59,8 +59,8 @@
 use super::{compose, coulomb, dot_unit, Kinematics, CONTACT_LIMIT_LOG2};
 use crate::geometry::JointProfile;
 use crate::units::{
-    abs_below, mul_shift, Overflow, Quantity, FORCE_SHIFT, FRACTION_SHIFT, LENGTH_SHIFT,
-    MOMENT_SHIFT,
+    abs_below, mul_shift, Overflow, Quantity, FORCE_SHIFT, FRACTION_SHIFT,
+    LENGTH_FORCE_TO_MOMENT_SHIFT, LENGTH_SHIFT,
 };
 
 /// State and constants of one smooth joint.
@@ -185,7 +185,6 @@ pub fn contact_point_moments(
     radius_a: i64,
     radius_b: i64,
 ) -> Result<[i64; 2], Overflow> {
-    const SHIFT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
     // Radii are positive (assembly); a zero sum would divide by zero.
     if radius_a <= 0 || radius_b <= 0 {
         return Err(Overflow(Quantity::Length));
@@ -193,7 +192,7 @@ pub fn contact_point_moments(
     let r_sum = radius_a as i128 + radius_b as i128;
     // |d| < 2^63 and |F| < 2^57 (CONTACT_LIMIT): each product < 2^120, the difference fits.
     let cross = d[0] as i128 * force[1] as i128 - d[1] as i128 * force[0] as i128;
-    let total = -(cross >> SHIFT);
+    let total = -(cross >> LENGTH_FORCE_TO_MOMENT_SHIFT);
     if !abs_below(total, CONTACT_LIMIT_LOG2) {
         return Err(Overflow(Quantity::Moment));
     }
@@ -219,7 +218,7 @@ mod tests {
             let (ra, rb) = (draw(48).abs() + 1, draw(48).abs() + 1);
             let m = contact_point_moments(d, f, ra, rb).unwrap();
             let cross = d[0] as i128 * f[1] as i128 - d[1] as i128 * f[0] as i128;
-            let total = -(cross >> (LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT));
+            let total = -(cross >> LENGTH_FORCE_TO_MOMENT_SHIFT);
             assert_eq!(m[0] as i128 + m[1] as i128, total);
             // Each disc takes its share of the lever, up to the rounding of the quotient.
             assert!(
