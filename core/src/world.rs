@@ -471,7 +471,9 @@ fn touching<N: Narrowing>(
                     bm,
                 ),
                 Some(kind) => {
-                    c.model = Model::Linear;
+                    // The contact stays `Bonded` until the crack pass of this step reads
+                    // the loads it broke under and turns it linear
+                    // ([`crate::protocol::cracks::collect`]); its force is the linear one.
                     c.broke = Some(kind);
                     broke = true;
                     (f_n, f_s, 0)
@@ -602,7 +604,7 @@ impl<S: Store> World<S> {
                 s.cracks,
                 &mut self.state,
                 self.profile.as_ref(),
-                &k,
+                k.periodic,
             )?;
         }
 

@@ -394,6 +394,9 @@ pub struct Summary {
     pub cracks_subordinate: u64,
     pub cracks_primary: u64,
     pub cracks_bulk: u64,
+    /// What the bonds broke under (per crack in `cracks.csv`).
+    #[serde(default)]
+    pub break_loads: BreakLoadSummary,
     pub particles: u32,
     pub bonds: u32,
     pub joint_contacts: u32,
@@ -424,6 +427,46 @@ pub struct Summary {
     pub cyclic: Option<crate::cyclic::CyclicSummary>,
 }
 
+/// Why the bonds broke, from the loads of each crack
+/// ([`rockjoint_core::protocol::cracks::BreakLoads`]): whether the tensile
+/// breaks were pulled apart or bent, and how near they came to the shear criterion.
+#[derive(serde::Serialize, serde::Deserialize, Debug, Default, Clone, PartialEq)]
+pub struct BreakLoadSummary {
+    /// Tensile breaks whose bending term `beta |M| R / I` exceeded the pull `-F_n / A`.
+    pub tensile_by_bending: u64,
+    /// Tensile breaks of a compressed bond (`F_n > 0`): the bending alone broke it.
+    pub tensile_under_compression: u64,
+    /// Median `tau / tau_c` at the tensile breaks (none without tensile breaks).
+    pub tensile_median_shear_ratio: Option<f64>,
+    /// Median `sigma_max / sigma_c` at the shear breaks (none without shear breaks).
+    pub shear_median_tensile_ratio: Option<f64>,
+}
+
+impl BreakLoadSummary {
+    pub fn of(cracks: &[CrackEvent]) -> Self {
+        let median = |mut v: Vec<f64>| -> Option<f64> {
+            v.sort_by(f64::total_cmp);
+            let n = v.len();
+            (n > 0).then(|| (v[(n - 1) / 2] + v[n / 2]) / 2.0)
+        };
+        let tensile = || cracks.iter().filter(|e| e.kind == BreakKind::Tensile);
+        let shear = cracks.iter().filter(|e| e.kind == BreakKind::Shear);
+        BreakLoadSummary {
+            tensile_by_bending: tensile().filter(|e| e.loads.bending > e.loads.pull).count() as u64,
+            tensile_under_compression: tensile().filter(|e| e.loads.pull < 0).count() as u64,
+            tensile_median_shear_ratio: median(tensile().map(|e| e.loads.ratios()[2]).collect()),
+            shear_median_tensile_ratio: median(
+                shear
+                    .map(|e| {
+                        let [pull, bending, _] = e.loads.ratios();
+                        pull + bending
+                    })
+                    .collect(),
+            ),
+        }
+    }
+}
+
 /// The summary of a run on `spec` (cyclic part left empty).
 pub fn summary(
     spec: &Specimen,
@@ -449,6 +492,7 @@ pub fn summary(
         cracks_subordinate: tally.by_region[0],
         cracks_primary: tally.by_region[1],
         cracks_bulk: tally.by_region[2],
+        break_loads: BreakLoadSummary::of(&result.cracks),
         particles: spec.assembly.particles,
         bonds: spec.assembly.bonds,
         joint_contacts: spec.assembly.joint_contacts,
@@ -524,11 +568,22 @@ pub fn curve_csv(curve: &[CurvePoint], p: &RunParams) -> anyhow::Result<Vec<u8>>
 /// CSV of the cracks.
 pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["step", "x_mm", "y_mm", "angle_deg", "kind", "region"])?;
+    w.write_record([
+        "step",
+        "x_mm",
+        "y_mm",
+        "angle_deg",
+        "kind",
+        "region",
+        "pull_over_sigma_c",
+        "bending_over_sigma_c",
+        "shear_over_tau_c",
+    ])?;
     for e in cracks {
         // Crack plane is perpendicular to the bond axis; angle in [0, 180).
         let angle =
             (f64::atan2(e.normal[0] as f64, -(e.normal[1] as f64)).to_degrees() + 360.0) % 180.0;
+        let [pull, bending, shear] = e.loads.ratios();
         w.write_record([
             e.step.to_string(),
             format!("{:.4}", mm(e.pos[0])),
@@ -536,6 +591,9 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
             format!("{angle:.2}"),
             kind_name(e.kind).to_string(),
             e.region.name().to_string(),
+            format!("{pull:.4}"),
+            format!("{bending:.4}"),
+            format!("{shear:.4}"),
         ])?;
     }
     Ok(w.into_inner()?)

@@ -116,10 +116,20 @@ impl BondState {
     /// Peak tensile stress times area, `-F_n + |M| 3/R` (force units).
     #[inline(always)]
     pub fn tensile_load(&self) -> i64 {
-        let m = self.moment.unsigned_abs() as i128;
-        let from_moment = (m * self.moment_to_force as i128) >> MOMENT_TO_FORCE_SHIFT;
         // Both terms are bounded by the capacities checked each step; saturate anyway.
-        crate::units::saturate_i64(from_moment - self.normal_force as i128)
+        crate::units::saturate_i64(self.bending_term() - self.normal_force as i128)
+    }
+
+    /// The bending moment's share of [`Self::tensile_load`], `beta |M| 3/R` (force units).
+    #[inline(always)]
+    pub fn bending_load(&self) -> i64 {
+        crate::units::saturate_i64(self.bending_term())
+    }
+
+    #[inline(always)]
+    fn bending_term(&self) -> i128 {
+        let m = self.moment.unsigned_abs() as i128;
+        (m * self.moment_to_force as i128) >> MOMENT_TO_FORCE_SHIFT
     }
 
     /// Shear load `|F_s|` (force units; `|F_s| < 2^63` as it is an `i64` magnitude that
@@ -130,7 +140,8 @@ impl BondState {
     }
 
     /// Advances the bond by one step. Returns `Some(kind)` when it breaks (its forces are
-    /// then void), `None` while intact.
+    /// then void: the caller turns the contact linear, after reading the loads it broke
+    /// under), `None` while intact.
     #[inline]
     pub fn update(&mut self, kin: &Kinematics) -> Result<Option<BreakKind>, Overflow> {
         self.update_with::<Checked>(kin, &BondFatigue::OFF)

@@ -8,13 +8,20 @@
 //! - `primary`: `h_s < d <= h_s + h_p` (inside the primary asperity layer);
 //! - `bulk`: farther.
 //!
+//! Each event also keeps the loads the bond broke under ([`BreakLoads`]): the two terms of
+//! the peak tensile stress, `sigma_max A = -F_n + beta |M| 3/R` (pull and bending), the
+//! shear load `tau_max A = |F_s|`, and the bond's two capacities, so that why a bond broke
+//! (pulled apart, bent, or sheared) is read off the record rather than guessed.
+//!
 //! Events are collected after the contact pass in contact order, never in the order
-//! threads saw them.
+//! threads saw them. A bond that breaks stays `Bonded` until then; collecting reads its
+//! loads and turns the contact linear.
 
-use crate::contact::{BreakKind, Contact};
+use crate::contact::parallel_bond::BondState;
+use crate::contact::{BreakKind, Contact, Model};
 use crate::error::Error;
 use crate::geometry::JointProfile;
-use crate::world::{separation, unit_vector, Constants, Particle, WorldState};
+use crate::world::{separation, unit_vector, Particle, WorldState};
 
 /// Region of a crack relative to the joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -35,6 +42,55 @@ impl Region {
     }
 }
 
+/// The loads on a bond in the step it broke (force units: a stress times the bond's area
+/// `A = 2 R t`). It broke in tension when `pull + bending >= tensile_capacity`, else in
+/// shear (`shear >= shear_capacity`); the capacities are the bond's own (scattered, and
+/// lowered by `bond_fatigue` when that is on).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct BreakLoads {
+    /// `-F_n`: the normal force's term of the peak tensile stress (tension positive;
+    /// negative when the bond was compressed).
+    pub pull: i64,
+    /// `beta |M| 3/R`: the bending moment's term (`|M| R / I` times `A`).
+    pub bending: i64,
+    /// `|F_s|`.
+    pub shear: i64,
+    /// `sigma_c A`.
+    pub tensile_capacity: i64,
+    /// `tau_c A`.
+    pub shear_capacity: i64,
+}
+
+impl BreakLoads {
+    /// The loads of `bond` now.
+    pub fn of(bond: &BondState) -> Self {
+        BreakLoads {
+            pull: bond.normal_force.saturating_neg(),
+            bending: bond.bending_load(),
+            shear: bond.shear_load(),
+            tensile_capacity: bond.tensile_capacity,
+            shear_capacity: bond.shear_capacity,
+        }
+    }
+
+    /// `[pull, bending] / (sigma_c A)` and `|F_s| / (tau_c A)`: the loads as fractions of
+    /// the strengths (infinite for a zero capacity).
+    pub fn ratios(&self) -> [f64; 3] {
+        let ratio = |load: i64, capacity: i64| {
+            if capacity > 0 {
+                load as f64 / capacity as f64
+            } else {
+                f64::INFINITY
+            }
+        };
+        [
+            ratio(self.pull, self.tensile_capacity),
+            ratio(self.bending, self.tensile_capacity),
+            ratio(self.shear, self.shear_capacity),
+        ]
+    }
+}
+
 /// One bond break.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct CrackEvent {
@@ -47,6 +103,8 @@ pub struct CrackEvent {
     pub region: Region,
     pub a: u32,
     pub b: u32,
+    /// What the bond broke under.
+    pub loads: BreakLoads,
 }
 
 impl Default for CrackEvent {
@@ -59,6 +117,7 @@ impl Default for CrackEvent {
             region: Region::Bulk,
             a: 0,
             b: 0,
+            loads: BreakLoads::default(),
         }
     }
 }
@@ -84,19 +143,27 @@ pub fn region_of(profile: &JointProfile, pos: [i64; 2]) -> Region {
     }
 }
 
-/// Turns this step's bond breaks into events (contact order) and clears the flags.
+/// Turns this step's bond breaks into events (contact order), turns the broken contacts
+/// linear and clears the flags. `periodic` is the box of a periodic world.
 pub fn collect(
     contacts: &mut [Contact],
     particles: &[Particle],
     buffer: &mut [CrackEvent],
     st: &mut WorldState,
     profile: Option<&JointProfile>,
-    k: &Constants,
+    periodic: Option<[i64; 2]>,
 ) -> Result<(), Error> {
     for c in contacts.iter_mut() {
         let Some(kind) = c.broke.take() else { continue };
+        // Only the bond update sets `broke`, on a `Bonded` contact it leaves `Bonded`; any
+        // other model has no loads to report.
+        let loads = match &c.model {
+            Model::Bonded(bond) => BreakLoads::of(bond),
+            _ => BreakLoads::default(),
+        };
+        c.model = Model::Linear;
         let (pa, pb) = (&particles[c.a as usize], &particles[c.b as usize]);
-        let d = separation(pa.pos, pb.pos, k.periodic);
+        let d = separation(pa.pos, pb.pos, periodic);
         let pos = [pa.pos[0] + d[0] / 2, pa.pos[1] + d[1] / 2];
         let region = profile.map_or(Region::Bulk, |p| region_of(p, pos));
         match kind {
@@ -123,8 +190,115 @@ pub fn collect(
             region,
             a: c.a,
             b: c.b,
+            loads,
         };
         st.pending_cracks += 1;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::FrameState;
+    use crate::contact::parallel_bond::BondSpec;
+    use crate::protocol::cracks::CrackTally;
+    use crate::units::convert::{force, length};
+
+    fn bond() -> BondState {
+        BondState::new(&BondSpec {
+            radius_a_m: 0.5e-3,
+            radius_b_m: 0.5e-3,
+            modulus_pa: 13.5e9,
+            stiffness_ratio: 2.0,
+            radius_multiplier: 1.1,
+            moment_factor: 1.0,
+            thickness_m: 1.0,
+            tensile_strength_pa: 22.5e6,
+            shear_strength_pa: 36.5e6,
+        })
+        .expect("Table 3's bond fits the integer ranges")
+    }
+
+    fn state() -> WorldState {
+        WorldState {
+            step: 7,
+            particles: 4,
+            free: 4,
+            upper_frame: 0,
+            contacts: 3,
+            needs_rebuild: false,
+            rebuilds: 0,
+            frame: FrameState::default(),
+            cracks: CrackTally::default(),
+            pending_cracks: 0,
+            escaped: 0,
+        }
+    }
+
+    #[test]
+    fn a_break_records_the_loads_it_broke_under_and_turns_the_contact_linear() {
+        let r = length(0.5e-3).expect("0.5 mm");
+        let particles: [Particle; 4] =
+            core::array::from_fn(|i| Particle::at([i as i64 * 2 * r, 0], r));
+        // Pulled and bent (a tensile break), intact, and sheared while compressed.
+        let mut pulled = bond();
+        pulled.normal_force = -force(10e3).expect("10 kN");
+        pulled.moment = 1 << 40;
+        let mut sheared = bond();
+        sheared.normal_force = force(5e3).expect("5 kN");
+        sheared.shear_force = -force(40e3).expect("40 kN");
+        let mut contacts = [
+            Contact::new(0, 1, Model::Bonded(pulled)),
+            Contact::new(1, 2, Model::Bonded(bond())),
+            Contact::new(2, 3, Model::Bonded(sheared)),
+        ];
+        contacts[0].broke = Some(BreakKind::Tensile);
+        contacts[2].broke = Some(BreakKind::Shear);
+        let mut buffer = [CrackEvent::default(); 4];
+        let mut st = state();
+        collect(&mut contacts, &particles, &mut buffer, &mut st, None, None)
+            .expect("the buffer holds both");
+
+        assert_eq!(st.pending_cracks, 2);
+        assert_eq!((st.cracks.tensile, st.cracks.shear), (1, 1));
+        let [first, second] = [buffer[0], buffer[1]];
+        assert_eq!(
+            (first.a, first.kind, first.step),
+            (0, BreakKind::Tensile, 7)
+        );
+        assert_eq!(first.loads.pull, force(10e3).expect("10 kN"));
+        assert_eq!(first.loads.bending, pulled.bending_load());
+        assert!(first.loads.bending > 0);
+        assert_eq!(first.loads.shear, 0);
+        assert_eq!(first.loads.tensile_capacity, pulled.tensile_capacity);
+        assert_eq!((second.a, second.kind), (2, BreakKind::Shear));
+        assert_eq!(second.loads.pull, -force(5e3).expect("5 kN"));
+        assert_eq!(second.loads.shear, force(40e3).expect("40 kN"));
+        assert_eq!(second.loads.bending, 0);
+        assert_eq!(second.loads.shear_capacity, sheared.shear_capacity);
+        // Broken contacts are linear now, flags cleared; the intact bond is untouched.
+        assert!(contacts.iter().all(|c| c.broke.is_none()));
+        assert_eq!(contacts[0].model, Model::Linear);
+        assert_eq!(contacts[2].model, Model::Linear);
+        assert_eq!(contacts[1].model, Model::Bonded(bond()));
+    }
+
+    #[test]
+    fn ratios_are_fractions_of_the_bond_strengths() {
+        // A 1.1 x 0.5 mm bond: A = 1.1e-3 m^2, sigma_c A = 24.75 kN, tau_c A = 40.15 kN.
+        let b = bond();
+        let loads = BreakLoads {
+            pull: force(12.375e3).expect("kN"),
+            bending: force(24.75e3).expect("kN"),
+            shear: force(20.075e3).expect("kN"),
+            ..BreakLoads::of(&b)
+        };
+        let [pull, bending, shear] = loads.ratios();
+        assert!((pull - 0.5).abs() < 1e-6, "{pull}");
+        assert!((bending - 1.0).abs() < 1e-6, "{bending}");
+        assert!((shear - 0.5).abs() < 1e-6, "{shear}");
+        let none = BreakLoads::default();
+        assert!(none.ratios().iter().all(|r| r.is_infinite()));
+    }
 }

@@ -35,8 +35,8 @@ const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// Bump when [`Checkpoint`] or anything in it changes shape (2: micro-effect constants,
 /// joint dilation state; 3: the bonds' fatigue cycle counters; 4: the bond moment factor in
 /// the parameters; 5: direct shear tests as well as cyclic ones; 6: `specimen.intact`;
-/// 7: `material.joint_contact_moment`).
-pub const FORMAT_VERSION: u32 = 7;
+/// 7: `material.joint_contact_moment`; 8: the loads of each crack event).
+pub const FORMAT_VERSION: u32 = 8;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 
 /// The test a checkpoint holds.
