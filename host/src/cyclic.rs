@@ -606,6 +606,28 @@ fn write_results(
         "curve.svg",
         curve_svg(&run.curve, &result.stages, p, &title)?.as_bytes(),
     )?;
+    // The paper's Figs. 11-16 show the cracks after the cycles; the full map adds the
+    // monotonic stage's.
+    let cycling_end = result.cycles.last().map_or(0, |c| c.step);
+    let after_cycling: Vec<CrackEvent> = run
+        .cracks
+        .iter()
+        .filter(|e| e.step <= cycling_end)
+        .copied()
+        .collect();
+    out.write(
+        "cracks-after-cycling.svg",
+        shear::cracks_svg(
+            &after_cycling,
+            p,
+            &format!("{title}: cracks after {} cycles", result.cycles.len()),
+        )?
+        .as_bytes(),
+    )?;
+    out.write(
+        "cracks.svg",
+        shear::cracks_svg(&run.cracks, p, &format!("{title}: all cracks"))?.as_bytes(),
+    )?;
     out.write(
         "summary.json",
         serde_json::to_string_pretty(&summary)?.as_bytes(),

@@ -1,8 +1,9 @@
 //! `rockjoint shear`: a CNL direct shear test of a two-order asperity joint (paper 4.3).
 //!
 //! Writes into `--out DIR`: `curve.csv` (a row every `record_interval` of shear
-//! displacement), `cracks.csv` (one row per broken bond), `summary.json`, and `curve.svg`
-//! (shear stress and dilation against shear displacement).
+//! displacement), `cracks.csv` (one row per broken bond), `summary.json`, `curve.svg`
+//! (shear stress and dilation against shear displacement) and `cracks.svg` (where the bonds
+//! broke, by kind).
 
 use crate::exec::Rayon;
 use crate::io::checkpoint::{Checkpoint, SavedTest};
@@ -16,6 +17,7 @@ use clap::Args;
 use plotters::style::RGBColor;
 use rockjoint_core::contact::BreakKind;
 use rockjoint_core::exec::Executor;
+use rockjoint_core::geometry::JointProfile;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::direct::{CurvePoint, DirectShear, Event};
@@ -599,6 +601,38 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
+/// SVG map of `cracks` over the specimen and its joint profile (positions where each
+/// bond broke, so cracks of the upper block sit where it had been shifted to).
+pub fn cracks_svg(cracks: &[CrackEvent], p: &RunParams, title: &str) -> anyhow::Result<String> {
+    let s = &p.specimen;
+    let profile = JointProfile::new(s).map_err(|e| anyhow::anyhow!("joint profile: {e}"))?;
+    let (width_mm, period_mm) = (s.width_m * 1e3, mm(profile.period()));
+    let mut line = vec![];
+    // One period repeated across the width, clipped to it.
+    for k in 0..=(width_mm / period_mm).ceil() as usize {
+        for v in profile.vertices() {
+            let x = mm(v[0]) + k as f64 * period_mm;
+            if x <= width_mm + 1e-9 && line.last().is_none_or(|&(x0, _)| x > x0) {
+                line.push((x, mm(v[1])));
+            }
+        }
+    }
+    let marks: Vec<plot::CrackMark> = cracks
+        .iter()
+        .map(|e| {
+            let unit = rockjoint_core::units::UNIT_ONE as f64;
+            let n = (e.normal[0] as f64 / unit, e.normal[1] as f64 / unit);
+            plot::CrackMark {
+                at_mm: (mm(e.pos[0]), mm(e.pos[1])),
+                // The crack plane is perpendicular to the bond axis.
+                along: (-n.1, n.0),
+                shear: e.kind == BreakKind::Shear,
+            }
+        })
+        .collect();
+    plot::crack_map(title, (width_mm, s.height_m * 1e3), &line, &marks)
+}
+
 /// SVG of shear stress and dilation against shear displacement.
 pub fn curve_svg(curve: &[CurvePoint], p: &RunParams, title: &str) -> anyhow::Result<String> {
     let tau = stress_curve(curve.iter(), p);
@@ -789,6 +823,12 @@ fn write_results(
         p.loading.normal_stress_pa * 1e-6
     );
     out.write("curve.svg", curve_svg(&result.curve, p, &title)?.as_bytes())?;
+    let reached_mm = result.curve.last().map_or(0.0, |c| mm(c.shear_disp));
+    let map_title = format!("{title}: cracks to {reached_mm:.1} mm");
+    out.write(
+        "cracks.svg",
+        cracks_svg(&result.cracks, p, &map_title)?.as_bytes(),
+    )?;
     out.write(
         "summary.json",
         serde_json::to_string_pretty(&summary)?.as_bytes(),

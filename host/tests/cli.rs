@@ -232,9 +232,11 @@ fn two_runs_give_identical_bytes_whatever_the_thread_count() {
     let curve = std::fs::read_to_string(a.join("curve.csv")).unwrap();
     assert!(curve
         .starts_with("shear_disp_mm,shear_stress_mpa,normal_disp_mm,cracks_tensile,cracks_shear"));
-    assert!(std::fs::read_to_string(a.join("curve.svg"))
-        .unwrap()
-        .contains("<svg"));
+    for svg in ["curve.svg", "cracks.svg"] {
+        assert!(std::fs::read_to_string(a.join(svg))
+            .unwrap()
+            .contains("<svg"));
+    }
     // Re-running into the same directory without --force is refused and changes nothing.
     let o = rockjoint(&[
         "shear",
@@ -407,6 +409,10 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
     let saved = run_into("ck-cyclic-saved", &with_ck);
     let files = ["curve.csv", "cracks.csv", "cycles.csv"];
     same_results(&whole, &saved, &files);
+    for svg in ["cracks.svg", "cracks-after-cycling.svg"] {
+        let map = std::fs::read_to_string(whole.join(svg)).unwrap();
+        assert!(map.contains("<svg") && map.contains("tensile ("), "{svg}");
+    }
     let latest = saved.join("checkpoint-latest.rjck");
     match Checkpoint::load(&latest).expect("checkpoint").test {
         SavedTest::Cyclic { run, .. } => {

@@ -196,3 +196,122 @@ pub fn revisions(
     }
     Ok(svg)
 }
+
+/// One crack on a [`crack_map`]: its midpoint and the direction of its plane (mm, unit).
+pub struct CrackMark {
+    pub at_mm: (f64, f64),
+    pub along: (f64, f64),
+    pub shear: bool,
+}
+
+/// The specimen (`width_mm` x `height_mm`, equal scales) with the joint profile and one
+/// short stroke per crack along its plane, shear red and tensile green as in the paper's
+/// Figs. 11-16. Returns the SVG text.
+pub fn crack_map(
+    title: &str,
+    size_mm: (f64, f64),
+    profile_mm: &[(f64, f64)],
+    cracks: &[CrackMark],
+) -> anyhow::Result<String> {
+    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("{e}");
+    let (w, h) = size_mm;
+    if !(w > 0.0 && h > 0.0 && w.is_finite() && h.is_finite()) {
+        anyhow::bail!("crack map of a {w} x {h} mm specimen");
+    }
+    let plot_w = 800.0;
+    let (margin, x_area, y_area) = (12, 40, 50);
+    let height = (plot_w * h / w) as u32 + 2 * margin + x_area + 30;
+    let width = plot_w as u32 + 2 * margin + y_area;
+    // Stroke half-length: 0.6 % of the width (about a disc at the paper's resolution).
+    let half = 0.006 * w;
+    let (tensile, shear) = (RGBColor(20, 150, 40), RGBColor(210, 30, 30));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(margin)
+            .x_label_area_size(x_area)
+            .y_label_area_size(y_area)
+            .build_cartesian_2d(0.0..w, 0.0..h)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (mm)")
+            .y_desc("y (mm)")
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(LineSeries::new(
+                profile_mm.iter().copied(),
+                BLACK.mix(0.6).stroke_width(1),
+            ))
+            .map_err(|e| err(&e))?;
+        for (is_shear, color, label) in [(false, tensile, "tensile"), (true, shear, "shear")] {
+            let marks: Vec<_> = cracks
+                .iter()
+                .filter(|c| c.shear == is_shear)
+                .filter(|c| c.at_mm.0.is_finite() && c.at_mm.1.is_finite())
+                .collect();
+            let count = marks.len();
+            chart
+                .draw_series(marks.into_iter().map(|c| {
+                    let (x, y) = c.at_mm;
+                    let (dx, dy) = (c.along.0 * half, c.along.1 * half);
+                    PathElement::new(
+                        vec![(x - dx, y - dy), (x + dx, y + dy)],
+                        color.stroke_width(2),
+                    )
+                }))
+                .map_err(|e| err(&e))?
+                .label(format!("{label} ({count})"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(|e| err(&e))?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mark(x: f64, shear: bool) -> CrackMark {
+        CrackMark {
+            at_mm: (x, 60.0),
+            along: (0.0, 1.0),
+            shear,
+        }
+    }
+
+    #[test]
+    fn a_crack_map_draws_one_stroke_per_crack_in_its_kind_colour() {
+        let profile = [(0.0, 55.0), (20.0, 65.0), (40.0, 55.0)];
+        let cracks = [mark(10.0, false), mark(12.0, false), mark(30.0, true)];
+        let svg = crack_map("t", (40.0, 120.0), &profile, &cracks).expect("map");
+        // Each kind: its strokes plus one legend sample.
+        let strokes = |colour: &str| svg.matches(&format!("stroke=\"{colour}\"")).count();
+        assert_eq!(strokes("#149628"), 2 + 1, "{svg}");
+        assert_eq!(strokes("#D21E1E"), 1 + 1, "{svg}");
+        assert!(svg.contains("tensile (2)") && svg.contains("shear (1)"));
+    }
+
+    #[test]
+    fn a_crack_map_of_no_specimen_is_an_error() {
+        assert!(crack_map("t", (0.0, 120.0), &[], &[]).is_err());
+        assert!(crack_map("t", (160.0, f64::NAN), &[], &[]).is_err());
+    }
+}
