@@ -19,7 +19,8 @@
 //! deterministic and independent), so the tables are the same bytes on any thread count.
 //!
 //! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
-//! `runs/<name>/curve.csv` into `--out`.
+//! `runs/<name>.csv` (its curve) and `runs/<name>-cracks.svg` (its crack map; a cyclic
+//! run's at the end of its cycles) into `--out`.
 
 use crate::cyclic::CyclicResult;
 use crate::io::output::OutputDir;
@@ -235,6 +236,9 @@ fn status(error: &Option<String>) -> String {
 struct RunFile {
     name: String,
     curve: Vec<u8>,
+    /// Crack map (`shear::cracks_svg`): all of a direct test's cracks, a cyclic run's at
+    /// the end of its cycles (as the paper's Figs. 11-13); empty: none written.
+    cracks_svg: String,
 }
 
 /// The direct run of a case on its `packing`-th packing, then (unless `quick`) its cyclic
@@ -297,9 +301,14 @@ fn run_case<'s>(
         cost_s,
         max_dilation_m: max_dil,
     };
+    let title = format!(
+        "direct shear, {} deg / {} MPa: cracks",
+        c.angle_deg, c.normal_stress_mpa
+    );
     let file = RunFile {
         name,
         curve: shear::curve_csv(&r.curve, p)?,
+        cracks_svg: shear::cracks_svg(&r.cracks, p, &title)?,
     };
     let particles = spec.assembly.particles;
     if quick || r.error.is_some() || !(r.peak_mpa > 0.0) {
@@ -316,10 +325,27 @@ fn run_case<'s>(
     let on_result = move |k: usize, n: u32, result: &CyclicResult, cost: series::Cost| {
         let mut row = cyclic_row(&case, n, result);
         row.cost = cost;
-        let curve = match &result.run.error {
+        let (curve, cracks_svg) = match &result.run.error {
             // A failed chain: one report for each count it did not reach, no curve.
-            Some(_) if result.cycles.len() < n as usize => Vec::new(),
-            _ => shear::curve_csv(&result.run.curve, &params).unwrap_or_default(),
+            Some(_) if result.cycles.len() < n as usize => (Vec::new(), String::new()),
+            _ => {
+                let end = result.cycles.last().map_or(0, |c| c.step);
+                let cycled: Vec<_> = result
+                    .run
+                    .cracks
+                    .iter()
+                    .filter(|e| e.step <= end)
+                    .copied()
+                    .collect();
+                let title = format!(
+                    "{} deg / {} MPa, A = {PAPER_AMPLITUDE}: cracks after {n} cycles",
+                    case.angle_deg, case.normal_stress_mpa
+                );
+                (
+                    shear::curve_csv(&result.run.curve, &params).unwrap_or_default(),
+                    shear::cracks_svg(&cycled, &params, &title).unwrap_or_default(),
+                )
+            }
         };
         let file = RunFile {
             name: format!(
@@ -327,6 +353,7 @@ fn run_case<'s>(
                 case.angle_deg, case.normal_stress_mpa
             ),
             curve,
+            cracks_svg,
         };
         if let Ok(mut s) = sink.lock() {
             s.push((k, row, file));
@@ -638,10 +665,14 @@ fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {
     out.write("paper.json", json.as_bytes())?;
     std::fs::create_dir_all(out.path().join("runs"))?;
     for f in files {
-        crate::io::output::write_atomic(
-            &out.path().join("runs").join(format!("{}.csv", f.name)),
-            &f.curve,
-        )?;
+        let runs = out.path().join("runs");
+        crate::io::output::write_atomic(&runs.join(format!("{}.csv", f.name)), &f.curve)?;
+        if !f.cracks_svg.is_empty() {
+            crate::io::output::write_atomic(
+                &runs.join(format!("{}-cracks.svg", f.name)),
+                f.cracks_svg.as_bytes(),
+            )?;
+        }
     }
     out.write("direct.svg", direct_svg(r)?.as_bytes())?;
     if !r.cyclic.is_empty() {

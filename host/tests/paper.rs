@@ -86,6 +86,9 @@ fn json_report_has_every_case_and_does_not_depend_on_threads() {
         "paper.json",
         "direct.svg",
         "cyclic.svg",
+        "runs/direct-30deg-2mpa.csv",
+        "runs/direct-30deg-2mpa-cracks.svg",
+        "runs/cyclic-45deg-4mpa-N2-cracks.svg",
     ] {
         assert!(
             Path::new(TMP).join("paper-1t").join(f).exists(),
