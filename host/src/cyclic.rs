@@ -228,6 +228,20 @@ pub struct CyclicResult {
     pub hash_after_cycling: Option<u64>,
 }
 
+impl CyclicResult {
+    /// The cracks formed up to the end of the last cycle (those the paper's Figs. 11-16
+    /// show), without the monotonic stage's.
+    pub fn cracks_after_cycling(&self) -> Vec<CrackEvent> {
+        let end = self.cycles.last().map_or(0, |c| c.step);
+        self.run
+            .cracks
+            .iter()
+            .filter(|e| e.step <= end)
+            .copied()
+            .collect()
+    }
+}
+
 /// Checks the cyclic options (exit code 2 on a bad one).
 fn cyclic_spec(args: &CyclicArgs, peak_mpa: f64) -> Result<CyclicSpec, UsageError> {
     let amplitude = args
@@ -608,17 +622,10 @@ fn write_results(
     )?;
     // The paper's Figs. 11-16 show the cracks after the cycles; the full map adds the
     // monotonic stage's.
-    let cycling_end = result.cycles.last().map_or(0, |c| c.step);
-    let after_cycling: Vec<CrackEvent> = run
-        .cracks
-        .iter()
-        .filter(|e| e.step <= cycling_end)
-        .copied()
-        .collect();
     out.write(
         "cracks-after-cycling.svg",
         shear::cracks_svg(
-            &after_cycling,
+            &result.cracks_after_cycling(),
             p,
             &format!("{title}: cracks after {} cycles", result.cycles.len()),
         )?

@@ -329,21 +329,14 @@ fn run_case<'s>(
             // A failed chain: one report for each count it did not reach, no curve.
             Some(_) if result.cycles.len() < n as usize => (Vec::new(), String::new()),
             _ => {
-                let end = result.cycles.last().map_or(0, |c| c.step);
-                let cycled: Vec<_> = result
-                    .run
-                    .cracks
-                    .iter()
-                    .filter(|e| e.step <= end)
-                    .copied()
-                    .collect();
                 let title = format!(
                     "{} deg / {} MPa, A = {PAPER_AMPLITUDE}: cracks after {n} cycles",
                     case.angle_deg, case.normal_stress_mpa
                 );
                 (
                     shear::curve_csv(&result.run.curve, &params).unwrap_or_default(),
-                    shear::cracks_svg(&cycled, &params, &title).unwrap_or_default(),
+                    shear::cracks_svg(&result.cracks_after_cycling(), &params, &title)
+                        .unwrap_or_default(),
                 )
             }
         };

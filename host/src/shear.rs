@@ -608,12 +608,15 @@ pub fn cracks_svg(cracks: &[CrackEvent], p: &RunParams, title: &str) -> anyhow::
     let profile = JointProfile::new(s).map_err(|e| anyhow::anyhow!("joint profile: {e}"))?;
     let (width_mm, period_mm) = (s.width_m * 1e3, mm(profile.period()));
     let mut line = vec![];
-    // One period repeated across the width, clipped to it.
-    for k in 0..=(width_mm / period_mm).ceil() as usize {
-        for v in profile.vertices() {
+    // One period repeated across the width (each period's first vertex is the last one of
+    // the period before), up to the first vertex past the width. Vertical and overhanging
+    // faces (i_w + i_s >= 90 deg) keep their vertices.
+    'periods: for k in 0..=(width_mm / period_mm).ceil() as usize {
+        for v in profile.vertices().iter().skip(usize::from(k > 0)) {
             let x = mm(v[0]) + k as f64 * period_mm;
-            if x <= width_mm + 1e-9 && line.last().is_none_or(|&(x0, _)| x > x0) {
-                line.push((x, mm(v[1])));
+            line.push((x, mm(v[1])));
+            if x >= width_mm {
+                break 'periods;
             }
         }
     }
