@@ -622,18 +622,19 @@ fn write_results(
     )?;
     // The paper's Figs. 11-16 show the cracks after the cycles; the full map adds the
     // monotonic stage's.
-    out.write(
-        "cracks-after-cycling.svg",
-        shear::cracks_svg(
-            &result.cracks_after_cycling(),
-            p,
-            &format!("{title}: cracks after {} cycles", result.cycles.len()),
-        )?
-        .as_bytes(),
+    shear::write_crack_plots(
+        &out,
+        "cracks-after-cycling",
+        &result.cracks_after_cycling(),
+        p,
+        &format!("{title}: cracks after {} cycles", result.cycles.len()),
     )?;
-    out.write(
-        "cracks.svg",
-        shear::cracks_svg(&run.cracks, p, &format!("{title}: all cracks"))?.as_bytes(),
+    shear::write_crack_plots(
+        &out,
+        "cracks",
+        &run.cracks,
+        p,
+        &format!("{title}: all cracks"),
     )?;
     out.write(
         "summary.json",

@@ -582,9 +582,7 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
         "shear_over_tau_c",
     ])?;
     for e in cracks {
-        // Crack plane is perpendicular to the bond axis; angle in [0, 180).
-        let angle =
-            (f64::atan2(e.normal[0] as f64, -(e.normal[1] as f64)).to_degrees() + 360.0) % 180.0;
+        let angle = crack_angle_deg(e);
         let [pull, bending, shear] = e.loads.ratios();
         w.write_record([
             e.step.to_string(),
@@ -599,6 +597,30 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
         ])?;
     }
     Ok(w.into_inner()?)
+}
+
+/// Angle of a crack's plane from the horizontal (the shear direction), counter-clockwise,
+/// in `[0, 180)` degrees. The plane is perpendicular to the bond axis.
+pub fn crack_angle_deg(e: &CrackEvent) -> f64 {
+    let a = (f64::atan2(e.normal[0] as f64, -(e.normal[1] as f64)).to_degrees() + 360.0) % 180.0;
+    // `% 180` of a value just below 360 can round to 180 itself.
+    if a >= 180.0 {
+        0.0
+    } else {
+        a
+    }
+}
+
+/// Crack counts `[tensile, shear]` by plane angle ([`crack_angle_deg`]) in bins of
+/// `180 / bins` degrees, the data of a rose diagram (the paper's Fig. 17).
+pub fn rose_bins(cracks: &[CrackEvent], bins: usize) -> Vec<[u64; 2]> {
+    let mut counts = vec![[0u64; 2]; bins.max(1)];
+    let width = 180.0 / counts.len() as f64;
+    for e in cracks {
+        let bin = ((crack_angle_deg(e) / width) as usize).min(counts.len() - 1);
+        counts[bin][usize::from(e.kind == BreakKind::Shear)] += 1;
+    }
+    counts
 }
 
 /// SVG map of `cracks` over the specimen and its joint profile (positions where each
@@ -620,6 +642,24 @@ pub fn cracks_svg(cracks: &[CrackEvent], p: &RunParams, title: &str) -> anyhow::
         .collect();
     let line = profile_polyline_mm(s)?;
     plot::crack_map(title, (s.width_m * 1e3, s.height_m * 1e3), &line, &marks)
+}
+
+/// Writes `<name>.svg` (the crack map) and `<name>-rose.svg` (their plane angles in 10 deg
+/// bins, the paper's Fig. 17) of `cracks`.
+pub fn write_crack_plots(
+    out: &OutputDir,
+    name: &str,
+    cracks: &[CrackEvent],
+    p: &RunParams,
+    title: &str,
+) -> anyhow::Result<()> {
+    out.write(
+        &format!("{name}.svg"),
+        cracks_svg(cracks, p, title)?.as_bytes(),
+    )?;
+    let rose = plot::rose(&format!("{title}: plane angles"), &rose_bins(cracks, 18))?;
+    out.write(&format!("{name}-rose.svg"), rose.as_bytes())?;
+    Ok(())
 }
 
 /// The joint profile across the specimen's width, as `(x, y)` in mm.
@@ -836,10 +876,7 @@ fn write_results(
     out.write("curve.svg", curve_svg(&result.curve, p, &title)?.as_bytes())?;
     let reached_mm = result.curve.last().map_or(0.0, |c| mm(c.shear_disp));
     let map_title = format!("{title}: cracks to {reached_mm:.1} mm");
-    out.write(
-        "cracks.svg",
-        cracks_svg(&result.cracks, p, &map_title)?.as_bytes(),
-    )?;
+    write_crack_plots(out, "cracks", &result.cracks, p, &map_title)?;
     out.write(
         "summary.json",
         serde_json::to_string_pretty(&summary)?.as_bytes(),
@@ -872,6 +909,39 @@ mod tests {
         let mut p = RunParams::default();
         p.specimen.angle_deg = angle_deg;
         profile_polyline_mm(&p.specimen).expect("Table 1's profiles")
+    }
+
+    /// A crack whose plane lies at `angle_deg` from the horizontal.
+    fn crack_at(angle_deg: f64, kind: BreakKind) -> CrackEvent {
+        let unit = rockjoint_core::units::UNIT_ONE as f64;
+        let (s, c) = angle_deg.to_radians().sin_cos();
+        CrackEvent {
+            // The bond axis is the plane's normal: plane (c, s) = (-n_y, n_x).
+            normal: [(s * unit).round() as i64, (-c * unit).round() as i64],
+            kind,
+            ..CrackEvent::default()
+        }
+    }
+
+    #[test]
+    fn cracks_are_binned_by_the_angle_of_their_plane() {
+        for a in [0.0, 30.0, 95.0, 179.0] {
+            let e = crack_at(a, BreakKind::Tensile);
+            assert!((crack_angle_deg(&e) - a).abs() < 1e-6, "{a}");
+        }
+        let cracks = [
+            crack_at(31.0, BreakKind::Tensile),
+            crack_at(39.0, BreakKind::Shear),
+            crack_at(175.0, BreakKind::Shear),
+            // The same plane as 0 deg, from the other side of the bond.
+            crack_at(180.0, BreakKind::Tensile),
+        ];
+        let bins = rose_bins(&cracks, 18);
+        assert_eq!(bins.len(), 18);
+        assert_eq!(bins[3], [1, 1]);
+        assert_eq!(bins[17], [0, 1]);
+        assert_eq!(bins[0], [1, 0]);
+        assert_eq!(bins.iter().map(|b| b[0] + b[1]).sum::<u64>(), 4);
     }
 
     #[test]

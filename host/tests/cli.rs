@@ -232,7 +232,7 @@ fn two_runs_give_identical_bytes_whatever_the_thread_count() {
     let curve = std::fs::read_to_string(a.join("curve.csv")).unwrap();
     assert!(curve
         .starts_with("shear_disp_mm,shear_stress_mpa,normal_disp_mm,cracks_tensile,cracks_shear"));
-    for svg in ["curve.svg", "cracks.svg"] {
+    for svg in ["curve.svg", "cracks.svg", "cracks-rose.svg"] {
         assert!(std::fs::read_to_string(a.join(svg))
             .unwrap()
             .contains("<svg"));
@@ -409,9 +409,11 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
     let saved = run_into("ck-cyclic-saved", &with_ck);
     let files = ["curve.csv", "cracks.csv", "cycles.csv"];
     same_results(&whole, &saved, &files);
-    for svg in ["cracks.svg", "cracks-after-cycling.svg"] {
-        let map = std::fs::read_to_string(whole.join(svg)).unwrap();
+    for svg in ["cracks", "cracks-after-cycling"] {
+        let map = std::fs::read_to_string(whole.join(format!("{svg}.svg"))).unwrap();
         assert!(map.contains("<svg") && map.contains("tensile ("), "{svg}");
+        let rose = std::fs::read_to_string(whole.join(format!("{svg}-rose.svg"))).unwrap();
+        assert!(rose.contains("tensile (green)"), "{svg}");
     }
     let latest = saved.join("checkpoint-latest.rjck");
     match Checkpoint::load(&latest).expect("checkpoint").test {

@@ -285,6 +285,94 @@ pub fn crack_map(
     Ok(svg)
 }
 
+/// A rose diagram of crack plane angles (`counts[k] = [tensile, shear]` in bin `k` of
+/// `180 / counts.len()` degrees from the horizontal, counter-clockwise), each bin drawn
+/// at its angle and at the opposite one, its radius proportional to its count, shear
+/// stacked on tensile (red on green, as the crack map). Returns the SVG text.
+pub fn rose(title: &str, counts: &[[u64; 2]]) -> anyhow::Result<String> {
+    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("{e}");
+    if counts.is_empty() {
+        anyhow::bail!("a rose diagram needs at least one bin");
+    }
+    let (tensile, shear) = (RGBColor(20, 150, 40), RGBColor(210, 30, 30));
+    let largest = counts.iter().map(|c| c[0] + c[1]).max().unwrap_or(0).max(1) as f64;
+    let width_deg = 180.0 / counts.len() as f64;
+    // The outline of an annular sector between radii r0 < r1 (unit = the largest bin).
+    let sector = |from_deg: f64, r0: f64, r1: f64| -> Vec<(f64, f64)> {
+        let steps = 8;
+        let at = |r: f64, j: usize| {
+            let a = (from_deg + width_deg * j as f64 / steps as f64).to_radians();
+            (r * a.cos(), r * a.sin())
+        };
+        let mut v: Vec<_> = (0..=steps).map(|j| at(r1, j)).collect();
+        v.extend((0..=steps).rev().map(|j| at(r0, j)));
+        v
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (560, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(16)
+            .build_cartesian_2d(-1.25..1.25, -1.25..1.25)
+            .map_err(|e| err(&e))?;
+        for (k, c) in counts.iter().enumerate() {
+            let (rt, rs) = (c[0] as f64 / largest, (c[0] + c[1]) as f64 / largest);
+            for from in [k as f64 * width_deg, k as f64 * width_deg + 180.0] {
+                if c[0] > 0 {
+                    chart
+                        .draw_series([Polygon::new(sector(from, 0.0, rt), tensile.filled())])
+                        .map_err(|e| err(&e))?;
+                }
+                if c[1] > 0 {
+                    chart
+                        .draw_series([Polygon::new(sector(from, rt, rs), shear.filled())])
+                        .map_err(|e| err(&e))?;
+                }
+            }
+        }
+        // Reference circles (over the wedges) at a quarter, half, three quarters and all of the largest bin.
+        for q in [0.25, 0.5, 0.75, 1.0] {
+            let ring = (0..=72).map(|j| {
+                let a = (5.0 * j as f64).to_radians();
+                (q * a.cos(), q * a.sin())
+            });
+            chart
+                .draw_series(LineSeries::new(ring, BLACK.mix(0.25)))
+                .map_err(|e| err(&e))?;
+            chart
+                .draw_series([Text::new(
+                    format!("{:.0}", q * largest),
+                    (q * 0.72, q * 0.72),
+                    ("sans-serif", 11).into_font(),
+                )])
+                .map_err(|e| err(&e))?;
+        }
+        for (label, x, y) in [("0", 1.03, 0.02), ("90", -0.04, 1.08), ("180", -1.22, 0.02)] {
+            chart
+                .draw_series([Text::new(label, (x, y), ("sans-serif", 12).into_font())])
+                .map_err(|e| err(&e))?;
+        }
+        let totals = counts
+            .iter()
+            .fold([0, 0], |t, c| [t[0] + c[0], t[1] + c[1]]);
+        chart
+            .draw_series([Text::new(
+                format!(
+                    "crack plane angle from the shear direction (deg); \
+                     tensile (green) {}, shear (red) {}",
+                    totals[0], totals[1]
+                ),
+                (-1.2, -1.2),
+                ("sans-serif", 13).into_font(),
+            )])
+            .map_err(|e| err(&e))?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    Ok(svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -307,6 +395,17 @@ mod tests {
         assert_eq!(strokes("#149628"), 2 + 1, "{svg}");
         assert_eq!(strokes("#D21E1E"), 1 + 1, "{svg}");
         assert!(svg.contains("tensile (2)") && svg.contains("shear (1)"));
+    }
+
+    #[test]
+    fn a_rose_draws_each_bin_twice_shear_stacked_on_tensile() {
+        let counts = [[3, 0], [0, 0], [2, 1]];
+        let svg = rose("t", &counts).expect("rose");
+        // Bins 0 and 2 tensile, bin 2 shear: three sectors, each at its angle and the
+        // opposite one.
+        assert_eq!(svg.matches("<polygon").count(), 3 * 2, "{svg}");
+        assert!(svg.contains("tensile (green) 5, shear (red) 1"));
+        assert!(rose("t", &[]).is_err());
     }
 
     #[test]
