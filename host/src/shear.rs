@@ -19,7 +19,7 @@ use rockjoint_core::contact::BreakKind;
 use rockjoint_core::exec::Executor;
 use rockjoint_core::geometry::JointProfile;
 use rockjoint_core::params::{Resolution, RunParams};
-use rockjoint_core::protocol::cracks::CrackEvent;
+use rockjoint_core::protocol::cracks::{BreakLoads, CrackEvent};
 use rockjoint_core::protocol::direct::{CurvePoint, DirectShear, Event};
 use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
 use rockjoint_core::world::World;
@@ -429,8 +429,7 @@ pub struct Summary {
     pub cyclic: Option<crate::cyclic::CyclicSummary>,
 }
 
-/// Why the bonds broke, from the loads of each crack
-/// ([`rockjoint_core::protocol::cracks::BreakLoads`]): whether the tensile
+/// Why the bonds broke, from the loads of each crack ([`BreakLoads`]): whether the tensile
 /// breaks were pulled apart or bent, and how near they came to the shear criterion.
 #[derive(serde::Serialize, serde::Deserialize, Debug, Default, Clone, PartialEq)]
 pub struct BreakLoadSummary {
@@ -456,11 +455,13 @@ impl BreakLoadSummary {
         BreakLoadSummary {
             tensile_by_bending: tensile().filter(|e| e.loads.bending > e.loads.pull).count() as u64,
             tensile_under_compression: tensile().filter(|e| e.loads.pull < 0).count() as u64,
-            tensile_median_shear_ratio: median(tensile().map(|e| e.loads.ratios()[2]).collect()),
+            tensile_median_shear_ratio: median(
+                tensile().map(|e| load_ratios(&e.loads)[2]).collect(),
+            ),
             shear_median_tensile_ratio: median(
                 shear
                     .map(|e| {
-                        let [pull, bending, _] = e.loads.ratios();
+                        let [pull, bending, _] = load_ratios(&e.loads);
                         pull + bending
                     })
                     .collect(),
@@ -583,7 +584,7 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
     ])?;
     for e in cracks {
         let angle = crack_angle_deg(e);
-        let [pull, bending, shear] = e.loads.ratios();
+        let [pull, bending, shear] = load_ratios(&e.loads);
         w.write_record([
             e.step.to_string(),
             format!("{:.4}", mm(e.pos[0])),
@@ -597,6 +598,23 @@ pub fn cracks_csv(cracks: &[CrackEvent]) -> anyhow::Result<Vec<u8>> {
         ])?;
     }
     Ok(w.into_inner()?)
+}
+
+/// A crack's loads as fractions of its bond's strengths: `[-F_n, beta |M| 3/R] / (sigma_c A)`
+/// and `|F_s| / (tau_c A)` (infinite for a zero capacity).
+pub fn load_ratios(l: &BreakLoads) -> [f64; 3] {
+    let ratio = |load: i64, capacity: i64| {
+        if capacity > 0 {
+            load as f64 / capacity as f64
+        } else {
+            f64::INFINITY
+        }
+    };
+    [
+        ratio(l.pull, l.tensile_capacity),
+        ratio(l.bending, l.tensile_capacity),
+        ratio(l.shear, l.shear_capacity),
+    ]
 }
 
 /// Angle of a crack's plane from the horizontal (the shear direction), counter-clockwise,
@@ -921,6 +939,20 @@ mod tests {
             kind,
             ..CrackEvent::default()
         }
+    }
+
+    #[test]
+    fn load_ratios_are_fractions_of_the_bond_strengths() {
+        let loads = BreakLoads {
+            pull: 500,
+            bending: 1000,
+            shear: 250,
+            tensile_capacity: 1000,
+            shear_capacity: 500,
+        };
+        assert_eq!(load_ratios(&loads), [0.5, 1.0, 0.5]);
+        let none = BreakLoads::default();
+        assert!(load_ratios(&none).iter().all(|r| r.is_infinite()));
     }
 
     #[test]

@@ -72,23 +72,6 @@ impl BreakLoads {
             shear_capacity: bond.shear_capacity,
         }
     }
-
-    /// `[pull, bending] / (sigma_c A)` and `|F_s| / (tau_c A)`: the loads as fractions of
-    /// the strengths (infinite for a zero capacity).
-    pub fn ratios(&self) -> [f64; 3] {
-        let ratio = |load: i64, capacity: i64| {
-            if capacity > 0 {
-                load as f64 / capacity as f64
-            } else {
-                f64::INFINITY
-            }
-        };
-        [
-            ratio(self.pull, self.tensile_capacity),
-            ratio(self.bending, self.tensile_capacity),
-            ratio(self.shear, self.shear_capacity),
-        ]
-    }
 }
 
 /// One bond break.
@@ -282,23 +265,5 @@ mod tests {
         assert_eq!(contacts[0].model, Model::Linear);
         assert_eq!(contacts[2].model, Model::Linear);
         assert_eq!(contacts[1].model, Model::Bonded(bond()));
-    }
-
-    #[test]
-    fn ratios_are_fractions_of_the_bond_strengths() {
-        // A 1.1 x 0.5 mm bond: A = 1.1e-3 m^2, sigma_c A = 24.75 kN, tau_c A = 40.15 kN.
-        let b = bond();
-        let loads = BreakLoads {
-            pull: force(12.375e3).expect("kN"),
-            bending: force(24.75e3).expect("kN"),
-            shear: force(20.075e3).expect("kN"),
-            ..BreakLoads::of(&b)
-        };
-        let [pull, bending, shear] = loads.ratios();
-        assert!((pull - 0.5).abs() < 1e-6, "{pull}");
-        assert!((bending - 1.0).abs() < 1e-6, "{bending}");
-        assert!((shear - 0.5).abs() < 1e-6, "{shear}");
-        let none = BreakLoads::default();
-        assert!(none.ratios().iter().all(|r| r.is_infinite()));
     }
 }
