@@ -200,17 +200,13 @@ impl BondState {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::units::convert::{force_n, length, moment_nm};
-    use crate::units::UNIT_ONE;
-
-    const R: f64 = 0.5e-3;
-
-    fn spec() -> BondSpec {
+impl BondSpec {
+    /// Table 3's bond (`E = 13.5 GPa`, `k_n/k_s = 2`, `lambda = 1.1`, `sigma_c = 22.5`,
+    /// `tau_c = 36.5` MPa, no scatter) between two discs of radius `radius_m`, for tests.
+    pub(crate) fn table3(radius_m: f64) -> Self {
         BondSpec {
-            radius_a_m: R,
-            radius_b_m: R,
+            radius_a_m: radius_m,
+            radius_b_m: radius_m,
             modulus_pa: 13.5e9,
             stiffness_ratio: 2.0,
             radius_multiplier: 1.1,
@@ -219,6 +215,19 @@ mod tests {
             tensile_strength_pa: 22.5e6,
             shear_strength_pa: 36.5e6,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::convert::{force_n, length, moment_nm};
+    use crate::units::UNIT_ONE;
+
+    const R: f64 = 0.5e-3;
+
+    fn spec() -> BondSpec {
+        BondSpec::table3(R)
     }
 
     fn area() -> f64 {

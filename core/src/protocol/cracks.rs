@@ -189,18 +189,7 @@ mod tests {
     use crate::units::convert::{force, length};
 
     fn bond() -> BondState {
-        BondState::new(&BondSpec {
-            radius_a_m: 0.5e-3,
-            radius_b_m: 0.5e-3,
-            modulus_pa: 13.5e9,
-            stiffness_ratio: 2.0,
-            radius_multiplier: 1.1,
-            moment_factor: 1.0,
-            thickness_m: 1.0,
-            tensile_strength_pa: 22.5e6,
-            shear_strength_pa: 36.5e6,
-        })
-        .expect("Table 3's bond fits the integer ranges")
+        BondState::new(&BondSpec::table3(0.5e-3)).expect("Table 3's bond fits the integer ranges")
     }
 
     fn state() -> WorldState {
