@@ -197,6 +197,10 @@ pub fn revisions(
     Ok(svg)
 }
 
+/// Colours of the crack kinds, the paper's (Figs. 11-16: green tensile, red shear).
+const TENSILE_GREEN: RGBColor = RGBColor(20, 150, 40);
+const SHEAR_RED: RGBColor = RGBColor(210, 30, 30);
+
 /// One crack on a [`crack_map`]: its midpoint and the direction of its plane (mm, unit).
 pub struct CrackMark {
     pub at_mm: (f64, f64),
@@ -204,7 +208,7 @@ pub struct CrackMark {
     pub shear: bool,
 }
 
-/// The specimen (`width_mm` x `height_mm`, equal scales) with the joint profile and one
+/// The specimen (`size_mm`: width x height, equal scales) with the joint profile and one
 /// short stroke per crack along its plane, shear red and tensile green as in the paper's
 /// Figs. 11-16. Returns the SVG text.
 pub fn crack_map(
@@ -224,7 +228,7 @@ pub fn crack_map(
     let width = plot_w as u32 + 2 * margin + y_area;
     // Stroke half-length: 0.6 % of the width (about a disc at the paper's resolution).
     let half = 0.006 * w;
-    let (tensile, shear) = (RGBColor(20, 150, 40), RGBColor(210, 30, 30));
+    let (tensile, shear) = (TENSILE_GREEN, SHEAR_RED);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
@@ -294,7 +298,7 @@ pub fn rose(title: &str, counts: &[[u64; 2]]) -> anyhow::Result<String> {
     if counts.is_empty() {
         anyhow::bail!("a rose diagram needs at least one bin");
     }
-    let (tensile, shear) = (RGBColor(20, 150, 40), RGBColor(210, 30, 30));
+    let (tensile, shear) = (TENSILE_GREEN, SHEAR_RED);
     let largest = counts.iter().map(|c| c[0] + c[1]).max().unwrap_or(0).max(1) as f64;
     let width_deg = 180.0 / counts.len() as f64;
     // The outline of an annular sector between radii r0 < r1 (unit = the largest bin).
