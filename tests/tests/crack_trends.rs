@@ -12,7 +12,9 @@
 //! has broken the bonds it can, identical cycles break no more (shakedown). The
 //! `bond_fatigue` micro-effect supplies that growth (tested below). Nor does it reproduce
 //! the shift from tensile to shear cracks with normal stress (Fig. 16): shear breaks stay a
-//! few per cent of all breaks at every stress (see the README, "What is verified").
+//! few per cent of all breaks at every stress. The crack record's loads say why: the bonds
+//! that break in tension carry a median tenth of their shear strength (see the README,
+//! "What is verified").
 
 use rockjoint::cyclic::{CyclicRun, Stop};
 use rockjoint::exec::Rayon;
