@@ -9,6 +9,8 @@
 //!   that no candidate explains) and the thresholds it uses;
 //! - [`stats`]: Student's t distribution, without std.
 
+pub mod column_term;
+pub mod noise;
 pub mod residuals;
 pub mod select;
 pub mod stats;

@@ -11,13 +11,29 @@
 //! A candidate's `delta_ic` is its AICc minus the current model's (negative: better).
 //! Cross-validation is k-fold with `K = min(rows, 10)` folds, row `i` in fold `i mod K`
 //! (deterministic), each fold refitted from the full fit's parameters.
+//!
+//! Every fit is also scored per quantity (peak, residual strength: [`Score`]), the same
+//! AICc formula over that quantity's points ([`Evaluated::quantity_aicc`]), so that a
+//! diagnosis can tell which strength a candidate improves.
 
-use crate::rom::fit::{fit, fit_rows, FitOptions, FitReport};
-use crate::rom::model::{predict, MAX_PARAMS};
-use crate::rom::{ModelSpec, Observation, Params, RomError};
+use crate::rom::fit::{fit_scoped, FitOptions, FitReport, Scope};
+use crate::rom::model::MAX_PARAMS;
+use crate::rom::{ModelSpec, Observation, Params, Quantity, RomError};
 
 /// Folds of the cross-validation (at most).
 pub const CV_FOLDS: usize = 10;
+
+/// How a fit does on one quantity.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Score {
+    /// Data points of this quantity in the fit.
+    pub points: usize,
+    /// Residual sum of squares (MPa^2).
+    pub rss: f64,
+    pub rmse_mpa: f64,
+    /// Cross-validated RMSE over this quantity's held-out points.
+    pub cv_rmse_mpa: f64,
+}
 
 /// A model fitted and scored.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,6 +43,21 @@ pub struct Evaluated {
     pub rmse_mpa: f64,
     pub cv_rmse_mpa: f64,
     pub aicc: f64,
+    /// The same per quantity (`[peak, residual]`; no points where not fitted).
+    pub scores: [Score; 2],
+}
+
+impl Evaluated {
+    /// The score of one quantity.
+    pub fn score(&self, q: Quantity) -> &Score {
+        &self.scores[q.index()]
+    }
+
+    /// AICc over quantity `q`'s points alone, charged with every free parameter.
+    pub fn quantity_aicc(&self, q: Quantity) -> f64 {
+        let s = self.score(q);
+        aicc_of(s.points, self.fit.free_params, s.rss)
+    }
 }
 
 /// One candidate effect added to the current model.
@@ -73,38 +104,57 @@ pub fn cross_validate(
     data: &[Observation],
     params: &Params,
 ) -> Result<f64, RomError> {
-    let folds = data.len().min(CV_FOLDS);
+    cross_validate_scoped(spec, data, &Scope::all(), params).map(|(all, _)| all)
+}
+
+/// K-fold cross-validated RMSE of `spec` over what `scope` sees: over every point, and
+/// per quantity (`[peak, residual]`; infinite where the folds cannot be fitted, 0 where
+/// the quantity has no points).
+pub fn cross_validate_scoped(
+    spec: &ModelSpec,
+    data: &[Observation],
+    scope: &Scope,
+    params: &Params,
+) -> Result<(f64, [f64; 2]), RomError> {
+    let rows = data.iter().enumerate().filter(|(i, _)| (scope.include)(*i)).count();
+    let folds = rows.min(CV_FOLDS);
     let options = FitOptions {
         max_iterations: 100,
         explore: spec.baseline(),
     };
-    let (mut sq, mut points) = (0.0, 0usize);
+    let mut sq = [0.0; 2];
+    let mut points = [0usize; 2];
     for fold in 0..folds {
-        let train = |i: usize| i % folds != fold;
-        let fitted = match fit_rows(spec, data, &train, params, &options) {
+        let in_fold = |i: usize| (scope.include)(i) && i % folds == fold;
+        let train = |i: usize| (scope.include)(i) && !in_fold(i);
+        let fold_scope = Scope {
+            include: &train,
+            ..*scope
+        };
+        let fitted = match fit_scoped(spec, data, &fold_scope, params, &options) {
             Ok(f) => f.params,
             // Too few rows left to determine the model: it cannot be validated.
-            Err(RomError::TooFewData { .. }) => return Ok(f64::INFINITY),
+            Err(RomError::TooFewData { .. }) => return Ok((f64::INFINITY, [f64::INFINITY; 2])),
             Err(e) => return Err(e),
         };
-        for o in data
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !train(*i))
-            .map(|(_, o)| o)
-        {
-            let pred = predict(spec, &fitted, &o.condition);
-            let e = pred.peak_mpa - o.peak_mpa;
-            sq += e * e;
-            points += 1;
-            if let Some(r) = o.residual_mpa {
-                let e = pred.residual_mpa - r;
-                sq += e * e;
-                points += 1;
+        for (i, o) in data.iter().enumerate().filter(|(i, _)| in_fold(*i)) {
+            let pred = scope.predict(spec, &fitted, i, o);
+            let counts = scope.counts(o);
+            if counts[0] {
+                sq[0] += (pred.peak_mpa - o.peak_mpa) * (pred.peak_mpa - o.peak_mpa);
+                points[0] += 1;
+            }
+            if let (true, Some(r)) = (counts[1], o.residual_mpa) {
+                sq[1] += (pred.residual_mpa - r) * (pred.residual_mpa - r);
+                points[1] += 1;
             }
         }
     }
-    Ok(libm::sqrt(sq / points.max(1) as f64))
+    let rmse = |s: f64, n: usize| libm::sqrt(s / n.max(1) as f64);
+    Ok((
+        rmse(sq[0] + sq[1], points[0] + points[1]),
+        [rmse(sq[0], points[0]), rmse(sq[1], points[1])],
+    ))
 }
 
 /// Fits and scores `spec`, from `start` and the listed starts of every effect in `explore`.
@@ -114,17 +164,47 @@ pub fn evaluate(
     start: &Params,
     explore: ModelSpec,
 ) -> Result<Evaluated, RomError> {
+    evaluate_scoped(spec, data, &Scope::all(), start, explore)
+}
+
+/// [`evaluate`] over what `scope` sees (`start` holds [`Scope::param_count`] values).
+pub fn evaluate_scoped(
+    spec: &ModelSpec,
+    data: &[Observation],
+    scope: &Scope,
+    start: &Params,
+    explore: ModelSpec,
+) -> Result<Evaluated, RomError> {
     let options = FitOptions {
         explore,
         ..FitOptions::default()
     };
-    let fitted = fit(spec, data, start, &options)?;
+    let fitted = fit_scoped(spec, data, scope, start, &options)?;
+    let (cv, cv_q) = cross_validate_scoped(spec, data, scope, &fitted.params)?;
+    let mut scores = [Score::default(); 2];
+    for (i, o) in data.iter().enumerate().filter(|(i, _)| (scope.include)(*i)) {
+        let pred = scope.predict(spec, &fitted.params, i, o);
+        let counts = scope.counts(o);
+        let measured = [Some(o.peak_mpa), o.residual_mpa];
+        let predicted = [pred.peak_mpa, pred.residual_mpa];
+        for q in 0..2 {
+            if let (true, Some(m)) = (counts[q], measured[q]) {
+                scores[q].points += 1;
+                scores[q].rss += (predicted[q] - m) * (predicted[q] - m);
+            }
+        }
+    }
+    for (s, cv) in scores.iter_mut().zip(cv_q) {
+        s.rmse_mpa = libm::sqrt(s.rss / s.points.max(1) as f64);
+        s.cv_rmse_mpa = if s.points > 0 { cv } else { 0.0 };
+    }
     Ok(Evaluated {
         spec: *spec,
         fit: fitted,
         rmse_mpa: fitted.rmse(),
-        cv_rmse_mpa: cross_validate(spec, data, &fitted.params)?,
+        cv_rmse_mpa: cv,
         aicc: aicc(&fitted),
+        scores,
     })
 }
 
@@ -151,13 +231,35 @@ pub fn diagnose(
     data: &[Observation],
     start: Option<&Params>,
 ) -> Result<Diagnosis, RomError> {
+    diagnose_scoped(spec, data, &Scope::all(), start)
+}
+
+/// [`diagnose`] over what `scope` sees (its factor, if any, is ignored): an effect that
+/// acts on no strength the scope fits, or on none the table measures, is no candidate.
+pub fn diagnose_scoped(
+    spec: &ModelSpec,
+    data: &[Observation],
+    scope: &Scope,
+    start: Option<&Params>,
+) -> Result<Diagnosis, RomError> {
+    let scope = Scope {
+        factor: None,
+        ..*scope
+    };
     let model = match start {
-        Some(p) => evaluate(spec, data, p, spec.baseline())?,
-        None => evaluate(spec, data, &Params::defaults(spec), *spec)?,
+        Some(p) => evaluate_scoped(spec, data, &scope, p, spec.baseline())?,
+        None => evaluate_scoped(spec, data, &scope, &Params::defaults(spec), *spec)?,
     };
     let mut candidates: heapless::Vec<Candidate, 32> = heapless::Vec::new();
     for effect in 0..spec.catalogue().len() {
         if spec.contains(effect) || !spec.admits(effect) {
+            continue;
+        }
+        let reaches_data = spec.catalogue()[effect]
+            .acts_on()
+            .iter()
+            .any(|q| model.score(*q).points > 0);
+        if !reaches_data {
             continue;
         }
         let wider = match spec.with(effect) {
@@ -167,7 +269,7 @@ pub fn diagnose(
         };
         let explore = spec.baseline().with(effect)?;
         let start = extend(spec, &model.fit.params, &wider);
-        let evaluated = match evaluate(&wider, data, &start, explore) {
+        let evaluated = match evaluate_scoped(&wider, data, &scope, &start, explore) {
             Ok(e) => e,
             // Not enough data for this many parameters: not a candidate here.
             Err(RomError::TooFewData { .. }) => continue,

@@ -1,5 +1,63 @@
 //! Student's t distribution through the regularised incomplete beta function (continued
-//! fraction of Press et al., Numerical Recipes, 3rd ed., section 6.4), with `libm`.
+//! fraction of Press et al., Numerical Recipes, 3rd ed., section 6.4), and the chi-square
+//! distribution through the regularised incomplete gamma function (series and continued
+//! fraction, section 6.2), with `libm`.
+
+/// Upper tail of the chi-square distribution, `P(X >= x)` with `dof` degrees of freedom:
+/// `Q(dof/2, x/2)`.
+pub fn chi_square_upper_p(x: f64, dof: f64) -> f64 {
+    if x.is_nan() || dof <= 0.0 {
+        return 1.0;
+    }
+    if x <= 0.0 {
+        return 1.0;
+    }
+    if x == f64::INFINITY {
+        return 0.0;
+    }
+    upper_incomplete_gamma(dof / 2.0, x / 2.0)
+}
+
+/// Regularised upper incomplete gamma `Q(a, x) = 1 - P(a, x)`, `a > 0`, `x >= 0`.
+pub fn upper_incomplete_gamma(a: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 1.0;
+    }
+    let front = libm::exp(-x + a * libm::log(x) - libm::lgamma(a));
+    if x < a + 1.0 {
+        // Series for P.
+        let (mut term, mut sum, mut n) = (1.0 / a, 1.0 / a, a);
+        for _ in 0..1000 {
+            n += 1.0;
+            term *= x / n;
+            sum += term;
+            if term.abs() < sum.abs() * 1e-16 {
+                break;
+            }
+        }
+        (1.0 - sum * front).max(0.0)
+    } else {
+        // Lentz's continued fraction for Q.
+        const TINY: f64 = 1e-300;
+        let guard = |v: f64| if v.abs() < TINY { TINY } else { v };
+        let mut b = x + 1.0 - a;
+        let mut c = 1.0 / TINY;
+        let mut d = 1.0 / guard(b);
+        let mut h = d;
+        for i in 1..1000 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = 1.0 / guard(an * d + b);
+            c = guard(b + an / c);
+            let del = d * c;
+            h *= del;
+            if (del - 1.0).abs() < 1e-16 {
+                break;
+            }
+        }
+        (front * h).clamp(0.0, 1.0)
+    }
+}
 
 /// Two-sided p-value of a t statistic with `dof` degrees of freedom:
 /// `P(|T| >= |t|) = I_{dof/(dof+t^2)}(dof/2, 1/2)`.
@@ -81,5 +139,28 @@ mod tests {
         assert!((t_two_sided_p(2.845, 20.0) - 0.01).abs() < 1e-4);
         assert_eq!(t_two_sided_p(0.0, 10.0), 1.0);
         assert!(t_two_sided_p(50.0, 58.0) < 1e-40);
+    }
+
+    #[test]
+    fn matches_tabulated_chi_square_quantiles() {
+        // Upper 5 % and 1 % points of chi-square (any statistics table).
+        for (dof, x05, x01) in [
+            (1.0, 3.841, 6.635),
+            (5.0, 11.070, 15.086),
+            (10.0, 18.307, 23.209),
+            (38.0, 53.384, 61.162),
+            (50.0, 67.505, 76.154),
+            (60.0, 79.082, 88.379),
+            (100.0, 124.342, 135.807),
+        ] {
+            let p = chi_square_upper_p(x05, dof);
+            assert!((p - 0.05).abs() < 2e-4, "dof {dof}: p {p}");
+            let p = chi_square_upper_p(x01, dof);
+            assert!((p - 0.01).abs() < 1e-4, "dof {dof}: p {p}");
+        }
+        // The mean sits near the middle; 0 and infinity at the ends.
+        assert!((chi_square_upper_p(2.0, 2.0) - libm::exp(-1.0)).abs() < 1e-12);
+        assert_eq!(chi_square_upper_p(0.0, 10.0), 1.0);
+        assert_eq!(chi_square_upper_p(f64::INFINITY, 10.0), 0.0);
     }
 }

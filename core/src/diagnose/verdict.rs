@@ -9,6 +9,20 @@
 //!    is below [`TREND_ALPHA`] divided by the number of covariates tested (Bonferroni).
 //!    The covariate with the smallest p-value is named.
 //! 3. Otherwise `no_missing_effect`.
+//!
+//! Judged per quantity ([`decide`]), the rules are, in order, for peak and for residual
+//! strength apart:
+//!
+//! 0. **Noise floor** ([`super::noise`]): a misfit consistent with the measurements'
+//!    scatter is `no_missing_effect`, whatever small gain a flexible candidate finds.
+//! 1. **Column vs effect**: the best column term ([`super::column_term`]) that passes
+//!    rule 1's test is named (`unexplained_structure`) when no effect passes it, or when
+//!    it beats the best effect by the same margin (AICc lower by more than
+//!    [`SIGNIFICANT_DELTA_IC`] and a lower cross-validated error).
+//! 2. **Effect**: the best effect that acts on this quantity and passes rule 1's test
+//!    on this quantity's points (`missing_effect`). An effect acting only on the other
+//!    strength is never credited, whatever it does to the combined fit.
+//! 3. **Trend** (rule 2 above) on this quantity's residuals, then nothing.
 
 use super::residuals::Trend;
 use super::select::{Diagnosis, Evaluated};
@@ -45,6 +59,94 @@ pub struct Verdict {
     pub kind: VerdictKind,
     pub effect: Option<usize>,
     pub covariate: Option<usize>,
+}
+
+/// What decided a quantity's verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// The misfit is within the scatter of the measurements.
+    NoiseFloor,
+    /// A column term beat every effect (or no effect passed).
+    Column,
+    /// An effect passed.
+    Effect,
+    /// The residuals still follow a column (Bonferroni trend test).
+    Trend,
+    /// Nothing passed.
+    Nothing,
+}
+
+impl Rule {
+    /// The name used in JSON output.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Rule::NoiseFloor => "noise_floor",
+            Rule::Column => "column_term",
+            Rule::Effect => "effect",
+            Rule::Trend => "trend",
+            Rule::Nothing => "nothing_significant",
+        }
+    }
+}
+
+/// A candidate (effect or column term) as the rules see it: its index in the caller's
+/// list, its AICc against the current model and its cross-validated RMSE, both on the
+/// quantity judged. Only candidates that pass rule 1's test are contenders.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contender {
+    pub index: usize,
+    pub delta_ic: f64,
+    pub cv_rmse_mpa: f64,
+}
+
+/// The verdict on one quantity and the rule that gave it. `effect` and `column` index the
+/// caller's lists of effects and column terms, `covariate` its trends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct QuantityVerdict {
+    pub kind: VerdictKind,
+    pub rule: Rule,
+    pub effect: Option<usize>,
+    pub column: Option<usize>,
+    pub covariate: Option<usize>,
+}
+
+/// True when `column` beats `effect` by the verdict's margin.
+pub fn column_beats(column: &Contender, effect: &Contender) -> bool {
+    column.delta_ic < effect.delta_ic - SIGNIFICANT_DELTA_IC && column.cv_rmse_mpa < effect.cv_rmse_mpa
+}
+
+/// The rules of this module's docs on one quantity: `at_floor` from the noise-floor
+/// test, the best passing effect and column term, the trends of the model's residuals.
+pub fn decide(
+    at_floor: bool,
+    effect: Option<Contender>,
+    column: Option<Contender>,
+    trends: &[Trend],
+) -> QuantityVerdict {
+    let v = |kind, rule, effect, column, covariate| QuantityVerdict {
+        kind,
+        rule,
+        effect,
+        column,
+        covariate,
+    };
+    if at_floor {
+        return v(VerdictKind::NoMissingEffect, Rule::NoiseFloor, None, None, None);
+    }
+    match (effect, column) {
+        (e, Some(c)) if e.is_none_or(|e| column_beats(&c, &e)) => v(
+            VerdictKind::UnexplainedStructure,
+            Rule::Column,
+            None,
+            Some(c.index),
+            None,
+        ),
+        (Some(e), _) => v(VerdictKind::MissingEffect, Rule::Effect, Some(e.index), None, None),
+        (None, _) => match strongest_trend(trends) {
+            Some(i) => v(VerdictKind::UnexplainedStructure, Rule::Trend, None, None, Some(i)),
+            None => v(VerdictKind::NoMissingEffect, Rule::Nothing, None, None, None),
+        },
+    }
 }
 
 /// True when a candidate is supported by both criteria.
@@ -91,5 +193,49 @@ pub fn verdict(d: &Diagnosis, trends: &[Trend]) -> Verdict {
             effect: None,
             covariate: None,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(index: usize, delta_ic: f64, cv_rmse_mpa: f64) -> Option<Contender> {
+        Some(Contender {
+            index,
+            delta_ic,
+            cv_rmse_mpa,
+        })
+    }
+
+    #[test]
+    fn the_rules_in_order() {
+        let flat = [Trend {
+            slope: 0.0,
+            intercept: 0.0,
+            correlation: 0.0,
+            t: 0.0,
+            p_value: 0.5,
+            count: 10,
+        }];
+        let steep = [Trend {
+            p_value: 1e-6,
+            ..flat[0]
+        }];
+        // The floor overrides everything.
+        let v = decide(true, c(1, -50.0, 0.1), c(2, -80.0, 0.05), &steep);
+        assert_eq!((v.kind, v.rule), (VerdictKind::NoMissingEffect, Rule::NoiseFloor));
+        // A column must beat the effect by the margin and in cross-validation.
+        let v = decide(false, c(1, -30.0, 0.1), c(2, -80.0, 0.05), &flat);
+        assert_eq!((v.kind, v.column), (VerdictKind::UnexplainedStructure, Some(2)));
+        let v = decide(false, c(1, -30.0, 0.1), c(2, -35.0, 0.05), &flat);
+        assert_eq!((v.kind, v.effect), (VerdictKind::MissingEffect, Some(1)));
+        let v = decide(false, c(1, -30.0, 0.1), c(2, -80.0, 0.12), &flat);
+        assert_eq!(v.effect, Some(1), "worse cross-validated: the effect stays");
+        // A column alone, a trend alone, nothing.
+        assert_eq!(decide(false, None, c(0, -12.0, 0.1), &flat).rule, Rule::Column);
+        let v = decide(false, None, None, &steep);
+        assert_eq!((v.rule, v.covariate), (Rule::Trend, Some(0)));
+        assert_eq!(decide(false, None, None, &flat).rule, Rule::Nothing);
     }
 }

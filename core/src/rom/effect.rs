@@ -11,6 +11,41 @@
 
 use super::Condition;
 
+/// The two strengths the ROM predicts, and the two columns a table measures them in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Quantity {
+    /// Peak shear strength (`peak_mpa`).
+    Peak,
+    /// Residual shear strength (`residual_mpa`).
+    Residual,
+}
+
+impl Quantity {
+    /// Both, in report order.
+    pub const ALL: [Quantity; 2] = [Quantity::Peak, Quantity::Residual];
+
+    /// The name used in reports and JSON (`peak`, `residual`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Quantity::Peak => "peak",
+            Quantity::Residual => "residual",
+        }
+    }
+
+    /// The table column it is measured in.
+    pub fn column(&self) -> &'static str {
+        match self {
+            Quantity::Peak => "peak_mpa",
+            Quantity::Residual => "residual_mpa",
+        }
+    }
+
+    /// Index into per-quantity arrays (`[peak, residual]`).
+    pub fn index(&self) -> usize {
+        *self as usize
+    }
+}
+
 /// Names of the [`Condition`] fields as table columns (DESIGN.md section 5).
 pub const CONDITION_COLUMNS: [&str; 4] = ["angle_deg", "normal_stress_mpa", "amplitude", "cycles"];
 
@@ -45,6 +80,8 @@ pub struct Terms {
     pub strength_factor: f64,
     /// Cohesion `c` added to the peak strength (MPa).
     pub cohesion_mpa: f64,
+    /// Friction angle of the residual law `phi_r` (deg); `None`: the basic friction angle.
+    pub residual_friction_deg: Option<f64>,
 }
 
 impl Terms {
@@ -57,6 +94,7 @@ impl Terms {
             degradation_rate: 1.0,
             strength_factor: 1.0,
             cohesion_mpa: 0.0,
+            residual_friction_deg: None,
         }
     }
 }
@@ -74,6 +112,13 @@ pub trait Effect: Sync {
     fn reads(&self) -> &'static [&'static str];
     /// Its parameters, in the order [`Effect::apply`] reads them.
     fn params(&self) -> &'static [ParamSpec];
+    /// The strengths its terms reach ([`crate::rom`]'s law: `i_1`, `D` and `phi_r` enter
+    /// the residual strength; `i_2`, `H` and `c` only the peak). A diagnosis credits an
+    /// effect only for a misfit of a quantity it acts on. The default, both, is the
+    /// permissive choice: declare it.
+    fn acts_on(&self) -> &'static [Quantity] {
+        &Quantity::ALL
+    }
     /// Effects that must be in the model for this one to mean anything (by name).
     fn requires(&self) -> &'static [&'static str] {
         &[]

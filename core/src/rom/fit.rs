@@ -1,7 +1,11 @@
 //! Least-squares fit of a model to observations: bounded Levenberg-Marquardt.
 //!
 //! Minimises `S = sum (predicted - measured)^2` over peak strengths and, where a row has
-//! one, residual strengths (MPa). The normal equations `J^T J` and `J^T r` are accumulated
+//! one, residual strengths (MPa); a [`Scope`] may restrict the fit to some rows, to one of
+//! the two strengths, and multiply one strength by a [`RowFactor`] with parameters of its
+//! own (how a diagnosis scores a column the model does not read, with this same fit).
+//! A parameter is free when it reaches a fitted strength with data (the quantities each
+//! effect declares, [`crate::rom::Effect::acts_on`]). The normal equations `J^T J` and `J^T r` are accumulated
 //! row by row from forward-difference derivatives, so nothing is allocated and a table of
 //! any length fits in a fixed `MAX_PARAMS`-square system (solved by Cholesky, nalgebra).
 //! Bounds are kept by projection: a step is clipped to the box, and a parameter resting
@@ -14,8 +18,8 @@
 //! keeps the best. Every step is a fixed sequence of `f64` operations: same data, same
 //! bits.
 
-use super::model::{predict, BASELINE, MAX_PARAMS, RESIDUAL_FRACTION};
-use super::{ModelSpec, Observation, Params, RomError};
+use super::model::{predict, Prediction, BASELINE, MAX_PARAMS, RESIDUAL_FRACTION};
+use super::{ModelSpec, Observation, Params, Quantity, RomError};
 use nalgebra::{SMatrix, SVector};
 
 type Matrix = SMatrix<f64, MAX_PARAMS, MAX_PARAMS>;
@@ -36,6 +40,85 @@ impl Default for FitOptions {
             max_iterations: 200,
             explore: ModelSpec::BASELINE,
         }
+    }
+}
+
+/// A factor on one predicted strength, row by row, with parameters of its own (laid out
+/// after the model's). Its factor is 1 at its [`RowFactor::default`] parameters.
+pub trait RowFactor {
+    /// The strength it multiplies.
+    fn quantity(&self) -> Quantity;
+    /// Number of its parameters.
+    fn param_count(&self) -> usize;
+    /// Bounds of parameter `k`.
+    fn bounds(&self, k: usize) -> (f64, f64);
+    /// Its neutral parameter `k` (factor 1 everywhere).
+    fn default(&self, k: usize) -> f64;
+    /// The factor on row `row` (index into the data) with parameters `p`.
+    fn factor(&self, p: &[f64], row: usize) -> f64;
+}
+
+/// What a fit sees: which rows, which strengths, and an optional row factor.
+#[derive(Clone, Copy)]
+pub struct Scope<'a> {
+    /// Rows `i` of the data with `include(i)`.
+    pub include: &'a dyn Fn(usize) -> bool,
+    /// Fitted strengths (`[peak, residual]`); a residual counts only where measured.
+    pub quantities: [bool; 2],
+    pub factor: Option<&'a dyn RowFactor>,
+}
+
+impl<'a> Scope<'a> {
+    /// Every row, both strengths, no factor.
+    pub fn all() -> Scope<'static> {
+        Scope {
+            include: &|_| true,
+            quantities: [true; 2],
+            factor: None,
+        }
+    }
+
+    /// Parameters of `spec` plus the factor's.
+    pub fn param_count(&self, spec: &ModelSpec) -> usize {
+        spec.param_count() + self.factor.map_or(0, |f| f.param_count())
+    }
+
+    /// `params` of `spec`, with the factor's neutral parameters appended.
+    pub fn extend(&self, spec: &ModelSpec, params: &Params) -> Params {
+        let mut p = *params;
+        let n = spec.param_count();
+        if let Some(f) = self.factor {
+            for k in 0..f.param_count() {
+                if n + k < MAX_PARAMS {
+                    p.values[n + k] = f.default(k);
+                }
+            }
+        }
+        p.len = self.param_count(spec).min(MAX_PARAMS);
+        p
+    }
+
+    /// The strengths of row `row` as this scope predicts them.
+    pub fn predict(&self, spec: &ModelSpec, p: &Params, row: usize, o: &Observation) -> Prediction {
+        let mut pred = predict(spec, p, &o.condition);
+        if let Some(f) = self.factor {
+            let n = spec.param_count();
+            let own = p.values.get(n..p.len).unwrap_or(&[]);
+            let k = f.factor(own, row);
+            match f.quantity() {
+                Quantity::Peak => pred.peak_mpa *= k,
+                Quantity::Residual => pred.residual_mpa *= k,
+            }
+        }
+        pred
+    }
+
+    /// The data points of row `o` this scope fits: `[peak, residual]`.
+    pub fn counts(&self, o: &Observation) -> [bool; 2] {
+        [
+            self.quantities[0],
+            self.quantities[1] && o.residual_mpa.is_some(),
+        ]
     }
 }
 
@@ -77,27 +160,56 @@ pub fn fit_rows(
     start: &Params,
     options: &FitOptions,
 ) -> Result<FitReport, RomError> {
-    let n = spec.param_count();
+    let scope = Scope {
+        include,
+        ..Scope::all()
+    };
+    fit_scoped(spec, data, &scope, start, options)
+}
+
+/// Fits `spec` (and the scope's factor) to what `scope` sees of `data`; `start` holds
+/// [`Scope::param_count`] values.
+pub fn fit_scoped(
+    spec: &ModelSpec,
+    data: &[Observation],
+    scope: &Scope,
+    start: &Params,
+    options: &FitOptions,
+) -> Result<FitReport, RomError> {
+    let n = scope.param_count(spec);
     if n > MAX_PARAMS {
         return Err(RomError::TooManyParams { needed: n });
     }
     if start.len != n {
         return Err(RomError::InvalidParams { index: start.len });
     }
+    let include = scope.include;
     let mut points = 0usize;
-    let mut has_residual = false;
+    let mut has = [false; 2];
     for (row, o) in data.iter().enumerate().filter(|(i, _)| include(*i)) {
         o.validate()
             .map_err(|error| RomError::InvalidObservation { row, error })?;
-        points += 1 + o.residual_mpa.is_some() as usize;
-        has_residual |= o.residual_mpa.is_some();
+        let counts = scope.counts(o);
+        points += counts.iter().filter(|&&c| c).count();
+        has[0] |= counts[0];
+        has[1] |= counts[1];
     }
     if points == 0 {
         return Err(RomError::EmptyTable);
     }
+    let reaches = |qs: &[Quantity]| qs.iter().any(|q| has[q.index()]);
     let mut free = [false; MAX_PARAMS];
-    for (k, f) in free.iter_mut().enumerate().take(n) {
-        *f = k != RESIDUAL_FRACTION || has_residual;
+    for (k, (owner, _)) in spec.layout().enumerate().take(MAX_PARAMS) {
+        free[k] = match owner {
+            None if k == RESIDUAL_FRACTION => has[1],
+            None => has[0] || has[1],
+            Some(i) => reaches(spec.catalogue()[i].acts_on()),
+        };
+    }
+    if let Some(f) = scope.factor {
+        for k in spec.param_count()..n {
+            free[k] = has[f.quantity().index()];
+        }
     }
     let free_params = free.iter().filter(|&&f| f).count();
     if points < free_params + 2 {
@@ -106,7 +218,7 @@ pub fn fit_rows(
             params: free_params,
         });
     }
-    let bounds = Bounds::of(spec);
+    let bounds = Bounds::of(spec, scope.factor);
     let mut start = *start;
     for k in 0..n {
         start.values[k] = bounds.clamp(k, start.values[k]);
@@ -114,7 +226,7 @@ pub fn fit_rows(
     let problem = Problem {
         spec,
         data,
-        include,
+        scope,
         free,
         bounds,
     };
@@ -163,7 +275,7 @@ struct Bounds {
 }
 
 impl Bounds {
-    fn of(spec: &ModelSpec) -> Self {
+    fn of(spec: &ModelSpec, factor: Option<&dyn RowFactor>) -> Self {
         let mut b = Bounds {
             lower: [0.0; MAX_PARAMS],
             upper: [0.0; MAX_PARAMS],
@@ -171,6 +283,12 @@ impl Bounds {
         for (k, (_, s)) in spec.layout().take(MAX_PARAMS).enumerate() {
             b.lower[k] = s.lower;
             b.upper[k] = s.upper;
+        }
+        if let Some(f) = factor {
+            let n = spec.param_count();
+            for k in 0..f.param_count().min(MAX_PARAMS.saturating_sub(n)) {
+                (b.lower[n + k], b.upper[n + k]) = f.bounds(k);
+            }
         }
         b
     }
@@ -185,33 +303,36 @@ impl Bounds {
 struct Problem<'a> {
     spec: &'a ModelSpec,
     data: &'a [Observation],
-    include: &'a dyn Fn(usize) -> bool,
+    scope: &'a Scope<'a>,
     free: [bool; MAX_PARAMS],
     bounds: Bounds,
 }
 
 impl Problem<'_> {
-    fn rows(&self) -> impl Iterator<Item = &Observation> + '_ {
+    fn rows(&self) -> impl Iterator<Item = (usize, &Observation)> + '_ {
         self.data
             .iter()
             .enumerate()
-            .filter(|(i, _)| (self.include)(*i))
-            .map(|(_, o)| o)
+            .filter(|(i, _)| (self.scope.include)(*i))
     }
 
-    /// Calls `f(point, residual)` for every data point (0: peak, 1: residual strength).
-    fn residuals(&self, p: &Params, o: &Observation, mut f: impl FnMut(usize, f64)) {
-        let pred = predict(self.spec, p, &o.condition);
-        f(0, pred.peak_mpa - o.peak_mpa);
-        if let Some(r) = o.residual_mpa {
+    /// Calls `f(point, residual)` for every fitted data point (0: peak, 1: residual
+    /// strength) of row `row`.
+    fn residuals(&self, p: &Params, row: usize, o: &Observation, mut f: impl FnMut(usize, f64)) {
+        let pred = self.scope.predict(self.spec, p, row, o);
+        let counts = self.scope.counts(o);
+        if counts[0] {
+            f(0, pred.peak_mpa - o.peak_mpa);
+        }
+        if let (true, Some(r)) = (counts[1], o.residual_mpa) {
             f(1, pred.residual_mpa - r);
         }
     }
 
     fn cost(&self, p: &Params) -> f64 {
         let mut s = 0.0;
-        for o in self.rows() {
-            self.residuals(p, o, |_, r| s += r * r);
+        for (i, o) in self.rows() {
+            self.residuals(p, i, o, |_, r| s += r * r);
         }
         s
     }
@@ -241,17 +362,17 @@ impl Problem<'_> {
                 shifted[k].values[k] += h[k];
             }
         }
-        for o in self.rows() {
+        for (i, o) in self.rows() {
             let mut base = [0.0; 2];
-            self.residuals(p, o, |i, r| base[i] = r);
-            let points = 1 + o.residual_mpa.is_some() as usize;
+            self.residuals(p, i, o, |q, r| base[q] = r);
+            let counts = self.scope.counts(o);
             let mut jac = [[0.0; MAX_PARAMS]; 2];
             for k in 0..n {
                 if self.free[k] {
-                    self.residuals(&shifted[k], o, |i, r| jac[i][k] = (r - base[i]) / h[k]);
+                    self.residuals(&shifted[k], i, o, |q, r| jac[q][k] = (r - base[q]) / h[k]);
                 }
             }
-            for (row, &r) in jac.iter().zip(&base).take(points) {
+            for ((row, &r), _) in jac.iter().zip(&base).zip(counts).filter(|(_, c)| *c) {
                 for j in 0..n {
                     if row[j] == 0.0 {
                         continue;

@@ -11,7 +11,7 @@
 //!
 //! With `asperity_degradation` in the model, `H D` first rises and then falls with `N`.
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 pub struct AbrasionHardening;
 
@@ -29,6 +29,9 @@ impl Effect for AbrasionHardening {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["cycles"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &[Quantity::Peak]
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[

@@ -8,7 +8,7 @@
 //! g <- g (A / A_ref)^alpha,   A_ref = 0.5 (the paper's cyclic series, A = 50 %)
 //! ```
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 /// Reference amplitude: the paper's cyclic series is run at A = 50 % (section 3).
 pub const REFERENCE_AMPLITUDE: f64 = 0.5;
@@ -29,6 +29,9 @@ impl Effect for AmplitudeSensitivity {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["amplitude"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &Quantity::ALL
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[ParamSpec {

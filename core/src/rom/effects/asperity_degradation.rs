@@ -11,7 +11,7 @@
 //! with `k` the decay per thousand cycles and `g` the condition sensitivity (1 unless
 //! `amplitude_sensitivity` or `normal_stress_sensitivity` is in the model).
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 pub struct AsperityDegradation;
 
@@ -28,6 +28,9 @@ impl Effect for AsperityDegradation {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["cycles"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &Quantity::ALL
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[ParamSpec {

@@ -7,7 +7,7 @@
 //! c = c_0 exp(-N / N_c)      (added to the peak strength)
 //! ```
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 pub struct Cohesion;
 
@@ -25,6 +25,9 @@ impl Effect for Cohesion {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["cycles"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &[Quantity::Peak]
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[

@@ -5,6 +5,7 @@ pub mod amplitude_sensitivity;
 pub mod asperity_degradation;
 pub mod cohesion;
 pub mod normal_stress_sensitivity;
+pub mod residual_friction;
 pub mod shear_through;
 pub mod unevenness;
 
@@ -21,6 +22,7 @@ pub static CATALOGUE: &[&dyn Effect] = &[
     &shear_through::ShearThrough,
     &unevenness::Unevenness,
     &cohesion::Cohesion,
+    &residual_friction::ResidualFriction,
 ];
 
 /// The catalogue index of the effect called `name`.
@@ -47,6 +49,46 @@ mod tests {
                     e.name()
                 );
             }
+        }
+    }
+
+    /// Each effect declares the quantities its terms reach (the law of `crate::rom`):
+    /// changing its parameters moves exactly those predictions.
+    #[test]
+    fn declared_quantities_are_the_ones_that_move() {
+        use crate::rom::model::predict;
+        use crate::rom::{ModelSpec, Params, Quantity};
+        let c = Condition {
+            angle_deg: 30.0,
+            normal_stress_mpa: 2.5,
+            amplitude: 0.8,
+            cycles: 100.0,
+        };
+        let degrading = ModelSpec::BASELINE.with(index_of("asperity_degradation").unwrap());
+        for (i, e) in CATALOGUE.iter().enumerate() {
+            let base = if e.requires().is_empty() {
+                ModelSpec::BASELINE
+            } else {
+                degrading.unwrap()
+            };
+            let spec = if base.contains(i) { base } else { base.with(i).unwrap() };
+            let mut p = Params::defaults(&spec);
+            p.values[1] = 0.5; // a residual fraction that lets i_1 reach the residual
+            let before = predict(&spec, &p, &c);
+            let mut moved = [false; 2];
+            let mut k = 0;
+            for (owner, s) in spec.layout() {
+                if owner == Some(i) {
+                    let mut q = p;
+                    q.values[k] = s.lower + 0.37 * (s.upper - s.lower);
+                    let after = predict(&spec, &q, &c);
+                    moved[0] |= after.peak_mpa != before.peak_mpa;
+                    moved[1] |= after.residual_mpa != before.residual_mpa;
+                }
+                k += 1;
+            }
+            let declared = [Quantity::Peak, Quantity::Residual].map(|q| e.acts_on().contains(&q));
+            assert_eq!(moved, declared, "{}", e.name());
         }
     }
 

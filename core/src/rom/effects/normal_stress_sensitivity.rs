@@ -7,7 +7,7 @@
 //! g <- g (sigma_n / sigma_ref)^beta,   sigma_ref = 2 MPa (Table 2, case II)
 //! ```
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 /// Reference normal stress: the middle case of the paper's Table 2 (30 deg, 2 MPa).
 pub const REFERENCE_STRESS_MPA: f64 = 2.0;
@@ -28,6 +28,9 @@ impl Effect for NormalStressSensitivity {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["normal_stress_mpa"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &Quantity::ALL
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[ParamSpec {

@@ -11,7 +11,7 @@
 //!
 //! Default `sigma_T` = 60.34 MPa, the UCS of the paper's sandstone (section 2).
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 /// Exponent of the dilation-rate reduction (Ladanyi & Archambault 1970, `k_2`).
 pub const DILATION_EXPONENT: i32 = 4;
@@ -32,6 +32,9 @@ impl Effect for ShearThrough {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["normal_stress_mpa"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &Quantity::ALL
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[ParamSpec {

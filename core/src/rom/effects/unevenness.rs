@@ -10,7 +10,7 @@
 //!
 //! `i_u` is bounded by the teeth's 45 deg (the paper's section 2).
 
-use crate::rom::{Condition, Effect, ParamSpec, Terms};
+use crate::rom::{Condition, Effect, ParamSpec, Quantity, Terms};
 
 pub struct Unevenness;
 
@@ -28,6 +28,9 @@ impl Effect for Unevenness {
     }
     fn reads(&self) -> &'static [&'static str] {
         &["normal_stress_mpa"]
+    }
+    fn acts_on(&self) -> &'static [Quantity] {
+        &[Quantity::Peak]
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[
