@@ -1,13 +1,17 @@
 //! The reduced-order model: one prediction (every effect on), the fit of a 63-row table,
-//! and a diagnosis over the whole catalogue. Tables from the tests' independent ground
-//! truth (`rockjoint_tests::ground_truth`), hidden effect: shear-through.
+//! a diagnosis over the whole catalogue, and the command's whole diagnosis (peak and
+//! residual judged apart, column terms for `amplitude`, `cycles`, `moisture` and a
+//! hidden `saturated` column, noise floor) of a 60-row table with residual strengths.
+//! Tables from the tests' independent ground truth (`rockjoint_tests::ground_truth`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rockjoint_core::diagnose;
 use rockjoint_core::rom::fit::{fit, FitOptions};
 use rockjoint_core::rom::model::predict;
 use rockjoint_core::rom::{Condition, ModelSpec, Observation, Params};
-use rockjoint_tests::ground_truth::{table, Hidden};
+use rockjoint_tests::ground_truth::{
+    csv_with, table, table_of, Hidden, HiddenColumn, ResidualLaw, Setup,
+};
 use std::hint::black_box;
 
 fn data() -> Vec<Observation> {
@@ -18,7 +22,8 @@ fn data() -> Vec<Observation> {
 }
 
 fn bench(c: &mut Criterion) {
-    let full = (0..7).fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap());
+    let full = (0..rockjoint_core::rom::effects::CATALOGUE.len())
+        .fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap());
     let params = Params::defaults(&full);
     let cond = Condition {
         angle_deg: 30.0,
@@ -52,6 +57,23 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("catalogue_63_rows", |b| {
         b.iter(|| diagnose::diagnose(&ModelSpec::BASELINE, black_box(&rows), None).unwrap())
+    });
+    let setup = Setup {
+        residual: ResidualLaw::Shared,
+        column: HiddenColumn::Saturated(0.88),
+        ..Setup::new(Hidden::None, 60)
+    };
+    let text = csv_with(&table_of(&setup, 1), Some("saturated"));
+    let lab = rockjoint::io::measurements::Table::parse(
+        std::path::Path::new("bench.csv"),
+        text.as_bytes(),
+    )
+    .unwrap();
+    g.bench_function("report_with_columns_60_rows", |b| {
+        b.iter(|| {
+            rockjoint::diagnose::report_with(&ModelSpec::BASELINE, None, "bench", black_box(&lab))
+                .unwrap()
+        })
     });
     g.finish();
 }

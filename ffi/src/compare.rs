@@ -140,6 +140,7 @@ unsafe fn table(rows: *const rj_measurement, n: usize) -> Result<Table, Failure>
         rows: out,
         covariates: vec![],
         text_columns: vec![],
+        text_values: vec![],
     })
 }
 

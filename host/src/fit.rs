@@ -9,7 +9,7 @@ use crate::io::rom_file::{spec_from_names, Provenance, Rom};
 use crate::model_choice::{calibrate, describe, effect_names};
 use crate::UsageError;
 use clap::Args;
-use rockjoint_core::diagnose::{self, verdict, VerdictKind};
+use rockjoint_core::diagnose::VerdictKind;
 use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::{ModelSpec, Params};
 use std::path::PathBuf;
@@ -30,35 +30,24 @@ pub struct FitArgs {
     pub force: bool,
 }
 
-/// Forward selection with `diagnose` until no effect is missing.
+/// Forward selection with `diagnose` until no effect is missing (its verdict, peak and
+/// residual strength judged apart).
 pub fn select(table: &Table) -> Result<ModelSpec, UsageError> {
-    let data = table.observations();
     let mut spec = ModelSpec::BASELINE;
     loop {
-        let d = diagnose::diagnose(&spec, &data, None)
-            .map_err(|e| UsageError(format!("{}: {e}", table.path.display())))?;
-        let rom = Rom {
-            spec,
-            params: d.model.fit.params,
-        };
-        let t: Vec<_> = crate::model_choice::trends(&rom, table)
-            .iter()
-            .map(|t| t.trend)
-            .collect();
-        let v = verdict(&d, &t);
-        match (v.kind, v.effect) {
-            (VerdictKind::MissingEffect, Some(i)) => {
-                eprintln!(
-                    "adding {} (RMSE {:.3} -> {:.3} MPa)",
-                    CATALOGUE[i].name(),
-                    d.model.rmse_mpa,
-                    d.candidates[0].evaluated.rmse_mpa
-                );
+        let r = crate::diagnose::report_with(&spec, None, "forward selection", table)?;
+        let found = (r.verdict.kind == VerdictKind::MissingEffect.as_str())
+            .then_some(r.verdict.effect.as_deref())
+            .flatten()
+            .and_then(|name| spec.index_of(name));
+        match found {
+            Some(i) => {
+                eprintln!("adding {}: {}", CATALOGUE[i].name(), r.verdict.explanation);
                 spec = spec
                     .with(i)
                     .map_err(|e| UsageError(format!("{}: {e}", table.path.display())))?;
             }
-            _ => return Ok(spec),
+            None => return Ok(spec),
         }
     }
 }

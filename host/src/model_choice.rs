@@ -197,7 +197,7 @@ pub struct CovariateTrend {
 
 /// Whether a model reads a column: the baseline reads the angle and the normal stress,
 /// each effect the columns it declares.
-fn reads(spec: &ModelSpec, column: &str) -> bool {
+pub fn reads(spec: &ModelSpec, column: &str) -> bool {
     matches!(column, "angle_deg" | "normal_stress_mpa")
         || spec
             .effects()

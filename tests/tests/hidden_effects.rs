@@ -91,7 +91,32 @@ fn check_hidden(hidden: Hidden, current: &[&str], expected: &str) {
         let v = diagnose::verdict(&d, &trends(&rows, &d));
         assert_eq!(v.kind, VerdictKind::MissingEffect);
         assert_eq!(v.effect, Some(best.effect));
+        // The command's verdict (peak and residual judged apart, noise floor, columns).
+        let r = report_of(&rows, &format!("{hidden:?}-{seed}"), current);
+        assert_eq!(
+            r.verdict.kind, "missing_effect",
+            "{}",
+            r.verdict.explanation
+        );
+        assert_eq!(r.verdict.effect.as_deref(), Some(expected));
+        assert_eq!(r.verdict.quantity.as_deref(), Some("peak"));
     }
+}
+
+/// The command's report on `rows` (written as CSV) with the model `current`.
+fn report_of(rows: &[Row], name: &str, current: &[&str]) -> rockjoint::diagnose::Report {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("hidden-report");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("{name}.csv"));
+    std::fs::write(&file, rockjoint_tests::ground_truth::csv(rows)).unwrap();
+    let args = rockjoint::model_choice::ModelArgs {
+        measurements: file,
+        effects: (!current.is_empty()).then(|| current.join(",")),
+        json: true,
+        ..Default::default()
+    };
+    let table = args.table().unwrap();
+    rockjoint::diagnose::report(&args, &table).unwrap()
 }
 
 #[test]
@@ -152,6 +177,12 @@ fn no_hidden_effect_no_wolf() {
             best.delta_ic
         );
         assert_eq!(v.kind, VerdictKind::NoMissingEffect, "seed {seed}");
+        let r = report_of(&rows, &format!("null-{seed}"), &[]);
+        assert_eq!(
+            r.verdict.kind, "no_missing_effect",
+            "seed {seed}: {}",
+            r.verdict.explanation
+        );
     }
 }
 
@@ -170,6 +201,14 @@ fn structure_no_effect_explains_names_its_column() {
         );
         assert_eq!(v.kind, VerdictKind::UnexplainedStructure, "seed {seed}");
         assert_eq!(v.covariate, Some(4), "moisture is column 4 of the trends");
+        let r = report_of(&rows, &format!("moisture-{seed}"), &[]);
+        assert_eq!(
+            r.verdict.kind, "unexplained_structure",
+            "{}",
+            r.verdict.explanation
+        );
+        assert_eq!(r.verdict.covariate.as_deref(), Some("moisture"));
+        assert_eq!(r.verdict.rule.as_deref(), Some("column_term"));
     }
 }
 

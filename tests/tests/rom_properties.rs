@@ -4,6 +4,7 @@
 
 use proptest::prelude::*;
 use rockjoint_core::diagnose;
+use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::fit::{fit, FitOptions};
 use rockjoint_core::rom::{Condition, ModelSpec, Observation, Params, RomError};
 
@@ -29,15 +30,15 @@ fn observation() -> impl Strategy<Value = Observation> {
 }
 
 fn full_model() -> ModelSpec {
-    (0..7).fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap())
+    (0..CATALOGUE.len()).fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap())
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
-    fn fitting_arbitrary_finite_tables_never_panics(rows in prop::collection::vec(observation(), 1..40), effects in 0u32..128) {
-        let spec = (0..7).filter(|i| effects & (1 << i) != 0).fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap());
+    fn fitting_arbitrary_finite_tables_never_panics(rows in prop::collection::vec(observation(), 1..40), effects in 0u32..256) {
+        let spec = (0..CATALOGUE.len()).filter(|i| effects & (1 << i) != 0).fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap());
         let options = FitOptions { max_iterations: 30, explore: ModelSpec::BASELINE };
         match fit(&spec, &rows, &Params::defaults(&spec), &options) {
             Ok(r) => {

@@ -61,7 +61,12 @@ impl ColumnForm {
         if values.iter().any(|v| v.is_finite() && *v <= 0.0) {
             return None;
         }
-        let (lo, hi) = range(values.iter().filter(|v| v.is_finite()).map(|v| libm::log(*v)))?;
+        let (lo, hi) = range(
+            values
+                .iter()
+                .filter(|v| v.is_finite())
+                .map(|v| libm::log(*v)),
+        )?;
         Some(ColumnForm::LogLinear {
             centre: 0.5 * (lo + hi),
             half_range: 0.5 * (hi - lo),
@@ -147,9 +152,8 @@ mod tests {
     /// Patton's law with phi_b 30 deg; the rows with code 1 weakened by 0.85.
     #[test]
     fn a_level_term_recovers_its_factor_and_a_linear_term_its_slope() {
-        let rows: [(f64, f64); 24] = core::array::from_fn(|i| {
-            (1.0 + (i % 4) as f64, (i % 2) as f64)
-        });
+        let rows: [(f64, f64); 24] =
+            core::array::from_fn(|i| (1.0 + (i % 4) as f64, (i % 2) as f64));
         let condition = |s: f64, i: usize| Condition {
             angle_deg: [15.0, 30.0, 45.0][i % 3],
             normal_stress_mpa: s,
@@ -157,7 +161,8 @@ mod tests {
             cycles: 0.0,
         };
         let spec = ModelSpec::BASELINE;
-        let law = |c: &Condition| c.normal_stress_mpa * libm::tan((30.0 + c.angle_deg).to_radians());
+        let law =
+            |c: &Condition| c.normal_stress_mpa * libm::tan((30.0 + c.angle_deg).to_radians());
         let data: [Observation; 24] = core::array::from_fn(|i| {
             let c = condition(rows[i].0, i);
             Observation {

@@ -89,7 +89,9 @@ pub fn replicate_scatter(
             continue;
         }
         let mean = sum / n as f64;
-        ss += members().map(|v| (v / mean - 1.0) * (v / mean - 1.0)).sum::<f64>();
+        ss += members()
+            .map(|v| (v / mean - 1.0) * (v / mean - 1.0))
+            .sum::<f64>();
         dof += n - 1;
     }
     (dof >= MIN_REPLICATE_DOF).then(|| Scatter {
@@ -146,11 +148,7 @@ pub struct FloorTest {
 }
 
 /// Tests relative residuals `r` of a model with `free_params` parameters against `scatter`.
-pub fn floor_test(
-    r: impl Iterator<Item = f64>,
-    free_params: usize,
-    scatter: Scatter,
-) -> FloorTest {
+pub fn floor_test(r: impl Iterator<Item = f64>, free_params: usize, scatter: Scatter) -> FloorTest {
     let (mut n, mut ss) = (0usize, 0.0);
     for v in r.filter(|v| v.is_finite()) {
         n += 1;
@@ -205,7 +203,10 @@ mod tests {
         let s = replicate_scatter(&data, Quantity::Peak, same).unwrap();
         // ss = 0.01 * 2 + 0.01 * 2 + 0.01 * 2 over 1 + 2 + 2 dof.
         assert_eq!(s.dof, 5);
-        assert!((s.relative_sd - libm::sqrt(0.06 / 5.0)).abs() < 1e-12, "{s:?}");
+        assert!(
+            (s.relative_sd - libm::sqrt(0.06 / 5.0)).abs() < 1e-12,
+            "{s:?}"
+        );
         // No residual strengths measured: nothing to say.
         assert!(replicate_scatter(&data, Quantity::Residual, same).is_none());
         // Too few replicates.

@@ -116,7 +116,11 @@ pub fn cross_validate_scoped(
     scope: &Scope,
     params: &Params,
 ) -> Result<(f64, [f64; 2]), RomError> {
-    let rows = data.iter().enumerate().filter(|(i, _)| (scope.include)(*i)).count();
+    let rows = data
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| (scope.include)(*i))
+        .count();
     let folds = rows.min(CV_FOLDS);
     let options = FitOptions {
         max_iterations: 100,

@@ -15,12 +15,17 @@
 //!
 //! 0. **Noise floor** ([`super::noise`]): a misfit consistent with the measurements'
 //!    scatter is `no_missing_effect`, whatever small gain a flexible candidate finds.
+//!
+//! A candidate *passes* ([`passes`]) when, on this quantity's points, it lowers AICc by
+//! more than [`SIGNIFICANT_DELTA_IC`], lowers the cross-validated error, and removes at
+//! least [`MIN_ERROR_CUT`] of the RMSE.
+//!
 //! 1. **Column vs effect**: the best column term ([`super::column_term`]) that passes
-//!    rule 1's test is named (`unexplained_structure`) when no effect passes it, or when
+//!    is named (`unexplained_structure`) when no effect passes it, or when
 //!    it beats the best effect by the same margin (AICc lower by more than
 //!    [`SIGNIFICANT_DELTA_IC`] and a lower cross-validated error).
-//! 2. **Effect**: the best effect that acts on this quantity and passes rule 1's test
-//!    on this quantity's points (`missing_effect`). An effect acting only on the other
+//! 2. **Effect**: the best effect that acts on this quantity and passes
+//!    (`missing_effect`). An effect acting only on the other
 //!    strength is never credited, whatever it does to the combined fit.
 //! 3. **Trend** (rule 2 above) on this quantity's residuals, then nothing.
 
@@ -29,6 +34,13 @@ use super::select::{Diagnosis, Evaluated};
 
 /// AICc drop a candidate needs (Burnham & Anderson 2002: > 10, no support for the other).
 pub const SIGNIFICANT_DELTA_IC: f64 = 10.0;
+
+/// Share of a quantity's RMSE a candidate must remove to be named (practical
+/// significance). A flexible term bending the model towards a misfit of another origin (a
+/// law the model has in another form) gains AICc too; on the null tables of
+/// `tests/tests/diagnosis_rules.rs` such gains cut 13-20 % of the error, a missing effect
+/// of the catalogue 40-80 %.
+pub const MIN_ERROR_CUT: f64 = 0.25;
 
 /// Family-wise significance level of the residual trend tests.
 pub const TREND_ALPHA: f64 = 0.01;
@@ -112,7 +124,8 @@ pub struct QuantityVerdict {
 
 /// True when `column` beats `effect` by the verdict's margin.
 pub fn column_beats(column: &Contender, effect: &Contender) -> bool {
-    column.delta_ic < effect.delta_ic - SIGNIFICANT_DELTA_IC && column.cv_rmse_mpa < effect.cv_rmse_mpa
+    column.delta_ic < effect.delta_ic - SIGNIFICANT_DELTA_IC
+        && column.cv_rmse_mpa < effect.cv_rmse_mpa
 }
 
 /// The rules of this module's docs on one quantity: `at_floor` from the noise-floor
@@ -131,7 +144,13 @@ pub fn decide(
         covariate,
     };
     if at_floor {
-        return v(VerdictKind::NoMissingEffect, Rule::NoiseFloor, None, None, None);
+        return v(
+            VerdictKind::NoMissingEffect,
+            Rule::NoiseFloor,
+            None,
+            None,
+            None,
+        );
     }
     match (effect, column) {
         (e, Some(c)) if e.is_none_or(|e| column_beats(&c, &e)) => v(
@@ -141,10 +160,28 @@ pub fn decide(
             Some(c.index),
             None,
         ),
-        (Some(e), _) => v(VerdictKind::MissingEffect, Rule::Effect, Some(e.index), None, None),
+        (Some(e), _) => v(
+            VerdictKind::MissingEffect,
+            Rule::Effect,
+            Some(e.index),
+            None,
+            None,
+        ),
         (None, _) => match strongest_trend(trends) {
-            Some(i) => v(VerdictKind::UnexplainedStructure, Rule::Trend, None, None, Some(i)),
-            None => v(VerdictKind::NoMissingEffect, Rule::Nothing, None, None, None),
+            Some(i) => v(
+                VerdictKind::UnexplainedStructure,
+                Rule::Trend,
+                None,
+                None,
+                Some(i),
+            ),
+            None => v(
+                VerdictKind::NoMissingEffect,
+                Rule::Nothing,
+                None,
+                None,
+                None,
+            ),
         },
     }
 }
@@ -152,6 +189,19 @@ pub fn decide(
 /// True when a candidate is supported by both criteria.
 pub fn supports(model: &Evaluated, candidate: &Evaluated, delta_ic: f64) -> bool {
     significant(delta_ic, candidate.cv_rmse_mpa, model.cv_rmse_mpa)
+}
+
+/// Rule 1 per quantity: [`significant`], and the candidate's RMSE at least
+/// [`MIN_ERROR_CUT`] below the model's.
+pub fn passes(
+    delta_ic: f64,
+    candidate_cv_rmse: f64,
+    model_cv_rmse: f64,
+    candidate_rmse: f64,
+    model_rmse: f64,
+) -> bool {
+    significant(delta_ic, candidate_cv_rmse, model_cv_rmse)
+        && candidate_rmse <= (1.0 - MIN_ERROR_CUT) * model_rmse
 }
 
 /// Rule 1 on plain numbers: AICc lower by more than [`SIGNIFICANT_DELTA_IC`] and a lower
@@ -224,16 +274,25 @@ mod tests {
         }];
         // The floor overrides everything.
         let v = decide(true, c(1, -50.0, 0.1), c(2, -80.0, 0.05), &steep);
-        assert_eq!((v.kind, v.rule), (VerdictKind::NoMissingEffect, Rule::NoiseFloor));
+        assert_eq!(
+            (v.kind, v.rule),
+            (VerdictKind::NoMissingEffect, Rule::NoiseFloor)
+        );
         // A column must beat the effect by the margin and in cross-validation.
         let v = decide(false, c(1, -30.0, 0.1), c(2, -80.0, 0.05), &flat);
-        assert_eq!((v.kind, v.column), (VerdictKind::UnexplainedStructure, Some(2)));
+        assert_eq!(
+            (v.kind, v.column),
+            (VerdictKind::UnexplainedStructure, Some(2))
+        );
         let v = decide(false, c(1, -30.0, 0.1), c(2, -35.0, 0.05), &flat);
         assert_eq!((v.kind, v.effect), (VerdictKind::MissingEffect, Some(1)));
         let v = decide(false, c(1, -30.0, 0.1), c(2, -80.0, 0.12), &flat);
         assert_eq!(v.effect, Some(1), "worse cross-validated: the effect stays");
         // A column alone, a trend alone, nothing.
-        assert_eq!(decide(false, None, c(0, -12.0, 0.1), &flat).rule, Rule::Column);
+        assert_eq!(
+            decide(false, None, c(0, -12.0, 0.1), &flat).rule,
+            Rule::Column
+        );
         let v = decide(false, None, None, &steep);
         assert_eq!((v.rule, v.covariate), (Rule::Trend, Some(0)));
         assert_eq!(decide(false, None, None, &flat).rule, Rule::Nothing);

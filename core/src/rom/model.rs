@@ -287,7 +287,9 @@ pub fn predict(spec: &ModelSpec, params: &Params, c: &Condition) -> Prediction {
         peak_mpa: t.strength_factor * c.normal_stress_mpa * tan_deg(basic + asperity)
             + t.cohesion_mpa,
         residual_mpa: c.normal_stress_mpa
-            * tan_deg(t.residual_friction_deg.unwrap_or(basic) + r * surviving * t.asperity_angle_deg),
+            * tan_deg(
+                t.residual_friction_deg.unwrap_or(basic) + r * surviving * t.asperity_angle_deg,
+            ),
     }
 }
 

@@ -364,6 +364,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
                 significant: significant(delta, cv, rmse0),
                 cv_rank: 0,
                 mechanism: knob.mechanism.into(),
+                acts_on: vec![],
                 fitted: Some(FittedOut {
                     param: knob.param.into(),
                     unit: knob.unit.into(),
@@ -412,6 +413,8 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
                     best.cv_rmse_mpa,
                     best.delta_ic
                 ),
+                quantity: None,
+                rule: None,
             }
         }
         None => match strongest_trend(&core_trends) {
@@ -425,6 +428,8 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
                         "unexplained structure: the DEM's residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}), and no micro-effect in the search explains it.",
                         t.name, t.trend.slope, t.trend.p_value
                     ),
+                    quantity: None,
+                    rule: None,
                 }
             }
             None => VerdictOut {
@@ -434,6 +439,8 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
                 explanation: format!(
                     "no missing micro-effect: none lowers AICc by more than {SIGNIFICANT_DELTA_IC} with a lower cross-validated error, and the residuals follow no column; RMSE {rmse0:.3} MPa."
                 ),
+                quantity: None,
+                rule: None,
             },
         },
     };
@@ -456,5 +463,9 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
         candidates: cands,
         verdict,
         trends: crate::diagnose::trend_outs(&trends),
+        quantities: vec![],
+        column_terms: vec![],
+        columns_skipped: vec![],
+        decision: vec![],
     })
 }

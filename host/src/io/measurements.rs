@@ -49,6 +49,8 @@ pub struct Table {
     pub covariates: Vec<Covariate>,
     /// Extra columns with text in them (kept, not trended).
     pub text_columns: Vec<String>,
+    /// Their cells, in the order of `text_columns` (one per row; empty where empty).
+    pub text_values: Vec<Vec<String>>,
 }
 
 /// FNV-1a, 64 bit (a content fingerprint, not a cryptographic hash).
@@ -192,6 +194,7 @@ impl Table {
         }
         let mut covariates = Vec::new();
         let mut text_columns = Vec::new();
+        let mut text_values = Vec::new();
         for (cells, &i) in extra_cells.iter().zip(&extra) {
             let parsed: Option<Vec<f64>> = cells
                 .iter()
@@ -208,7 +211,10 @@ impl Table {
                     name: names[i].clone(),
                     values,
                 }),
-                None => text_columns.push(names[i].clone()),
+                None => {
+                    text_columns.push(names[i].clone());
+                    text_values.push(cells.clone());
+                }
             }
         }
         Ok(Table {
@@ -217,6 +223,7 @@ impl Table {
             rows,
             covariates,
             text_columns,
+            text_values,
         })
     }
 }
@@ -246,6 +253,7 @@ mod tests {
         assert_eq!(t.covariates[0].name, "moisture");
         assert!(t.covariates[0].values[1].is_nan());
         assert_eq!(t.text_columns, ["mode"]);
+        assert_eq!(t.text_values, [["I", "II"]]);
     }
 
     #[test]

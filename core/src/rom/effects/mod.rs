@@ -71,7 +71,11 @@ mod tests {
             } else {
                 degrading.unwrap()
             };
-            let spec = if base.contains(i) { base } else { base.with(i).unwrap() };
+            let spec = if base.contains(i) {
+                base
+            } else {
+                base.with(i).unwrap()
+            };
             let mut p = Params::defaults(&spec);
             p.values[1] = 0.5; // a residual fraction that lets i_1 reach the residual
             let before = predict(&spec, &p, &c);
