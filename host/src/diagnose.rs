@@ -141,7 +141,8 @@ pub struct ColumnTermOut {
     pub column: String,
     pub quantity: String,
     pub rmse_mpa: f64,
-    pub cv_rmse_mpa: f64,
+    /// Null when not cross-validated: the term already fails the AICc or error-cut test.
+    pub cv_rmse_mpa: Option<f64>,
     /// AICc over the quantity's points minus the model's.
     pub delta_ic: f64,
     /// `levels`, `linear` or `log-linear`.
@@ -300,7 +301,7 @@ pub fn report_full(
         columns: &cols,
         table,
     };
-    let judged = quantity::judge_all(&spec, start, &data, &noise)?;
+    let judged = quantity::judge_all(&spec, start, &data, &noise, &d)?;
     let model = ModelOut {
         effects: names(&spec),
         rmse_mpa: d.model.rmse_mpa,
@@ -352,7 +353,8 @@ pub fn report_full(
                 column: cols[c.column].name.clone(),
                 quantity: q.into(),
                 rmse_mpa: c.evaluated.score(j.quantity).rmse_mpa,
-                cv_rmse_mpa: c.evaluated.score(j.quantity).cv_rmse_mpa,
+                cv_rmse_mpa: Some(c.evaluated.score(j.quantity).cv_rmse_mpa)
+                    .filter(|v| !v.is_nan()),
                 delta_ic: c.delta_ic,
                 form: c.form.as_str().into(),
                 size: column_size(j, c, &cols),
@@ -397,8 +399,7 @@ pub fn report_full(
         .position(|q| q.verdict.kind != VerdictKind::NoMissingEffect.as_str())
         .unwrap_or(0);
     let mut verdict = quantities[pick].verdict.clone();
-    for (k, other) in quantities.iter().enumerate().filter(|(k, _)| *k != pick) {
-        let _ = k;
+    for (_, other) in quantities.iter().enumerate().filter(|(k, _)| *k != pick) {
         verdict
             .explanation
             .push_str(&format!(" Meanwhile, {}", other.verdict.explanation));
@@ -706,8 +707,13 @@ pub fn run(args: &DiagnoseArgs) -> anyhow::Result<()> {
         );
         for c in &r.column_terms {
             println!(
-                "{:<24} {:<9} {:>9.3} {:>9.3} {:>9.1}  {}",
-                c.column, c.quantity, c.rmse_mpa, c.cv_rmse_mpa, c.delta_ic, c.size
+                "{:<24} {:<9} {:>9.3} {:>9} {:>9.1}  {}",
+                c.column,
+                c.quantity,
+                c.rmse_mpa,
+                c.cv_rmse_mpa.map_or("-".into(), |v| format!("{v:.3}")),
+                c.delta_ic,
+                c.size
             );
         }
     }

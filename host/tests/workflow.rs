@@ -102,6 +102,48 @@ fn table2_shear_through_is_found_and_the_ledger_shows_the_error_falling() {
     let c0 = &diag["candidates"][0];
     assert!(c0["significant"].as_bool().unwrap());
     assert!(c0["delta_ic"].as_f64().unwrap() < -10.0);
+    // Table 2 has five specimens per condition: the replicates set the noise floor
+    // (Table 2's own scatter, 4-7 % of the mean), and its peaks are far above it.
+    let peak = &diag["quantities"][0];
+    assert_eq!(peak["quantity"], "peak");
+    assert_eq!(peak["noise"]["source"], "replicates");
+    let scatter = peak["noise"]["scatter_pct"].as_f64().unwrap();
+    assert!((3.0..8.0).contains(&scatter), "{scatter}");
+    assert_eq!(peak["noise"]["at_floor"], false);
+    assert_eq!(diag["verdict"]["quantity"], "peak");
+    assert_eq!(diag["verdict"]["rule"], "effect");
+    assert_eq!(
+        diag["quantities"].as_array().unwrap().len(),
+        1,
+        "no residual data"
+    );
+    // `mode` labels the three conditions: no column term, said so.
+    assert!(diag["columns_skipped"][0]
+        .as_str()
+        .unwrap()
+        .contains("`mode`"));
+    assert!(diag["decision"].as_array().unwrap().len() >= 3);
+    // A scatter the user gives is used as given; a wild one puts the misfit at the floor.
+    let given = json(&ok(&[
+        "diagnose",
+        "--measurements",
+        d,
+        "--noise-pct",
+        "6",
+        "--json",
+    ]));
+    assert_eq!(given["quantities"][0]["noise"]["source"], "given");
+    assert_eq!(given["quantities"][0]["noise"]["scatter_pct"], 6.0);
+    let wild = json(&ok(&[
+        "diagnose",
+        "--measurements",
+        d,
+        "--noise-pct",
+        "90",
+        "--json",
+    ]));
+    assert_eq!(wild["verdict"]["kind"], "no_missing_effect");
+    assert_eq!(wild["verdict"]["rule"], "noise_floor");
 
     let out = dir.join("cmp");
     let with = json(&ok(&[
@@ -326,6 +368,18 @@ fn bad_tables_name_file_line_and_column() {
             "amplitude_sensitivity",
         ],
         "needs asperity_degradation",
+    );
+    for bad in [
+        "--noise-pct=-3",
+        "--noise-pct=0",
+        "--noise-pct=100",
+        "--noise-pct=nan",
+    ] {
+        fails_with(&["diagnose", "--measurements", TABLE2, bad], "--noise-pct");
+    }
+    fails_with(
+        &["diagnose", "--measurements", TABLE2, "--noise-pct", "abc"],
+        "--noise-pct",
     );
     fails_with(
         &[

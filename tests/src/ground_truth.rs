@@ -188,7 +188,7 @@ pub fn table(hidden: Hidden, seed: u64, rows: usize) -> Vec<Row> {
 /// same seed), then the residual strength and the hidden column from a second stream.
 pub fn table_of(setup: &Setup, seed: u64) -> Vec<Row> {
     let mut rng = SplitMix(seed);
-    let mut extra = SplitMix(seed ^ 0x5eed_0f_c01u64);
+    let mut extra = SplitMix(seed ^ 0x05ee_d0fc_0100_0001u64);
     let rows = setup.rows;
     const CYCLES: [f64; 7] = [0.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0];
     (0..rows)

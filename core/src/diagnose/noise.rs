@@ -188,7 +188,7 @@ mod tests {
 
     #[test]
     fn replicates_give_the_pooled_relative_sd() {
-        // Two groups: relative deviations +-0.1 (n = 2, 1 dof each ... 3 groups).
+        // Three groups of 2, 3 and 3 replicates, each with relative deviations of +-0.1.
         let data = [
             at(15.0, 0.9),
             at(30.0, 2.0),

@@ -179,12 +179,24 @@ pub fn evaluate_scoped(
     start: &Params,
     explore: ModelSpec,
 ) -> Result<Evaluated, RomError> {
+    let screened = screen_scoped(spec, data, scope, start, explore)?;
+    with_cross_validation(screened, data, scope)
+}
+
+/// [`evaluate_scoped`] without its cross-validation (the cross-validated RMSEs are NaN):
+/// the fit and its scores, to screen a candidate before paying for the folds.
+pub fn screen_scoped(
+    spec: &ModelSpec,
+    data: &[Observation],
+    scope: &Scope,
+    start: &Params,
+    explore: ModelSpec,
+) -> Result<Evaluated, RomError> {
     let options = FitOptions {
         explore,
         ..FitOptions::default()
     };
     let fitted = fit_scoped(spec, data, scope, start, &options)?;
-    let (cv, cv_q) = cross_validate_scoped(spec, data, scope, &fitted.params)?;
     let mut scores = [Score::default(); 2];
     for (i, o) in data.iter().enumerate().filter(|(i, _)| (scope.include)(*i)) {
         let pred = scope.predict(spec, &fitted.params, i, o);
@@ -198,18 +210,33 @@ pub fn evaluate_scoped(
             }
         }
     }
-    for (s, cv) in scores.iter_mut().zip(cv_q) {
+    for s in scores.iter_mut() {
         s.rmse_mpa = libm::sqrt(s.rss / s.points.max(1) as f64);
-        s.cv_rmse_mpa = if s.points > 0 { cv } else { 0.0 };
+        s.cv_rmse_mpa = f64::NAN;
     }
     Ok(Evaluated {
         spec: *spec,
         fit: fitted,
         rmse_mpa: fitted.rmse(),
-        cv_rmse_mpa: cv,
+        cv_rmse_mpa: f64::NAN,
         aicc: aicc(&fitted),
         scores,
     })
+}
+
+/// A screened fit ([`screen_scoped`]) with its cross-validated RMSEs, folds refitted from
+/// its parameters.
+pub fn with_cross_validation(
+    mut e: Evaluated,
+    data: &[Observation],
+    scope: &Scope,
+) -> Result<Evaluated, RomError> {
+    let (cv, cv_q) = cross_validate_scoped(&e.spec, data, scope, &e.fit.params)?;
+    e.cv_rmse_mpa = cv;
+    for (s, cv) in e.scores.iter_mut().zip(cv_q) {
+        s.cv_rmse_mpa = if s.points > 0 { cv } else { 0.0 };
+    }
+    Ok(e)
 }
 
 /// Parameters of `wider` (a superset of `spec`) that keep `params`' fitted values and take

@@ -207,8 +207,8 @@ pub fn fit_scoped(
         };
     }
     if let Some(f) = scope.factor {
-        for k in spec.param_count()..n {
-            free[k] = has[f.quantity().index()];
+        for f_k in free.iter_mut().take(n).skip(spec.param_count()) {
+            *f_k = has[f.quantity().index()];
         }
     }
     let free_params = free.iter().filter(|&&f| f).count();

@@ -37,45 +37,65 @@ impl TableColumn {
     }
 }
 
+/// A column's cells before it is classified: as text (levels), and as numbers when it is
+/// numeric.
+struct Cells {
+    name: String,
+    text: Vec<Option<String>>,
+    numeric: Option<Vec<f64>>,
+}
+
+impl Cells {
+    fn numeric(name: &str, values: Vec<f64>) -> Cells {
+        Cells {
+            name: name.into(),
+            text: values
+                .iter()
+                .map(|x| x.is_finite().then(|| x.to_string()))
+                .collect(),
+            numeric: Some(values),
+        }
+    }
+}
+
 /// The column candidates of `table` for a model that reads the columns `reads` says,
 /// and notes on the columns left out.
 pub fn candidates(table: &Table, reads: impl Fn(&str) -> bool) -> (Vec<TableColumn>, Vec<String>) {
-    let mut raw: Vec<(String, Vec<Option<String>>, Option<Vec<f64>>)> = Vec::new();
-    let rows = &table.rows;
-    for (name, f) in [
-        (
-            "amplitude",
-            (|r| r.observation.condition.amplitude) as fn(&crate::io::measurements::Row) -> f64,
-        ),
-        ("cycles", |r| r.observation.condition.cycles),
-    ] {
-        if !reads(name) {
-            let v: Vec<f64> = rows.iter().map(f).collect();
-            raw.push((
-                name.into(),
-                v.iter().map(|x| Some(x.to_string())).collect(),
-                Some(v),
-            ));
-        }
+    let conditions = |f: fn(&rockjoint_core::rom::Condition) -> f64| {
+        table
+            .rows
+            .iter()
+            .map(|r| f(&r.observation.condition))
+            .collect()
+    };
+    let mut raw = Vec::new();
+    if !reads("amplitude") {
+        raw.push(Cells::numeric("amplitude", conditions(|c| c.amplitude)));
+    }
+    if !reads("cycles") {
+        raw.push(Cells::numeric("cycles", conditions(|c| c.cycles)));
     }
     for c in &table.covariates {
-        let cells = c
-            .values
-            .iter()
-            .map(|x| x.is_finite().then(|| x.to_string()))
-            .collect();
-        raw.push((c.name.clone(), cells, Some(c.values.clone())));
+        raw.push(Cells::numeric(&c.name, c.values.clone()));
     }
     for (name, cells) in table.text_columns.iter().zip(&table.text_values) {
-        let cells = cells
-            .iter()
-            .map(|x| (!x.is_empty()).then(|| x.clone()))
-            .collect();
-        raw.push((name.clone(), cells, None));
+        raw.push(Cells {
+            name: name.clone(),
+            text: cells
+                .iter()
+                .map(|x| (!x.is_empty()).then(|| x.clone()))
+                .collect(),
+            numeric: None,
+        });
     }
     let mut out = Vec::new();
     let mut notes = Vec::new();
-    for (name, cells, numeric) in raw {
+    for Cells {
+        name,
+        text: cells,
+        numeric,
+    } in raw
+    {
         // Distinct levels with their counts, ordered as the reference rule wants.
         let mut counts: BTreeMap<String, usize> = BTreeMap::new();
         for c in cells.iter().flatten() {

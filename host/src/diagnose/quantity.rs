@@ -18,7 +18,9 @@ use crate::model_choice::{trends_of, CovariateTrend};
 use crate::UsageError;
 use rockjoint_core::diagnose::column_term::ColumnTerm;
 use rockjoint_core::diagnose::noise::{self, FloorTest, Scatter, Source};
-use rockjoint_core::diagnose::select::{self, diagnose_scoped, evaluate_scoped, Evaluated};
+use rockjoint_core::diagnose::select::{
+    self, diagnose_scoped, screen_scoped, with_cross_validation, Diagnosis, Evaluated,
+};
 use rockjoint_core::diagnose::verdict::{self, decide, Contender, QuantityVerdict};
 use rockjoint_core::rom::fit::Scope;
 use rockjoint_core::rom::{ModelSpec, Observation, Params, Quantity, RomError};
@@ -111,7 +113,8 @@ fn scope_of(q: Quantity, has_residual: bool) -> Scope<'static> {
     }
 }
 
-/// Judges quantity `q` with the model `spec` (from `start`, or its defaults).
+/// Judges quantity `q` with the model `spec` (from `start`, or its defaults); `joint`: the
+/// joint diagnosis of this same `spec` and `start`, when already made.
 pub fn judge(
     q: Quantity,
     spec: &ModelSpec,
@@ -119,17 +122,22 @@ pub fn judge(
     data: &[Observation],
     noise: &Noise,
     added: Option<usize>,
+    joint: Option<&Diagnosis>,
 ) -> Result<Judged, UsageError> {
     let table = noise.table;
     let has_residual = data.iter().any(|o| o.residual_mpa.is_some());
     let scope = scope_of(q, has_residual);
-    let d = diagnose_scoped(spec, data, &scope, start).map_err(err(table))?;
+    let made;
+    let d = match joint {
+        Some(d) if scope.quantities == [true, true] && d.model.spec == *spec => d,
+        _ => {
+            made = diagnose_scoped(spec, data, &scope, start).map_err(err(table))?;
+            &made
+        }
+    };
     let model = d.model;
     let ic0 = model.quantity_aicc(q);
-    let passes = |e: &Evaluated, delta: f64| {
-        let (c, m) = (e.score(q), model.score(q));
-        verdict::passes(delta, c.cv_rmse_mpa, m.cv_rmse_mpa, c.rmse_mpa, m.rmse_mpa)
-    };
+    let passes = verdict::passes;
     let effects: Vec<EffectTried> = d
         .candidates
         .iter()
@@ -141,15 +149,25 @@ pub fn judge(
                 evaluated: c.evaluated,
                 delta_ic,
                 acts,
-                significant: acts && passes(&c.evaluated, delta_ic),
+                significant: acts && {
+                    let (e, m) = (c.evaluated.score(q), model.score(q));
+                    passes(
+                        delta_ic,
+                        e.cv_rmse_mpa,
+                        m.cv_rmse_mpa,
+                        e.rmse_mpa,
+                        m.rmse_mpa,
+                    )
+                },
             }
         })
         .collect();
 
     let mut columns: Vec<ColumnTried> = Vec::new();
     for (k, col) in noise.columns.iter().enumerate() {
-        // Each form fitted and scored; the one with the lower error on `q` is kept.
-        let mut best: Option<ColumnTried> = None;
+        // Each form fitted; the one with the lower error on `q` is kept and, when it
+        // could pass, cross-validated (the folds are most of the cost).
+        let mut best: Option<(rockjoint_core::diagnose::column_term::ColumnForm, Evaluated)> = None;
         for &form in &col.forms {
             let term = ColumnTerm {
                 values: &col.values,
@@ -161,26 +179,52 @@ pub fn judge(
                 ..scope
             };
             let start = s.extend(spec, &model.fit.params);
-            let evaluated = match evaluate_scoped(spec, data, &s, &start, spec.baseline()) {
-                Ok(e) => e,
-                Err(RomError::TooFewData { .. } | RomError::TooManyParams { .. }) => continue,
+            match screen_scoped(spec, data, &s, &start, spec.baseline()) {
+                Ok(e)
+                    if best
+                        .as_ref()
+                        .is_none_or(|(_, b)| e.score(q).rss < b.score(q).rss) =>
+                {
+                    best = Some((form, e))
+                }
+                Ok(_) | Err(RomError::TooFewData { .. } | RomError::TooManyParams { .. }) => {}
                 Err(e) => return Err(err(table)(e)),
-            };
-            if best
-                .as_ref()
-                .is_none_or(|b| evaluated.score(q).rss < b.evaluated.score(q).rss)
-            {
-                let delta_ic = evaluated.quantity_aicc(q) - ic0;
-                best = Some(ColumnTried {
-                    column: k,
-                    form,
-                    evaluated,
-                    delta_ic,
-                    significant: passes(&evaluated, delta_ic),
-                });
             }
         }
-        columns.extend(best);
+        let Some((form, screened)) = best else {
+            continue;
+        };
+        let delta_ic = screened.quantity_aicc(q) - ic0;
+        let (c, m) = (screened.score(q), model.score(q));
+        let could_pass = passes(delta_ic, f64::NEG_INFINITY, 0.0, c.rmse_mpa, m.rmse_mpa);
+        let evaluated = if could_pass {
+            let term = ColumnTerm {
+                values: &col.values,
+                form,
+                quantity: q,
+            };
+            let s = Scope {
+                factor: Some(&term),
+                ..scope
+            };
+            with_cross_validation(screened, data, &s).map_err(err(table))?
+        } else {
+            screened
+        };
+        columns.push(ColumnTried {
+            column: k,
+            form,
+            evaluated,
+            delta_ic,
+            significant: could_pass
+                && passes(
+                    delta_ic,
+                    evaluated.score(q).cv_rmse_mpa,
+                    m.cv_rmse_mpa,
+                    c.rmse_mpa,
+                    m.rmse_mpa,
+                ),
+        });
     }
 
     let scatter = scatter_of(q, spec, &scope, data, noise, &model, &effects, &columns)?;
@@ -331,14 +375,16 @@ fn scatter_of(
 }
 
 /// Both quantities (the residual only when the table measures it): the peak first, then
-/// the residual with the peak's missing effect added.
+/// the residual with the peak's missing effect added. `joint`: [`diagnose_scoped`] of
+/// `spec` from `start` over every row and both strengths, reused where it applies.
 pub fn judge_all(
     spec: &ModelSpec,
     start: Option<&Params>,
     data: &[Observation],
     noise: &Noise,
+    joint: &Diagnosis,
 ) -> Result<Vec<Judged>, UsageError> {
-    let peak = judge(Quantity::Peak, spec, start, data, noise, None)?;
+    let peak = judge(Quantity::Peak, spec, start, data, noise, None, Some(joint))?;
     let mut out = vec![];
     let residual_points = data.iter().filter(|o| o.residual_mpa.is_some()).count();
     let peak_effect = peak.verdict.effect.map(|k| peak.effects[k].effect);
@@ -357,6 +403,7 @@ pub fn judge_all(
             data,
             noise,
             peak_effect.filter(|_| spec_r != *spec),
+            Some(joint),
         )?;
         out.push(peak);
         out.push(residual);

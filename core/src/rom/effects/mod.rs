@@ -80,8 +80,7 @@ mod tests {
             p.values[1] = 0.5; // a residual fraction that lets i_1 reach the residual
             let before = predict(&spec, &p, &c);
             let mut moved = [false; 2];
-            let mut k = 0;
-            for (owner, s) in spec.layout() {
+            for (k, (owner, s)) in spec.layout().enumerate() {
                 if owner == Some(i) {
                     let mut q = p;
                     q.values[k] = s.lower + 0.37 * (s.upper - s.lower);
@@ -89,7 +88,6 @@ mod tests {
                     moved[0] |= after.peak_mpa != before.peak_mpa;
                     moved[1] |= after.residual_mpa != before.residual_mpa;
                 }
-                k += 1;
             }
             let declared = [Quantity::Peak, Quantity::Residual].map(|q| e.acts_on().contains(&q));
             assert_eq!(moved, declared, "{}", e.name());
