@@ -534,6 +534,17 @@ fn quantity_verdict(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Verd
             m.rmse_mpa
         ),
     };
+    let explanation = if v.rule == Rule::NoiseFloor {
+        explanation
+    } else {
+        format!(
+            "{explanation} The current model's {q} misfit ({:.1} %) stands above the measurements' scatter ({:.1} %, {}; chi-square p = {:.1e}).",
+            100.0 * f.relative_rmse,
+            100.0 * f.scatter.relative_sd,
+            scatter_words(f.scatter.source),
+            f.p_value
+        )
+    };
     let covariate = match v.rule {
         Rule::Column => v.column.map(|k| cols[j.columns[k].column].name.clone()),
         Rule::Trend => v.covariate.map(|k| j.trends[k].name.clone()),

@@ -167,7 +167,7 @@ pub fn judge(
     for (k, col) in noise.columns.iter().enumerate() {
         // Each form fitted; the one with the lower error on `q` is kept and, when it
         // could pass, cross-validated (the folds are most of the cost).
-        let mut best: Option<(rockjoint_core::diagnose::column_term::ColumnForm, Evaluated)> = None;
+        let mut best: Option<(ColumnTerm, Evaluated)> = None;
         for &form in &col.forms {
             let term = ColumnTerm {
                 values: &col.values,
@@ -185,24 +185,19 @@ pub fn judge(
                         .as_ref()
                         .is_none_or(|(_, b)| e.score(q).rss < b.score(q).rss) =>
                 {
-                    best = Some((form, e))
+                    best = Some((term, e))
                 }
                 Ok(_) | Err(RomError::TooFewData { .. } | RomError::TooManyParams { .. }) => {}
                 Err(e) => return Err(err(table)(e)),
             }
         }
-        let Some((form, screened)) = best else {
+        let Some((term, screened)) = best else {
             continue;
         };
         let delta_ic = screened.quantity_aicc(q) - ic0;
         let (c, m) = (screened.score(q), model.score(q));
         let could_pass = passes(delta_ic, f64::NEG_INFINITY, 0.0, c.rmse_mpa, m.rmse_mpa);
         let evaluated = if could_pass {
-            let term = ColumnTerm {
-                values: &col.values,
-                form,
-                quantity: q,
-            };
             let s = Scope {
                 factor: Some(&term),
                 ..scope
@@ -213,7 +208,7 @@ pub fn judge(
         };
         columns.push(ColumnTried {
             column: k,
-            form,
+            form: term.form,
             evaluated,
             delta_ic,
             significant: could_pass
