@@ -61,6 +61,45 @@ proptest! {
         }
     }
 
+    /// The command's whole diagnosis (both strengths, column terms, noise floor) on
+    /// arbitrary tables with a level column and a continuous one: a report with a verdict
+    /// on every judged quantity, or an error, never a panic.
+    #[test]
+    fn the_full_report_on_arbitrary_tables_never_panics(
+        rows in prop::collection::vec((observation(), 0u8..3, 0.0..10.0f64), 12..30),
+        replicate in any::<bool>(),
+    ) {
+        use rockjoint::io::measurements::{Covariate, Row, Table};
+        let mut rows = rows;
+        if replicate {
+            // Copies of the first rows: replicate tests, so the noise floor comes from them.
+            let copies: Vec<_> = rows.iter().take(6).cloned().collect();
+            rows.extend(copies);
+        }
+        let table = Table {
+            path: "arbitrary.csv".into(),
+            hash: String::new(),
+            rows: rows
+                .iter()
+                .enumerate()
+                .map(|(i, (o, _, _))| Row { test_id: format!("T{i}"), line: i as u64 + 2, observation: *o })
+                .collect(),
+            covariates: vec![Covariate { name: "depth".into(), values: rows.iter().map(|r| r.2).collect() }],
+            text_columns: vec!["site".into()],
+            text_values: vec![rows.iter().map(|r| ["a", "b", ""][r.1 as usize].to_string()).collect()],
+        };
+        match rockjoint::diagnose::report_with(&ModelSpec::BASELINE, None, "arbitrary", &table) {
+            Ok(r) => {
+                prop_assert!(!r.quantities.is_empty());
+                for q in &r.quantities {
+                    prop_assert!(["missing_effect", "no_missing_effect", "unexplained_structure"].contains(&q.verdict.kind.as_str()));
+                    prop_assert!(q.noise.p_value.is_finite() || q.noise.p_value.is_nan());
+                }
+            }
+            Err(e) => prop_assert!(e.0.starts_with("arbitrary.csv"), "{}", e.0),
+        }
+    }
+
     #[test]
     fn non_finite_values_are_rejected_with_their_row(rows in prop::collection::vec(observation(), 3..20), pick in 0usize..20, field in 0usize..6, bad in prop::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY])) {
         let mut rows = rows;

@@ -10,23 +10,20 @@
 //!    The covariate with the smallest p-value is named.
 //! 3. Otherwise `no_missing_effect`.
 //!
-//! Judged per quantity ([`decide`]), the rules are, in order, for peak and for residual
-//! strength apart:
+//! Judged per quantity ([`decide`]), for peak and residual strength apart, a candidate
+//! *passes* ([`passes`]) when, on that quantity's points, it lowers AICc by more than
+//! [`SIGNIFICANT_DELTA_IC`], lowers the cross-validated error and removes at least
+//! [`MIN_ERROR_CUT`] of the RMSE. The rules, in order:
 //!
 //! 0. **Noise floor** ([`super::noise`]): a misfit consistent with the measurements'
 //!    scatter is `no_missing_effect`, whatever small gain a flexible candidate finds.
-//!
-//! A candidate *passes* ([`passes`]) when, on this quantity's points, it lowers AICc by
-//! more than [`SIGNIFICANT_DELTA_IC`], lowers the cross-validated error, and removes at
-//! least [`MIN_ERROR_CUT`] of the RMSE.
-//!
-//! 1. **Column vs effect**: the best column term ([`super::column_term`]) that passes
-//!    is named (`unexplained_structure`) when no effect passes it, or when
-//!    it beats the best effect by the same margin (AICc lower by more than
-//!    [`SIGNIFICANT_DELTA_IC`] and a lower cross-validated error).
-//! 2. **Effect**: the best effect that acts on this quantity and passes
-//!    (`missing_effect`). An effect acting only on the other
-//!    strength is never credited, whatever it does to the combined fit.
+//! 1. **Column vs effect**: the best passing column term ([`super::column_term`]) is
+//!    named (`unexplained_structure`) when no effect passes, or when it beats the best
+//!    passing effect by the same margin (AICc lower by more than
+//!    [`SIGNIFICANT_DELTA_IC`], and a lower cross-validated error).
+//! 2. **Effect**: the best passing effect that acts on this quantity (`missing_effect`).
+//!    An effect acting only on the other strength is never credited, whatever it does to
+//!    the combined fit.
 //! 3. **Trend** (rule 2 above) on this quantity's residuals, then nothing.
 
 use super::residuals::Trend;
@@ -38,8 +35,8 @@ pub const SIGNIFICANT_DELTA_IC: f64 = 10.0;
 /// Share of a quantity's RMSE a candidate must remove to be named (practical
 /// significance). A flexible term bending the model towards a misfit of another origin (a
 /// law the model has in another form) gains AICc too; on the null tables of
-/// `tests/tests/diagnosis_rules.rs` such gains cut 13-20 % of the error, a missing effect
-/// of the catalogue 40-80 %.
+/// `tests/tests/diagnosis_rules.rs` such gains cut 12-20 % of the error, a missing effect
+/// of the catalogue 30-91 %.
 pub const MIN_ERROR_CUT: f64 = 0.25;
 
 /// Family-wise significance level of the residual trend tests.
@@ -103,7 +100,7 @@ impl Rule {
 
 /// A candidate (effect or column term) as the rules see it: its index in the caller's
 /// list, its AICc against the current model and its cross-validated RMSE, both on the
-/// quantity judged. Only candidates that pass rule 1's test are contenders.
+/// quantity judged. Only candidates that pass ([`passes`]) are contenders.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contender {
     pub index: usize,

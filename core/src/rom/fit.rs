@@ -5,9 +5,10 @@
 //! the two strengths, and multiply one strength by a [`RowFactor`] with parameters of its
 //! own (how a diagnosis scores a column the model does not read, with this same fit).
 //! A parameter is free when it reaches a fitted strength with data (the quantities each
-//! effect declares, [`crate::rom::Effect::acts_on`]). The normal equations `J^T J` and `J^T r` are accumulated
-//! row by row from forward-difference derivatives, so nothing is allocated and a table of
-//! any length fits in a fixed `MAX_PARAMS`-square system (solved by Cholesky, nalgebra).
+//! effect declares, [`crate::rom::Effect::acts_on`]). The normal equations `J^T J` and
+//! `J^T r` are accumulated row by row from forward-difference derivatives, so nothing is
+//! allocated and a table of any length fits in a fixed `MAX_PARAMS`-square system (solved
+//! by Cholesky, nalgebra).
 //! Bounds are kept by projection: a step is clipped to the box, and a parameter resting
 //! on a bound with the gradient pushing outward is held for that iteration. The
 //! damping follows Marquardt (`J^T J + lambda diag(J^T J)`), so the fit does not depend
