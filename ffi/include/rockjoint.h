@@ -12,7 +12,7 @@
 /**
  * Version of this ABI: bumped whenever a signature or a `#[repr(C)]` layout changes.
  */
-#define RJ_ABI_VERSION 2
+#define RJ_ABI_VERSION 3
 
 /**
  * Length of the effect names in [`rj_candidate`] and [`rj_diagnosis`] (NUL included).
@@ -27,6 +27,28 @@
 #define RJ_VERDICT_NO_MISSING_EFFECT 1
 
 #define RJ_VERDICT_UNEXPLAINED_STRUCTURE 2
+
+/**
+ * The strengths a verdict may be about ([`rj_diagnosis`]`.quantity`).
+ */
+#define RJ_QUANTITY_PEAK 0
+
+#define RJ_QUANTITY_RESIDUAL 1
+
+/**
+ * The rules that decide a verdict ([`rj_diagnosis`]`.rule`; `docs/diagnosis.md`): the
+ * misfit is within the measurements' scatter; a column term beat every effect; an effect
+ * passed; the residuals follow a column; nothing passed.
+ */
+#define RJ_RULE_NOISE_FLOOR 0
+
+#define RJ_RULE_COLUMN_TERM 1
+
+#define RJ_RULE_EFFECT 2
+
+#define RJ_RULE_TREND 3
+
+#define RJ_RULE_NOTHING_SIGNIFICANT 4
 
 /**
  * Resolutions of DESIGN.md (`specimen.radius_factor` of each).
@@ -231,6 +253,15 @@ typedef struct rj_diagnosis {
    * best first.
    */
   size_t candidates;
+  /**
+   * The strength the verdict is about (`RJ_QUANTITY_*`): peak and residual strength
+   * are judged apart, the first with a finding (peak first) gives the verdict.
+   */
+  uint32_t quantity;
+  /**
+   * The rule that decided it (`RJ_RULE_*`).
+   */
+  uint32_t rule;
 } rj_diagnosis;
 
 /**

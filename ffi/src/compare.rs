@@ -66,6 +66,19 @@ pub const RJ_VERDICT_MISSING_EFFECT: u32 = 0;
 pub const RJ_VERDICT_NO_MISSING_EFFECT: u32 = 1;
 pub const RJ_VERDICT_UNEXPLAINED_STRUCTURE: u32 = 2;
 
+/// The strengths a verdict may be about ([`rj_diagnosis`]`.quantity`).
+pub const RJ_QUANTITY_PEAK: u32 = 0;
+pub const RJ_QUANTITY_RESIDUAL: u32 = 1;
+
+/// The rules that decide a verdict ([`rj_diagnosis`]`.rule`; `docs/diagnosis.md`): the
+/// misfit is within the measurements' scatter; a column term beat every effect; an effect
+/// passed; the residuals follow a column; nothing passed.
+pub const RJ_RULE_NOISE_FLOOR: u32 = 0;
+pub const RJ_RULE_COLUMN_TERM: u32 = 1;
+pub const RJ_RULE_EFFECT: u32 = 2;
+pub const RJ_RULE_TREND: u32 = 3;
+pub const RJ_RULE_NOTHING_SIGNIFICANT: u32 = 4;
+
 /// The outcome of a diagnosis.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,6 +95,11 @@ pub struct rj_diagnosis {
     /// Candidates tried; the first `min(candidates, capacity)` are in the caller's array,
     /// best first.
     pub candidates: usize,
+    /// The strength the verdict is about (`RJ_QUANTITY_*`): peak and residual strength
+    /// are judged apart, the first with a finding (peak first) gives the verdict.
+    pub quantity: u32,
+    /// The rule that decided it (`RJ_RULE_*`).
+    pub rule: u32,
 }
 
 fn name(s: &str) -> [c_char; RJ_NAME_LEN] {
@@ -251,6 +269,17 @@ pub unsafe extern "C" fn rj_rom_diagnose(
             model_rmse_mpa: report.model.rmse_mpa,
             model_cv_rmse_mpa: report.model.cv_rmse_mpa,
             candidates: report.candidates.len(),
+            quantity: match v.quantity.as_deref() {
+                Some("residual") => RJ_QUANTITY_RESIDUAL,
+                _ => RJ_QUANTITY_PEAK,
+            },
+            rule: match v.rule.as_deref() {
+                Some("noise_floor") => RJ_RULE_NOISE_FLOOR,
+                Some("column_term") => RJ_RULE_COLUMN_TERM,
+                Some("effect") => RJ_RULE_EFFECT,
+                Some("trend") => RJ_RULE_TREND,
+                _ => RJ_RULE_NOTHING_SIGNIFICANT,
+            },
         };
         if !explanation.is_null() && explanation_len > 0 {
             let text = v.explanation.as_bytes();

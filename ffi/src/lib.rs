@@ -37,7 +37,7 @@ pub use rom::*;
 pub use shear_test::*;
 
 /// Version of this ABI: bumped whenever a signature or a `#[repr(C)]` layout changes.
-pub const RJ_ABI_VERSION: u32 = 2;
+pub const RJ_ABI_VERSION: u32 = 3;
 
 /// The ABI version ([`RJ_ABI_VERSION`]) of the linked library.
 #[no_mangle]

@@ -424,6 +424,8 @@ static void test_compare_and_diagnose(const char *rom_path) {
     if (s == RJ_STATUS_OK) {
         CHECK(d.verdict == RJ_VERDICT_MISSING_EFFECT, "verdict %u: %s", d.verdict, why);
         CHECK(strcmp(d.effect, "asperity_degradation") == 0, "diagnosed %s: %s", d.effect, why);
+        CHECK(d.quantity == RJ_QUANTITY_PEAK, "quantity %u: %s", d.quantity, why);
+        CHECK(d.rule == RJ_RULE_EFFECT, "rule %u: %s", d.rule, why);
         CHECK(d.candidates >= 1 && best[0].significant, "%zu candidates", d.candidates);
         CHECK(strcmp(d.effect, best[0].effect) == 0, "verdict names %s, best is %s", d.effect, best[0].effect);
         CHECK(best[0].rmse_mpa < d.model_rmse_mpa / 2.0, "the effect takes RMSE %g to %g", d.model_rmse_mpa,
