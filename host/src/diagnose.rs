@@ -528,22 +528,25 @@ fn quantity_verdict(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Verd
             )
         }
         Rule::Nothing => format!(
-            "no missing effect in the {q} strength: no candidate acting on it lowers its AICc by more than {} with a lower cross-validated error and cuts its RMSE by {:.0} % or more, and its residuals follow no column; RMSE {:.3} MPa.",
+            "no missing effect found in the {q} strength: no candidate acting on it lowers its AICc by more than {} with a lower cross-validated error and cuts its RMSE by {:.0} % or more, and its residuals follow no column; RMSE {:.3} MPa. But its misfit ({:.1} %) stands above the measurements' scatter ({:.1} %, {}; chi-square p = {:.1e}): something is missing that neither the catalogue, nor a column term, nor a linear trend in one column captures (too few distinct conditions to tell more?).",
             diagnose::verdict::SIGNIFICANT_DELTA_IC,
             100.0 * diagnose::verdict::MIN_ERROR_CUT,
-            m.rmse_mpa
+            m.rmse_mpa,
+            100.0 * f.relative_rmse,
+            100.0 * f.scatter.relative_sd,
+            scatter_words(f.scatter.source),
+            f.p_value
         ),
     };
-    let explanation = if v.rule == Rule::NoiseFloor {
-        explanation
-    } else {
-        format!(
+    let explanation = match v.rule {
+        Rule::NoiseFloor | Rule::Nothing => explanation,
+        _ => format!(
             "{explanation} The current model's {q} misfit ({:.1} %) stands above the measurements' scatter ({:.1} %, {}; chi-square p = {:.1e}).",
             100.0 * f.relative_rmse,
             100.0 * f.scatter.relative_sd,
             scatter_words(f.scatter.source),
             f.p_value
-        )
+        ),
     };
     let covariate = match v.rule {
         Rule::Column => v.column.map(|k| cols[j.columns[k].column].name.clone()),
