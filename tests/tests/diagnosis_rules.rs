@@ -235,3 +235,22 @@ fn a_residual_friction_truth_is_named_for_the_residual_strength() {
         assert!(!u.acts_on_quantity && !u.significant);
     }
 }
+
+/// The same with a degradation the model knows in another form (hyperbolic in the truth,
+/// exponential in the ROM): the residual strength's missing friction angle is still what
+/// is named, and never a peak effect.
+#[test]
+fn a_residual_friction_truth_beside_a_known_degradation() {
+    for seed in [4u64, 5, 6] {
+        let setup = Setup {
+            known: Hidden::HyperbolicDegradation,
+            residual: ResidualLaw::FrictionBelow(5.0),
+            ..Setup::new(Hidden::None, 60)
+        };
+        let r = diagnose(&setup, seed, None, &["asperity_degradation"]);
+        println!("seed {seed}: {}", summary(&r));
+        let res = on(&r, "residual");
+        assert_eq!(res.verdict.effect.as_deref(), Some("residual_friction"), "{}", summary(&r));
+        assert_ne!(on(&r, "peak").verdict.kind, "missing_effect", "{}", summary(&r));
+    }
+}
