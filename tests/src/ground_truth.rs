@@ -256,17 +256,18 @@ pub fn csv(rows: &[Row]) -> String {
     csv_with(rows, None)
 }
 
-/// The table as CSV, with the hidden column under `column` (its name) when given.
+/// The table as CSV, with the hidden column under `column` (its name) when given, and a
+/// `mode` text column named for the angle as in the paper's Table 2 (I, II, III).
 pub fn csv_with(rows: &[Row], column: Option<&str>) -> String {
     let mut s = format!(
         "# synthetic table (tests/src/ground_truth.rs)\n\
-         test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa,residual_mpa,moisture{}\n",
+         test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa,residual_mpa,moisture{},mode\n",
         column.map_or(String::new(), |c| format!(",{c}"))
     );
     for (i, r) in rows.iter().enumerate() {
         let c = r.observation.condition;
         s.push_str(&format!(
-            "T{:03},{},{:.4},{},{},{:.5},{},{:.4}{}\n",
+            "T{:03},{},{:.4},{},{},{:.5},{},{:.4}{},{}\n",
             i + 1,
             c.angle_deg,
             c.normal_stress_mpa,
@@ -277,7 +278,12 @@ pub fn csv_with(rows: &[Row], column: Option<&str>) -> String {
                 .residual_mpa
                 .map_or(String::new(), |v| format!("{v:.5}")),
             r.moisture,
-            column.map_or(String::new(), |_| format!(",{:.4}", r.column))
+            column.map_or(String::new(), |_| format!(",{:.4}", r.column)),
+            match c.angle_deg as u32 {
+                0..=20 => "I",
+                21..=37 => "II",
+                _ => "III",
+            }
         ));
     }
     s

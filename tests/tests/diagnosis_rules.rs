@@ -250,7 +250,17 @@ fn a_residual_friction_truth_beside_a_known_degradation() {
         let r = diagnose(&setup, seed, None, &["asperity_degradation"]);
         println!("seed {seed}: {}", summary(&r));
         let res = on(&r, "residual");
-        assert_eq!(res.verdict.effect.as_deref(), Some("residual_friction"), "{}", summary(&r));
-        assert_ne!(on(&r, "peak").verdict.kind, "missing_effect", "{}", summary(&r));
+        assert_eq!(
+            res.verdict.effect.as_deref(),
+            Some("residual_friction"),
+            "{}",
+            summary(&r)
+        );
+        assert_ne!(
+            on(&r, "peak").verdict.kind,
+            "missing_effect",
+            "{}",
+            summary(&r)
+        );
     }
 }

@@ -130,6 +130,12 @@ pub fn candidates(table: &Table, reads: impl Fn(&str) -> bool) -> (Vec<TableColu
                 ));
                 continue;
             }
+            if let Some(read) = follows_a_read_column(table, &codes, &reads) {
+                notes.push(format!(
+                    "`{name}`: one level for each value of `{read}`, which the model reads (no column term)"
+                ));
+                continue;
+            }
             out.push(TableColumn {
                 name,
                 values: codes,
@@ -162,6 +168,37 @@ pub fn candidates(table: &Table, reads: impl Fn(&str) -> bool) -> (Vec<TableColu
     (out, notes)
 }
 
+/// The condition column the model reads, with at most [`MAX_LEVELS`] values, of which the
+/// level column `codes` is a function (a relabelling of it, like a `mode` named for the
+/// angle), if any.
+fn follows_a_read_column(
+    table: &Table,
+    codes: &[f64],
+    reads: &impl Fn(&str) -> bool,
+) -> Option<&'static str> {
+    rockjoint_core::rom::CONDITION_COLUMNS
+        .into_iter()
+        .filter(|c| reads(c))
+        .find(|&column| {
+            let value = |r: &crate::io::measurements::Row| {
+                let c = r.observation.condition;
+                match column {
+                    "angle_deg" => c.angle_deg,
+                    "normal_stress_mpa" => c.normal_stress_mpa,
+                    "amplitude" => c.amplitude,
+                    _ => c.cycles,
+                }
+            };
+            let mut level_at: BTreeMap<u64, u64> = BTreeMap::new();
+            let mut function = true;
+            for (r, code) in table.rows.iter().zip(codes).filter(|(_, c)| c.is_finite()) {
+                function &=
+                    *level_at.entry(value(r).to_bits()).or_insert(code.to_bits()) == code.to_bits();
+            }
+            function && level_at.len() <= MAX_LEVELS
+        })
+}
+
 /// True when every level (code) of a column occurs at a single test condition.
 fn labels_conditions(table: &Table, codes: &[f64]) -> bool {
     let mut at: BTreeMap<u64, [u64; 4]> = BTreeMap::new();
@@ -189,22 +226,34 @@ mod tests {
                     D,30,2,0,0,3.9,,II,0,4.5,north,3\n\
                     E,45,1,0,0,2.9,,III,0,5.5,south,3\n\
                     F,45,2,0,0,5.1,,III,1,6.5,east,3\n\
-                    G,45,3,0.5,20,7.1,,IV,0,7.5,north,3\n";
+                    G,45,3,0.5,20,7.1,,III,0,7.5,north,3\n";
         let t = Table::parse(Path::new("t.csv"), text.as_bytes()).unwrap();
         let (cols, notes) = candidates(&t, |c| c == "amplitude");
         let names: Vec<&str> = cols.iter().map(|c| c.name.as_str()).collect();
-        // `mode` is 15 deg at two stresses: not a label of one condition; kept.
-        assert_eq!(names, ["cycles", "wet", "depth", "mode", "site"]);
-        assert!(notes.is_empty(), "{notes:?}");
-        let wet = &cols[1];
+        // `mode` is 15 deg at two stresses: not a label of one condition; the model does
+        // not read the angle here, so it is kept. `cycles` (0 or 20) follows `amplitude`
+        // (0 or 0.5), which the model reads.
+        assert_eq!(names, ["wet", "depth", "mode", "site"]);
+        assert!(
+            notes[0].contains("`cycles`: one level for each value of `amplitude`"),
+            "{notes:?}"
+        );
+        // A model that reads the angle: `mode` is a relabelling of it.
+        let (by_angle, angle_notes) = candidates(&t, |c| c == "angle_deg");
+        assert!(by_angle.iter().all(|c| c.name != "mode"));
+        assert!(
+            angle_notes[0].contains("`mode`: one level for each value of `angle_deg`"),
+            "{angle_notes:?}"
+        );
+        let wet = &cols[0];
         assert_eq!(wet.forms, [ColumnForm::Levels { count: 2 }]);
         assert_eq!(wet.labels, ["0", "1"]);
         assert_eq!(wet.values[..3], [0.0, 1.0, 1.0]);
-        let depth = &cols[2];
+        let depth = &cols[1];
         assert_eq!(depth.forms.len(), 2, "linear and log-linear");
         assert_eq!(depth.range(), (1.5, 7.5));
         // Text: the most frequent level is the reference.
-        assert_eq!(cols[4].labels[0], "north");
+        assert_eq!(cols[3].labels[0], "north");
         // One row per condition: every level column labels conditions.
         let one = "test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa,mode\n\
                    A,15,1,0,0,1.1,I\nB,15,1,0,0,1.0,I\nC,30,2,0,0,3.9,II\n";
