@@ -264,3 +264,26 @@ fn a_residual_friction_truth_beside_a_known_degradation() {
         );
     }
 }
+
+/// A column that weakens both strengths is named for both, each judged on its own points.
+#[test]
+fn a_column_in_both_strengths_is_named_for_both() {
+    for seed in 1..=5u64 {
+        let setup = Setup {
+            column: HiddenColumn::Saturated(0.88),
+            residual: ResidualLaw::Shared,
+            ..Setup::new(Hidden::None, 60)
+        };
+        let r = diagnose(&setup, seed, Some("saturated"), &[]);
+        for q in ["peak", "residual"] {
+            let v = &on(&r, q).verdict;
+            assert_eq!(
+                v.kind,
+                "unexplained_structure",
+                "{q} seed {seed}: {}",
+                summary(&r)
+            );
+            assert_eq!(v.covariate.as_deref(), Some("saturated"), "{q} seed {seed}");
+        }
+    }
+}
