@@ -41,52 +41,64 @@ fn summary(r: &Report) -> String {
     format!("{} | {}", r.verdict.explanation, r.decision.join(" | "))
 }
 
-#[test]
-fn a_hidden_level_column_is_named_not_an_effect() {
+/// Seeds 1-10 with the column `column(seed)` hidden under `name`: how many verdicts name
+/// it (`unexplained_structure`); `check` looks further into each that does.
+fn column_named(
+    name: &str,
+    column: impl Fn(u64) -> HiddenColumn,
+    check: impl Fn(&Report),
+) -> usize {
     let mut named = 0;
     for seed in 1..=10u64 {
-        let factor = 0.85 + 0.07 * ((seed * 3) % 10) as f64 / 9.0;
         let setup = Setup {
-            column: HiddenColumn::Saturated(factor),
+            column: column(seed),
             ..Setup::new(Hidden::None, 60)
         };
-        let r = diagnose(&setup, seed, Some("saturated"), &[]);
+        let r = diagnose(&setup, seed, Some(name), &[]);
         let ok = r.verdict.kind == "unexplained_structure"
-            && r.verdict.covariate.as_deref() == Some("saturated");
-        println!("saturated x{factor:.3} seed {seed}: {ok} {}", summary(&r));
+            && r.verdict.covariate.as_deref() == Some(name);
+        println!("{:?} seed {seed}: {ok} {}", setup.column, summary(&r));
         if ok {
-            assert!(
-                r.verdict.explanation.contains("where `saturated` = 1"),
-                "{}",
-                summary(&r)
-            );
-            let c = r
-                .column_terms
-                .iter()
-                .find(|c| c.column == "saturated")
-                .unwrap();
-            assert_eq!(c.form, "levels");
+            check(&r);
         }
         named += ok as usize;
     }
+    named
+}
+
+#[test]
+fn a_hidden_level_column_is_named_not_an_effect() {
+    let factor = |seed: u64| 0.85 + 0.07 * ((seed * 3) % 10) as f64 / 9.0;
+    let named = column_named(
+        "saturated",
+        |seed| HiddenColumn::Saturated(factor(seed)),
+        |r| {
+            assert!(
+                r.verdict.explanation.contains("where `saturated` = 1"),
+                "{}",
+                summary(r)
+            );
+            let c = r.column_terms.iter().find(|c| c.column == "saturated");
+            assert_eq!(c.unwrap().form, "levels");
+            // `mode` is named for the angle, which the model reads: not a column term.
+            assert!(r.column_terms.iter().all(|c| c.column != "mode"));
+            assert!(r.columns_skipped.iter().any(|n| n.contains("`mode`")));
+        },
+    );
     assert!(named >= 9, "named in {named} of 10");
 }
 
 #[test]
 fn a_hidden_continuous_column_is_named_not_an_effect() {
-    let mut named = 0;
-    for seed in 1..=10u64 {
-        let drop = 0.10 + 0.10 * ((seed * 7) % 10) as f64 / 9.0;
-        let setup = Setup {
-            column: HiddenColumn::Weathering(drop),
-            ..Setup::new(Hidden::None, 60)
-        };
-        let r = diagnose(&setup, seed, Some("weathering"), &[]);
-        let ok = r.verdict.kind == "unexplained_structure"
-            && r.verdict.covariate.as_deref() == Some("weathering");
-        println!("weathering -{drop:.3} seed {seed}: {ok} {}", summary(&r));
-        named += ok as usize;
-    }
+    let drop = |seed: u64| 0.10 + 0.10 * ((seed * 7) % 10) as f64 / 9.0;
+    let named = column_named(
+        "weathering",
+        |seed| HiddenColumn::Weathering(drop(seed)),
+        |r| {
+            let c = r.column_terms.iter().find(|c| c.column == "weathering");
+            assert_ne!(c.unwrap().form, "levels");
+        },
+    );
     assert!(named >= 9, "named in {named} of 10");
 }
 

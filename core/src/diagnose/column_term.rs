@@ -171,18 +171,21 @@ mod tests {
                 residual_mpa: None,
             }
         });
+        let with = |term: &ColumnTerm, data: &[Observation]| {
+            let scope = Scope {
+                factor: Some(term),
+                ..Scope::all()
+            };
+            let start = scope.extend(&spec, &Params::defaults(&spec));
+            evaluate_scoped(&spec, data, &scope, &start, spec).unwrap()
+        };
         let codes: [f64; 24] = core::array::from_fn(|i| rows[i].1);
         let term = ColumnTerm {
             values: &codes,
             form: ColumnForm::Levels { count: 2 },
             quantity: Quantity::Peak,
         };
-        let scope = Scope {
-            factor: Some(&term),
-            ..Scope::all()
-        };
-        let start = scope.extend(&spec, &Params::defaults(&spec));
-        let e = evaluate_scoped(&spec, &data, &scope, &start, spec).unwrap();
+        let e = with(&term, &data);
         assert!(e.rmse_mpa < 1e-6, "{}", e.rmse_mpa);
         assert!((e.fit.params.values[2] - 0.85).abs() < 1e-6);
         assert!((e.fit.params.values[0] - 30.0).abs() < 1e-4);
@@ -201,12 +204,7 @@ mod tests {
             form: ColumnForm::linear(&x).unwrap(),
             quantity: Quantity::Peak,
         };
-        let scope = Scope {
-            factor: Some(&term),
-            ..Scope::all()
-        };
-        let start = scope.extend(&spec, &Params::defaults(&spec));
-        let e = evaluate_scoped(&spec, &data, &scope, &start, spec).unwrap();
+        let e = with(&term, &data);
         assert!(e.rmse_mpa < 1e-6, "{}", e.rmse_mpa);
         // Half range 0.5: slope b = -0.2 * 0.5.
         assert!((e.fit.params.values[2] + 0.1).abs() < 1e-6);
