@@ -5,14 +5,14 @@
 //! Report: median time per cycle; steps per cycle and particle count are printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rockjoint::cyclic::{CyclicRun, Stop};
-use rockjoint::exec::Rayon;
-use rockjoint::io::packing_cache::PackingCache;
 use rockjoint::paper::table2_cases;
-use rockjoint::sim::build_specimen;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::packing_cache::PackingCache;
+use rockjoint_run::shear_test::{CyclicRun, Stop};
+use rockjoint_run::specimen::build_specimen;
 
 fn cycle(c: &mut Criterion) {
     let mut group = c.benchmark_group("cycle");

@@ -64,15 +64,20 @@ fn bench(c: &mut Criterion) {
         ..Setup::new(Hidden::None, 60)
     };
     let text = csv_with(&table_of(&setup, 1), Some("saturated"));
-    let lab = rockjoint::io::measurements::Table::parse(
+    let lab = rockjoint_run::measurements::Table::parse(
         std::path::Path::new("bench.csv"),
         text.as_bytes(),
     )
     .unwrap();
     g.bench_function("report_with_columns_60_rows", |b| {
         b.iter(|| {
-            rockjoint::diagnose::report_with(&ModelSpec::BASELINE, None, "bench", black_box(&lab))
-                .unwrap()
+            rockjoint_run::diagnosis::report_with(
+                &ModelSpec::BASELINE,
+                None,
+                "bench",
+                black_box(&lab),
+            )
+            .unwrap()
         })
     });
     g.finish();

@@ -4,9 +4,9 @@
 //! the pool's threads, as in the CLI.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use rockjoint::exec::Rayon;
 use rockjoint_benches::loaded_specimen;
 use rockjoint_core::params::Resolution;
+use rockjoint_run::exec::Rayon;
 
 /// Resolutions to bench: `ROCKJOINT_BENCH_RESOLUTIONS=coarse,medium` (default: all three;
 /// the paper-resolution packing takes a minute to generate the first time).

@@ -8,9 +8,9 @@
 //! thread count, for profiling with `perf record`. It prints the wall time of the measured
 //! steps (ns per particle-step), the contact and bond counts and the state hash.
 
-use rockjoint::exec::Rayon;
 use rockjoint_benches::loaded_specimen;
 use rockjoint_core::params::Resolution;
+use rockjoint_run::exec::Rayon;
 
 fn main() {
     let steps: u64 = std::env::args()
@@ -51,6 +51,6 @@ fn main() {
 /// The measured steps, apart from the set-up, so that callgrind can count them alone:
 /// `--collect-atstart=no --toggle-collect='steps::measured*'`.
 #[inline(never)]
-fn measured(spec: &mut rockjoint::sim::Specimen, exec: &Rayon, steps: u64) {
+fn measured(spec: &mut rockjoint_run::specimen::Specimen, exec: &Rayon, steps: u64) {
     spec.world.run(exec, steps).expect("steps");
 }

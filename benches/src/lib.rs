@@ -1,9 +1,9 @@
 //! Shared set-up of the benches: a consolidated specimen ready to be stepped.
 
-use rockjoint::exec::Rayon;
-use rockjoint::io::packing_cache::PackingCache;
-use rockjoint::sim::{build_specimen, Specimen};
 use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::packing_cache::PackingCache;
+use rockjoint_run::specimen::{build_specimen, Specimen};
 
 /// A 30 deg / 2 MPa specimen at `resolution`, consolidated for 2000 steps and sheared for
 /// 500, so the bench measures a loaded, sliding joint. Packings are cached under

@@ -8,7 +8,7 @@
 //! `no_std`, no allocation (the caller provides every buffer through a [`world::Store`]),
 //! no `unsafe`, no floating point in the stepping loop. Same inputs give the same bits on
 //! every target, build profile and thread count: the integer units are in [`units`], the
-//! contract in DESIGN.md section 2.
+//! contract in the repository's docs/design.md.
 //!
 //! Table of contents (one concept per module):
 //!
@@ -50,7 +50,7 @@ pub use error::Error;
 pub use params::RunParams;
 pub use world::World;
 
-/// The README's code blocks, compiled and run as doctests (the "add an effect" example).
+/// The worked example of docs/extending-rom.md, compiled and run as a doctest.
 #[cfg(doctest)]
-#[doc = include_str!("../../README.md")]
-pub struct ReadmeDoctests;
+#[doc = include_str!("../../docs/extending-rom.md")]
+pub struct ExtendingRomDoctests;

@@ -76,7 +76,7 @@ pub struct MaterialParams {
     /// `false` (default): it acts through the centres, the model the calibration was made
     /// with.
     pub joint_contact_moment: bool,
-    /// Local non-viscous damping coefficient (PFC default 0.7; DESIGN.md section 3).
+    /// Local non-viscous damping coefficient (PFC default 0.7; docs/design.md).
     pub damping: f64,
 }
 
@@ -178,7 +178,7 @@ impl Default for SpecimenParams {
     }
 }
 
-/// Loading and time integration (paper section 4.3; DESIGN.md section 3).
+/// Loading and time integration (paper section 4.3; docs/design.md).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LoadingParams {

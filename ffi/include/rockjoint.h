@@ -12,7 +12,7 @@
 /**
  * Version of this ABI: bumped whenever a signature or a `#[repr(C)]` layout changes.
  */
-#define RJ_ABI_VERSION 3
+#define RJ_ABI_VERSION 4
 
 /**
  * Length of the effect names in [`rj_candidate`] and [`rj_diagnosis`] (NUL included).
@@ -94,8 +94,8 @@ typedef enum rj_status {
    */
   RJ_STATUS_INVALID_CONFIG = 3,
   /**
-   * The simulation stopped (overflow, capacity exceeded, a failed stage); the handle keeps
-   * the state up to then.
+   * The simulation stopped for a reason none of the codes below names (the core was
+   * asked something in the wrong state); the handle keeps the state up to then.
    */
   RJ_STATUS_SIMULATION_FAILED = 4,
   /**
@@ -108,10 +108,36 @@ typedef enum rj_status {
    */
   RJ_STATUS_PANIC = 6,
   /**
-   * Checkpoint bytes were refused: not a checkpoint, truncated, corrupt, or another
-   * format version (the message says which).
+   * Checkpoint bytes were refused: not a checkpoint (no header), or truncated or padded
+   * (the length the header announces is not the buffer's).
    */
   RJ_STATUS_INVALID_CHECKPOINT = 7,
+  /**
+   * A fixed-point quantity left its range: the simulation is unstable (timestep, load);
+   * the message names the quantity, the step and the particle or contact. The handle
+   * keeps the state up to then.
+   */
+  RJ_STATUS_OVERFLOW = 8,
+  /**
+   * The specimen needs more particles or contacts than its storage holds (the message
+   * says which and how many).
+   */
+  RJ_STATUS_CAPACITY_EXCEEDED = 9,
+  /**
+   * A load target of the protocol was never reached (consolidation, a cyclic bound):
+   * the message says which and at which step.
+   */
+  RJ_STATUS_TARGET_NOT_REACHED = 10,
+  /**
+   * The checkpoint was written by another format version (not damaged: a build of that
+   * version reads it).
+   */
+  RJ_STATUS_CHECKPOINT_VERSION = 11,
+  /**
+   * The checkpoint is damaged: its checksum, payload, counts, parameters or state hash
+   * do not agree (the message says which).
+   */
+  RJ_STATUS_CHECKPOINT_CORRUPT = 12,
 } rj_status;
 
 /**
@@ -384,8 +410,10 @@ enum rj_status rj_test_checkpoint_save(struct rj_test *test,
                                        size_t *len);
 
 /**
- * Rebuilds a test from checkpoint bytes (`len` bytes at `buf`). A damaged, truncated or
- * other-version checkpoint is refused with `RJ_STATUS_INVALID_CHECKPOINT` and the reason.
+ * Rebuilds a test from checkpoint bytes (`len` bytes at `buf`). Bytes that are no
+ * checkpoint or are truncated are refused with `RJ_STATUS_INVALID_CHECKPOINT`, another
+ * format version's with `RJ_STATUS_CHECKPOINT_VERSION`, damaged ones with
+ * `RJ_STATUS_CHECKPOINT_CORRUPT`; the message says why.
  * `threads` as for `rj_test_new_direct`. On success `*test` owns a new handle.
  *
  * # Safety
@@ -524,8 +552,10 @@ void rj_test_free(struct rj_test *test);
 
 /**
  * Runs the test to its next event and reports it. After `RJ_EVENT_KIND_FINISHED`, further
- * calls report `FINISHED` again. A stopped simulation returns
- * `RJ_STATUS_SIMULATION_FAILED` (now and on every later call).
+ * calls report `FINISHED` again. A stopped simulation returns the status of why it
+ * stopped (`RJ_STATUS_OVERFLOW`, `RJ_STATUS_CAPACITY_EXCEEDED`,
+ * `RJ_STATUS_TARGET_NOT_REACHED`, `RJ_STATUS_SIMULATION_FAILED`), now and on every later
+ * call.
  *
  * # Safety
  * `test` must be a live handle; `event` must point to a writable `rj_event`.

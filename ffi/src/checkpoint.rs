@@ -1,5 +1,5 @@
 //! Checkpoints of a test to and from a caller's buffer: the container of
-//! `rockjoint::io::checkpoint` (versioned, checksummed postcard), the same bytes as the
+//! `rockjoint_run::checkpoint` (versioned, checksummed postcard), the same bytes as the
 //! CLI's `checkpoint-latest.rjck`. A buffer saved from C resumes with `rockjoint shear
 //! --resume` or `rockjoint cyclic --resume`, and a CLI checkpoint loads here.
 //!
@@ -13,9 +13,10 @@
 //! ```
 
 use crate::args::{bytes, out};
-use crate::error::{guard, rj_status, Failure};
+use crate::error::{checkpoint_status, guard, rj_status, Failure};
 use crate::shear_test::{pool, rj_test};
-use rockjoint::io::checkpoint::Checkpoint;
+use rockjoint_run::checkpoint::Checkpoint;
+use rockjoint_run::CheckpointError;
 
 /// Saves the whole state of a test into `buf` (`capacity` bytes) and stores its length in
 /// `*len`. When `capacity` is too small (`buf` may then be NULL), nothing is written,
@@ -37,7 +38,7 @@ pub unsafe extern "C" fn rj_test_checkpoint_save(
         let encoded =
             Checkpoint::capture(&mut t.specimen, &t.params, &t.resolution, t.test.clone())
                 .encode()
-                .map_err(|e| Failure::new(rj_status::SimulationFailed, format!("{e:#}")))?;
+                .map_err(|e| Failure::new(rj_status::SimulationFailed, e.to_string()))?;
         *len = encoded.len();
         if capacity < encoded.len() {
             return Err(Failure::new(
@@ -57,8 +58,10 @@ pub unsafe extern "C" fn rj_test_checkpoint_save(
     })
 }
 
-/// Rebuilds a test from checkpoint bytes (`len` bytes at `buf`). A damaged, truncated or
-/// other-version checkpoint is refused with `RJ_STATUS_INVALID_CHECKPOINT` and the reason.
+/// Rebuilds a test from checkpoint bytes (`len` bytes at `buf`). Bytes that are no
+/// checkpoint or are truncated are refused with `RJ_STATUS_INVALID_CHECKPOINT`, another
+/// format version's with `RJ_STATUS_CHECKPOINT_VERSION`, damaged ones with
+/// `RJ_STATUS_CHECKPOINT_CORRUPT`; the message says why.
 /// `threads` as for `rj_test_new_direct`. On success `*test` owns a new handle.
 ///
 /// # Safety
@@ -73,9 +76,8 @@ pub unsafe extern "C" fn rj_test_checkpoint_load(
     guard(|| {
         // SAFETY: the caller's contract on both pointers.
         let (data, test) = unsafe { (bytes(buf, len, "buf")?, out(test, "test")?) };
-        let invalid = |e: anyhow::Error| {
-            Failure::new(rj_status::InvalidCheckpoint, format!("checkpoint: {e:#}"))
-        };
+        let invalid =
+            |e: CheckpointError| Failure::new(checkpoint_status(&e), format!("checkpoint: {e}"));
         let ck = Checkpoint::decode(data).map_err(invalid)?;
         let specimen = ck.restore().map_err(invalid)?;
         let exec = pool(threads)?;

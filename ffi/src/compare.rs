@@ -15,10 +15,10 @@
 use crate::args::{check, input, out};
 use crate::error::{guard, rj_status, Failure};
 use crate::rom::{rj_condition, rj_rom};
-use rockjoint::io::measurements::{Row, Table};
 use rockjoint_core::diagnose::errors;
 use rockjoint_core::rom::condition::{Condition, Observation};
 use rockjoint_core::rom::model::predict;
+use rockjoint_run::measurements::{Row, Table};
 use std::ffi::c_char;
 
 /// One measured test: its condition and strengths.
@@ -238,7 +238,7 @@ pub unsafe extern "C" fn rj_rom_diagnose(
             check(candidates, "candidates")?;
         }
         let t = unsafe { table(rows, n) }?;
-        let report = rockjoint::diagnose::report_with(
+        let report = rockjoint_run::diagnosis::report_with(
             &r.rom.spec,
             Some(&r.rom.params),
             "the C caller's ROM, refitted",

@@ -1,5 +1,7 @@
 //! Status codes, the last error message, and the guard every entry point runs under.
 
+use rockjoint_core::error::Error as CoreError;
+use rockjoint_run::{CheckpointError, RunError};
 use std::cell::RefCell;
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -16,17 +18,67 @@ pub enum rj_status {
     /// The configuration text did not parse or a parameter was out of range (the message
     /// names the line and field).
     InvalidConfig = 3,
-    /// The simulation stopped (overflow, capacity exceeded, a failed stage); the handle keeps
-    /// the state up to then.
+    /// The simulation stopped for a reason none of the codes below names (the core was
+    /// asked something in the wrong state); the handle keeps the state up to then.
     SimulationFailed = 4,
     /// The caller's buffer was too small (the required size is reported).
     BufferTooSmall = 5,
     /// A bug in rockjoint: a panic was caught at the boundary. The handle involved must
     /// only be freed.
     Panic = 6,
-    /// Checkpoint bytes were refused: not a checkpoint, truncated, corrupt, or another
-    /// format version (the message says which).
+    /// Checkpoint bytes were refused: not a checkpoint (no header), or truncated or padded
+    /// (the length the header announces is not the buffer's).
     InvalidCheckpoint = 7,
+    /// A fixed-point quantity left its range: the simulation is unstable (timestep, load);
+    /// the message names the quantity, the step and the particle or contact. The handle
+    /// keeps the state up to then.
+    Overflow = 8,
+    /// The specimen needs more particles or contacts than its storage holds (the message
+    /// says which and how many).
+    CapacityExceeded = 9,
+    /// A load target of the protocol was never reached (consolidation, a cyclic bound):
+    /// the message says which and at which step.
+    TargetNotReached = 10,
+    /// The checkpoint was written by another format version (not damaged: a build of that
+    /// version reads it).
+    CheckpointVersion = 11,
+    /// The checkpoint is damaged: its checksum, payload, counts, parameters or state hash
+    /// do not agree (the message says which).
+    CheckpointCorrupt = 12,
+}
+
+/// The status of an error of the core: one per family.
+pub(crate) fn core_status(e: &CoreError) -> rj_status {
+    match e {
+        CoreError::InvalidParameter { .. } => rj_status::InvalidConfig,
+        CoreError::CapacityExceeded { .. } => rj_status::CapacityExceeded,
+        CoreError::Overflow { .. } => rj_status::Overflow,
+        CoreError::TargetNotReached { .. } => rj_status::TargetNotReached,
+        CoreError::InvalidState { .. } => rj_status::SimulationFailed,
+    }
+}
+
+/// The status of refused checkpoint bytes.
+pub(crate) fn checkpoint_status(e: &CheckpointError) -> rj_status {
+    if e.is_version() {
+        rj_status::CheckpointVersion
+    } else if e.is_corrupt() {
+        rj_status::CheckpointCorrupt
+    } else {
+        rj_status::InvalidCheckpoint
+    }
+}
+
+/// The status of an error of the run library: the only place its families meet C's codes.
+pub(crate) fn status_of(e: &RunError) -> rj_status {
+    match e {
+        RunError::Input(_) => rj_status::InvalidConfig,
+        RunError::Core(c) => core_status(c),
+        RunError::Test(f) => core_status(&f.error),
+        RunError::Checkpoint(c) => checkpoint_status(c),
+        RunError::Pool(_) => rj_status::InvalidArgument,
+        RunError::Io { .. } | RunError::Encode(_) => rj_status::SimulationFailed,
+    }
 }
 
 thread_local! {
@@ -45,6 +97,12 @@ impl Failure {
             status,
             message: message.into(),
         }
+    }
+
+    /// A run-library error as its status ([`status_of`]) and message, after `context`.
+    pub fn of(context: &str, e: impl Into<RunError>) -> Failure {
+        let e = e.into();
+        Failure::new(status_of(&e), format!("{context}{e}"))
     }
 }
 
@@ -111,4 +169,81 @@ pub unsafe extern "C" fn rj_last_error(
         })
     }));
     result.unwrap_or(rj_status::Panic)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rockjoint_core::error::Site;
+    use rockjoint_core::units::Quantity;
+    use rockjoint_run::TestFailure;
+
+    /// Each family of the core's errors has its own code, whether it stops a test or a
+    /// specimen build.
+    #[test]
+    fn each_error_family_has_its_status() {
+        let cases = [
+            (
+                CoreError::Overflow {
+                    quantity: Quantity::Force,
+                    step: 7,
+                    index: 3,
+                    at: Site::Contact,
+                },
+                rj_status::Overflow,
+            ),
+            (
+                CoreError::CapacityExceeded {
+                    what: "contacts",
+                    capacity: 8,
+                    needed: 9,
+                },
+                rj_status::CapacityExceeded,
+            ),
+            (
+                CoreError::TargetNotReached {
+                    what: "consolidation",
+                    step: 5,
+                },
+                rj_status::TargetNotReached,
+            ),
+            (
+                CoreError::InvalidParameter {
+                    name: "x",
+                    reason: "y",
+                },
+                rj_status::InvalidConfig,
+            ),
+            (
+                CoreError::InvalidState { reason: "z" },
+                rj_status::SimulationFailed,
+            ),
+        ];
+        for (error, status) in cases {
+            assert_eq!(status_of(&RunError::Core(error)), status, "{error}");
+            let stopped = RunError::Test(TestFailure { step: 11, error });
+            assert_eq!(status_of(&stopped), status, "{error}");
+            let f = Failure::of("advance: ", stopped);
+            assert_eq!(f.message, format!("advance: stopped at step 11: {error}"));
+        }
+    }
+
+    #[test]
+    fn checkpoint_refusals_are_told_apart() {
+        let version = CheckpointError::Version { found: 3, reads: 8 };
+        assert_eq!(checkpoint_status(&version), rj_status::CheckpointVersion);
+        assert_eq!(
+            checkpoint_status(&CheckpointError::Checksum),
+            rj_status::CheckpointCorrupt
+        );
+        assert_eq!(
+            checkpoint_status(&CheckpointError::NotACheckpoint),
+            rj_status::InvalidCheckpoint
+        );
+        let in_file = CheckpointError::File {
+            path: "a.rjck".into(),
+            reason: Box::new(CheckpointError::Counts),
+        };
+        assert_eq!(checkpoint_status(&in_file), rj_status::CheckpointCorrupt);
+    }
 }

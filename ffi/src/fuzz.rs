@@ -224,7 +224,16 @@ proptest! {
         if s == rj_status::Ok {
             unsafe { rj_test_free(t) };
         } else {
-            prop_assert_eq!(s, rj_status::InvalidCheckpoint);
+            prop_assert!(
+                matches!(
+                    s,
+                    rj_status::InvalidCheckpoint
+                        | rj_status::CheckpointCorrupt
+                        | rj_status::CheckpointVersion
+                ),
+                "{:?}",
+                s
+            );
             prop_assert!(t.is_null());
         }
     }

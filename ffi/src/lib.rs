@@ -11,14 +11,19 @@
 //! - Enumerations that C passes in travel as `uint32_t` and are checked (a C enum may hold
 //!   any integer; a Rust enum may not).
 //!
-//! Coverage (ABI version 2): version, last error, resolution radius factors; a direct or
+//! Coverage: version, last error, resolution radius factors; a direct or
 //! cyclic shear test built from TOML text and driven event by event (a host loop
 //! interleaves its own I/O), its state hash, checkpoints to and from a caller's buffer
 //! ([`shear_test`], [`checkpoint`]); a ROM loaded from its JSON text, and predictions
 //! ([`rom`]); compare and diagnose on arrays of measurements ([`compare`]).
 //!
-//! ABI versions: 1 (session 6) had `rj_direct_*` functions for direct tests only; 2 has
-//! `rj_test_*` for both kinds.
+//! ABI versions: 1 had `rj_direct_*` functions for direct tests only; 2 has `rj_test_*`
+//! for both kinds; 3 says which strength a diagnosis is about and by which rule; 4 gives
+//! each family of failures its own status (overflow, capacity, a target not reached,
+//! another checkpoint version, a damaged checkpoint), mapped in one place
+//! (`error::status_of`).
+//!
+//! The layer is thin: everything it runs comes from `rockjoint-run` and `rockjoint-core`.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 #![allow(non_camel_case_types)]
@@ -37,7 +42,7 @@ pub use rom::*;
 pub use shear_test::*;
 
 /// Version of this ABI: bumped whenever a signature or a `#[repr(C)]` layout changes.
-pub const RJ_ABI_VERSION: u32 = 3;
+pub const RJ_ABI_VERSION: u32 = 4;
 
 /// The ABI version ([`RJ_ABI_VERSION`]) of the linked library.
 #[no_mangle]

@@ -3,9 +3,9 @@
 
 use crate::args::{input, out, text};
 use crate::error::{guard, rj_status, Failure};
-use rockjoint::io::rom_file::{Rom, SavedRom};
 use rockjoint_core::rom::condition::Condition;
 use rockjoint_core::rom::model::predict;
+use rockjoint_run::rom_file::{Rom, SavedRom};
 use std::ffi::c_char;
 
 /// An opaque fitted ROM.

@@ -19,18 +19,17 @@
 
 use crate::args::{input, out, text};
 use crate::error::{guard, rj_status, Failure};
-use rockjoint::cyclic::CyclicRun;
-use rockjoint::exec::Rayon;
-use rockjoint::io::checkpoint::SavedTest;
-use rockjoint::shear::DirectRun;
-use rockjoint::sim::{build_specimen, Specimen};
 use rockjoint_core::params::{Resolution, RunParams};
-use rockjoint_core::protocol::cyclic::{self, CycleRecord, CyclicSpec, LowerBound};
-use rockjoint_core::protocol::direct::{self, CurvePoint};
+use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicSpec, LowerBound};
+use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::{mm, stress_pa};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::shear_test::{ShearTest, TestEvent};
+use rockjoint_run::specimen::{build_specimen, Specimen};
+use rockjoint_run::TestFailure;
 use std::ffi::c_char;
 
-/// Resolutions of DESIGN.md (`specimen.radius_factor` of each).
+/// Resolutions of docs/design.md (`specimen.radius_factor` of each).
 pub const RJ_RESOLUTION_COARSE: u32 = 0;
 pub const RJ_RESOLUTION_MEDIUM: u32 = 1;
 pub const RJ_RESOLUTION_PAPER: u32 = 2;
@@ -130,10 +129,10 @@ pub struct rj_test {
     pub(crate) params: RunParams,
     /// `summary.json`'s resolution, kept in checkpoints.
     pub(crate) resolution: String,
-    pub(crate) test: SavedTest,
+    pub(crate) test: ShearTest,
     pub(crate) exec: Rayon,
     /// Why the test stopped, once it has.
-    failed: Option<String>,
+    failed: Option<TestFailure>,
 }
 
 impl rj_test {
@@ -141,7 +140,7 @@ impl rj_test {
         specimen: Specimen,
         params: RunParams,
         resolution: String,
-        test: SavedTest,
+        test: ShearTest,
         exec: Rayon,
     ) -> Self {
         rj_test {
@@ -211,15 +210,11 @@ unsafe fn specimen_from(
 ) -> Result<(Specimen, RunParams, Rayon), Failure> {
     // SAFETY: the caller's contract.
     let config = unsafe { text(config_toml, config_len, "config_toml") }?;
-    let params = rockjoint::io::config::parse(config).map_err(invalid_config)?;
+    let params = rockjoint_run::config::parse(config).map_err(invalid_config)?;
     params.validate().map_err(invalid_config)?;
     let exec = pool(threads)?;
-    let specimen = build_specimen(&params, &exec, None).map_err(|e| {
-        Failure::new(
-            rj_status::SimulationFailed,
-            format!("building the specimen: {e:#}"),
-        )
-    })?;
+    let specimen = build_specimen(&params, &exec, None)
+        .map_err(|e| Failure::of("building the specimen: ", e))?;
     Ok((specimen, params, exec))
 }
 
@@ -228,7 +223,7 @@ fn resolution_name(p: &RunParams) -> String {
 }
 
 /// Builds a specimen from configuration text (the TOML of `rockjoint --config`: every
-/// parameter of DESIGN.md section 3, defaults for the rest) and prepares its direct shear
+/// parameter of docs/design.md, defaults for the rest) and prepares its direct shear
 /// test. The packing is generated (no cache). `threads` = 0 uses all cores, at most
 /// [`RJ_MAX_THREADS`]; the results do not depend on it. On success `*test` owns a new
 /// handle (release it with [`rj_test_free`]); on failure `*test` is left unchanged.
@@ -247,14 +242,11 @@ pub unsafe extern "C" fn rj_test_new_direct(
         // SAFETY: the caller's contract on both pointers.
         let test = unsafe { out(test, "test") }?;
         let (specimen, params, exec) = unsafe { specimen_from(config_toml, config_len, threads) }?;
-        let run = DirectRun::new(&params, specimen.assembly.timestep_s).map_err(invalid_config)?;
+        let run =
+            ShearTest::direct(&params, specimen.assembly.timestep_s).map_err(invalid_config)?;
         let resolution = resolution_name(&params);
         *test = Box::into_raw(Box::new(rj_test::new(
-            specimen,
-            params,
-            resolution,
-            SavedTest::Direct(run),
-            exec,
+            specimen, params, resolution, run, exec,
         )));
         Ok(())
     })
@@ -299,19 +291,11 @@ pub unsafe extern "C" fn rj_test_new_cyclic(
             .validate()
             .map_err(|e| Failure::new(rj_status::InvalidArgument, format!("spec: {e}")))?;
         let (specimen, params, exec) = unsafe { specimen_from(config_toml, config_len, threads) }?;
-        let run = CyclicRun::new(&params, &cyclic, specimen.assembly.timestep_s)
-            .map_err(|e| Failure::new(rj_status::InvalidArgument, format!("spec: {e:#}")))?;
+        let run = ShearTest::cyclic(&params, cyclic, "C caller", specimen.assembly.timestep_s)
+            .map_err(|e| Failure::new(rj_status::InvalidArgument, format!("spec: {e}")))?;
         let resolution = resolution_name(&params);
         *test = Box::into_raw(Box::new(rj_test::new(
-            specimen,
-            params,
-            resolution,
-            SavedTest::Cyclic {
-                spec: cyclic,
-                peak_source: "C caller".into(),
-                run,
-            },
-            exec,
+            specimen, params, resolution, run, exec,
         )));
         Ok(())
     })
@@ -335,8 +319,10 @@ pub unsafe extern "C" fn rj_test_free(test: *mut rj_test) {
 }
 
 /// Runs the test to its next event and reports it. After `RJ_EVENT_KIND_FINISHED`, further
-/// calls report `FINISHED` again. A stopped simulation returns
-/// `RJ_STATUS_SIMULATION_FAILED` (now and on every later call).
+/// calls report `FINISHED` again. A stopped simulation returns the status of why it
+/// stopped (`RJ_STATUS_OVERFLOW`, `RJ_STATUS_CAPACITY_EXCEEDED`,
+/// `RJ_STATUS_TARGET_NOT_REACHED`, `RJ_STATUS_SIMULATION_FAILED`), now and on every later
+/// call.
 ///
 /// # Safety
 /// `test` must be a live handle; `event` must point to a writable `rj_event`.
@@ -345,38 +331,28 @@ pub unsafe extern "C" fn rj_test_advance(test: *mut rj_test, event: *mut rj_even
     guard(|| {
         // SAFETY: the caller's contract on both pointers.
         let (t, event) = unsafe { (out(test, "test")?, out(event, "event")?) };
-        if let Some(why) = &t.failed {
-            return Err(Failure::new(rj_status::SimulationFailed, why.clone()));
+        if let Some(why) = t.failed {
+            return Err(Failure::of("", why));
         }
         let (w, th) = (t.params.specimen.width_m, t.params.specimen.thickness_m);
         let (world, exec) = (&mut t.specimen.world, &t.exec);
         // The steps run on a pool thread, as the CLI's: each pass then forks inside the
         // pool instead of waking it from outside twice per step.
-        let (kind, row, monotonic, cycle) = exec
-            .install(|| match &mut t.test {
-                SavedTest::Direct(run) => run.next_event(world, exec).map(|e| match e {
-                    direct::Event::Consolidated { .. } => {
-                        (rj_event_kind::Consolidated, None, false, None)
-                    }
-                    direct::Event::Point(c) => (rj_event_kind::Point, Some(c), false, None),
-                    direct::Event::Finished => (rj_event_kind::Finished, None, false, None),
-                }),
-                SavedTest::Cyclic { run, .. } => run.next_event(world, exec).map(|e| match e {
-                    cyclic::Event::Consolidated { .. } => {
-                        (rj_event_kind::Consolidated, None, false, None)
-                    }
-                    cyclic::Event::Point { point, monotonic } => {
-                        (rj_event_kind::Point, Some(point), monotonic, None)
-                    }
-                    cyclic::Event::Cycle(c) => (rj_event_kind::Cycle, None, false, Some(c)),
-                    cyclic::Event::CyclingDone => (rj_event_kind::CyclingDone, None, false, None),
-                    cyclic::Event::Finished => (rj_event_kind::Finished, None, false, None),
-                }),
-            })
+        let next = exec
+            .install(|| t.test.next_event(world, exec))
             .map_err(|why| {
-                t.failed = Some(why.clone());
-                Failure::new(rj_status::SimulationFailed, why)
+                t.failed = Some(why);
+                Failure::of("", why)
             })?;
+        let (kind, row, monotonic, cycle) = match next {
+            TestEvent::Consolidated { .. } => (rj_event_kind::Consolidated, None, false, None),
+            TestEvent::Point { point, monotonic } => {
+                (rj_event_kind::Point, Some(point), monotonic, None)
+            }
+            TestEvent::Cycle(c) => (rj_event_kind::Cycle, None, false, Some(c)),
+            TestEvent::CyclingDone => (rj_event_kind::CyclingDone, None, false, None),
+            TestEvent::Finished => (rj_event_kind::Finished, None, false, None),
+        };
         let tally = world.state.cracks;
         *event = rj_event {
             kind,

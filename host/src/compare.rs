@@ -8,11 +8,12 @@
 use crate::io::ledger::{self, Entry};
 use crate::io::output::OutputDir;
 use crate::io::plot;
-use crate::io::rom_file::SavedRom;
-use crate::model_choice::{effects_key, trends, Chosen, CovariateTrend, ModelArgs};
+use crate::model_choice::{Chosen, ModelArgs};
 use clap::Args;
 use rockjoint_core::diagnose::errors;
 use rockjoint_core::rom::model::predict;
+use rockjoint_run::rom_file::SavedRom;
+use rockjoint_run::rom_model::{effects_key, trends, CovariateTrend};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -123,7 +124,7 @@ pub struct Scored {
 }
 
 /// The ROM chosen by the options, on every row.
-pub fn rom_scored(chosen: &Chosen, table: &crate::io::measurements::Table) -> Scored {
+pub fn rom_scored(chosen: &Chosen, table: &rockjoint_run::measurements::Table) -> Scored {
     let rom = &chosen.rom;
     let saved = rom.to_saved(None);
     Scored {
@@ -147,11 +148,11 @@ pub fn rom_scored(chosen: &Chosen, table: &crate::io::measurements::Table) -> Sc
 /// The DEM (`--model dem`) run on every row.
 pub fn dem_scored(
     args: &ModelArgs,
-    table: &crate::io::measurements::Table,
+    table: &rockjoint_run::measurements::Table,
 ) -> anyhow::Result<Scored> {
-    let names = crate::model_choice::effect_names(args.effects.as_deref());
+    let names = rockjoint_run::rom_model::effect_names(args.effects.as_deref());
     let model = args.dem.model(&names)?;
-    let bar = crate::shear::progress_bar(0, "simulations");
+    let bar = crate::progress::progress_bar(0, "simulations");
     bar.set_message("compare --model dem");
     let sims = crate::dem_model::predict_table(&model, table, &bar)?;
     bar.finish_and_clear();
@@ -185,7 +186,7 @@ pub fn dem_scored(
         params,
         predictions: sims.iter().map(|p| (p.peak_mpa, p.residual_mpa)).collect(),
         // The DEM reads all four condition columns.
-        trends: crate::model_choice::trends_of(&residuals, |_| true, table),
+        trends: rockjoint_run::rom_model::trends_of(&residuals, |_| true, table),
         model: ModelOut::Dem(DemOut {
             kind: "dem",
             resolution: model.resolution.clone(),
@@ -199,7 +200,7 @@ pub fn dem_scored(
 }
 
 /// Builds the report (no output written).
-pub fn report(scored: Scored, table: &crate::io::measurements::Table) -> Report {
+pub fn report(scored: Scored, table: &rockjoint_run::measurements::Table) -> Report {
     let tests: Vec<TestRow> = table
         .rows
         .iter()

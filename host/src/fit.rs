@@ -3,15 +3,15 @@
 //! With `--effects`, those effects; without, forward selection: starting from the
 //! baseline, the effect `diagnose` finds missing is added, again and again, until none is.
 
-use crate::io::measurements::Table;
 use crate::io::output::write_atomic;
-use crate::io::rom_file::{spec_from_names, Provenance, Rom};
-use crate::model_choice::{calibrate, describe, effect_names};
-use crate::UsageError;
+use crate::InputError;
 use clap::Args;
 use rockjoint_core::diagnose::VerdictKind;
 use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::{ModelSpec, Params};
+use rockjoint_run::measurements::Table;
+use rockjoint_run::rom_file::{spec_from_names, Provenance, Rom};
+use rockjoint_run::rom_model::{calibrate, describe, effect_names};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -32,10 +32,10 @@ pub struct FitArgs {
 
 /// Forward selection with `diagnose` until no effect is missing (its verdict, peak and
 /// residual strength judged apart).
-pub fn select(table: &Table) -> Result<ModelSpec, UsageError> {
+pub fn select(table: &Table) -> Result<ModelSpec, InputError> {
     let mut spec = ModelSpec::BASELINE;
     loop {
-        let r = crate::diagnose::report_with(&spec, None, "forward selection", table)?;
+        let r = rockjoint_run::diagnosis::report_with(&spec, None, "forward selection", table)?;
         let found = (r.verdict.kind == VerdictKind::MissingEffect.as_str())
             .then_some(r.verdict.effect.as_deref())
             .flatten()
@@ -45,7 +45,7 @@ pub fn select(table: &Table) -> Result<ModelSpec, UsageError> {
                 eprintln!("adding {}: {}", CATALOGUE[i].name(), r.verdict.explanation);
                 spec = spec
                     .with(i)
-                    .map_err(|e| UsageError(format!("{}: {e}", table.path.display())))?;
+                    .map_err(|e| InputError(format!("{}: {e}", table.path.display())))?;
             }
             None => return Ok(spec),
         }
@@ -54,7 +54,7 @@ pub fn select(table: &Table) -> Result<ModelSpec, UsageError> {
 
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     if args.out.exists() && !args.force {
-        return Err(UsageError(format!(
+        return Err(InputError(format!(
             "--out {}: exists (use --force to replace it)",
             args.out.display()
         ))

@@ -22,7 +22,7 @@ pub fn run(args: &LedgerArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(ledger::DEFAULT_NAME));
     if !path.exists() {
-        return Err(crate::UsageError(format!(
+        return Err(crate::InputError(format!(
             "{}: no ledger yet (every `rockjoint compare` appends to one; --ledger names another)",
             path.display()
         ))

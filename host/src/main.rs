@@ -1,7 +1,7 @@
 //! `rockjoint`: DEM shear tests of rock joints with two-order triangular asperities.
 
 use clap::{Parser, Subcommand};
-use rockjoint::UsageError;
+use rockjoint::InputError;
 
 #[derive(Parser)]
 #[command(
@@ -54,7 +54,9 @@ fn main() {
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
-        let usage = e.downcast_ref::<UsageError>().is_some();
+        let usage = e.downcast_ref::<InputError>().is_some()
+            || e.downcast_ref::<rockjoint_run::RunError>()
+                .is_some_and(|r| r.is_input());
         std::process::exit(if usage { 2 } else { 1 });
     }
 }

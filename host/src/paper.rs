@@ -1,5 +1,5 @@
-//! `rockjoint paper`: the paper's test programme against its measurements (DESIGN.md
-//! section 3; paper Tables 1-2, sections 3-4).
+//! `rockjoint paper`: the paper's test programme against its measurements (paper Tables
+//! 1-2, sections 3-4; docs/cli.md).
 //!
 //! The three direct shear cases of Table 2 (15 deg / 1 MPa, 30 / 2, 45 / 4), each compared
 //! with the measured mean peak and its failure mode, then for each case the pre-peak cyclic
@@ -22,13 +22,12 @@
 //! `runs/<name>.csv` (its curve) and `runs/<name>-cracks.svg` (its crack map; a cyclic
 //! run's at the end of its cycles) into `--out`.
 
-use crate::cyclic::CyclicResult;
+use crate::args::SpecimenArgs;
 use crate::io::output::OutputDir;
 use crate::io::plot::{self, Panel, Series};
 use crate::series;
-use crate::shear::{self, SpecimenArgs};
-use crate::sim::build_specimen;
-use crate::UsageError;
+use crate::specimen::build_specimen;
+use crate::InputError;
 use clap::Args;
 use plotters::style::RGBColor;
 use rockjoint_core::exec::Serial;
@@ -36,6 +35,7 @@ use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_core::protocol::failure_mode::{self, FailureMode};
 use rockjoint_core::protocol::observe::mm;
+use rockjoint_run::shear_test::CyclicResult;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -225,7 +225,7 @@ fn case_params(base: &RunParams, c: &Case) -> RunParams {
     p
 }
 
-fn status(error: &Option<String>) -> String {
+fn status(error: &Option<rockjoint_run::TestFailure>) -> String {
     match error {
         None => "complete".into(),
         Some(e) => format!("failed: {e}"),
@@ -236,7 +236,7 @@ fn status(error: &Option<String>) -> String {
 struct RunFile {
     name: String,
     curve: Vec<u8>,
-    /// Crack map (`shear::cracks_svg`): all of a direct test's cracks, a cyclic run's at
+    /// Crack map (`figures::cracks_svg`): all of a direct test's cracks, a cyclic run's at
     /// the end of its cycles (as the paper's Figs. 11-13); empty: none written.
     cracks_svg: String,
 }
@@ -250,16 +250,16 @@ fn run_case<'s>(
     p: &RunParams,
     cycles: &[u32],
     quick: bool,
-    cache: Option<&crate::io::packing_cache::PackingCache>,
+    cache: Option<&rockjoint_run::packing_cache::PackingCache>,
     scope: &rayon::ScopeFifo<'s>,
     sink: &'s Mutex<Vec<(usize, CyclicRow, RunFile)>>,
     done: &indicatif::ProgressBar,
 ) -> anyhow::Result<(DirectRow, RunFile, u32)> {
-    let pool1 = crate::exec::Rayon::new(1)?;
+    let pool1 = rockjoint_run::exec::Rayon::new(1)?;
     let mut spec = build_specimen(p, &pool1, cache)?;
     let pristine = spec.clone();
     let started = Instant::now();
-    let r = shear::run_direct(&mut spec, p, &Serial, |_| {})?;
+    let r = rockjoint_run::shear_test::direct::run_direct(&mut spec, p, &Serial, |_| {})?;
     let cost_s = started.elapsed().as_secs_f64();
     done.inc(1);
     let max_dil = r
@@ -307,8 +307,8 @@ fn run_case<'s>(
     );
     let file = RunFile {
         name,
-        curve: shear::curve_csv(&r.curve, p)?,
-        cracks_svg: shear::cracks_svg(&r.cracks, p, &title)?,
+        curve: rockjoint_run::results::csv::curve_csv(&r.curve, p)?,
+        cracks_svg: crate::figures::cracks_svg(&r.cracks, p, &title)?,
     };
     let particles = spec.assembly.particles;
     if quick || r.error.is_some() || !(r.peak_mpa > 0.0) {
@@ -334,8 +334,9 @@ fn run_case<'s>(
                     case.angle_deg, case.normal_stress_mpa
                 );
                 (
-                    shear::curve_csv(&result.run.curve, &params).unwrap_or_default(),
-                    shear::cracks_svg(&result.cracks_after_cycling(), &params, &title)
+                    rockjoint_run::results::csv::curve_csv(&result.run.curve, &params)
+                        .unwrap_or_default(),
+                    crate::figures::cracks_svg(&result.cracks_after_cycling(), &params, &title)
                         .unwrap_or_default(),
                 )
             }
@@ -414,7 +415,7 @@ fn cyclic_row(c: &Case, n: u32, r: &CyclicResult) -> CyclicRow {
 pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     let mut sa = args.specimen.clone();
     if sa.angle.is_some() || sa.normal_stress.is_some() {
-        return Err(UsageError(
+        return Err(InputError(
             "--angle / --normal-stress: not options of `paper` (it runs the cases of Table 2)"
                 .into(),
         )
@@ -426,20 +427,20 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     let config_sets_resolution = sa
         .config
         .as_deref()
-        .is_some_and(|c| crate::io::config::sets(c, "specimen", "radius_factor"));
+        .is_some_and(|c| rockjoint_run::config::sets(c, "specimen", "radius_factor"));
     if sa.resolution.is_none() && !config_sets_resolution {
         sa.resolution = Some("coarse".into());
     }
     let (mut base, resolution) = sa.params()?;
-    shear::set_max_disp(&mut base, args.max_disp_mm)?;
-    base.validate().map_err(|e| UsageError(e.to_string()))?;
+    crate::args::set_max_disp(&mut base, args.max_disp_mm)?;
+    base.validate().map_err(|e| InputError(e.to_string()))?;
     let mut cycles: Vec<u32> = match &args.cycles {
         None => PAPER_CYCLES.to_vec(),
         Some(list) => list
             .iter()
             .map(|&n| {
                 u32::try_from(n).ok().filter(|&n| n > 0).ok_or_else(|| {
-                    UsageError(format!(
+                    InputError(format!(
                         "--cycles: each count must be a whole number > 0, got {n}"
                     ))
                 })
@@ -449,10 +450,10 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     cycles.sort_unstable();
     cycles.dedup();
     if cycles.is_empty() {
-        return Err(UsageError("--cycles: give at least one count".into()).into());
+        return Err(InputError("--cycles: give at least one count".into()).into());
     }
     if !(1..=MAX_PACKINGS).contains(&args.packings) {
-        return Err(UsageError(format!(
+        return Err(InputError(format!(
             "--packings: must be in 1..={MAX_PACKINGS}, got {}",
             args.packings
         ))
@@ -468,7 +469,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let packings = args.packings;
     let total = cases.len() * (packings as usize + if args.quick { 0 } else { cycles.len() });
-    let bar = shear::progress_bar(total as u64, "runs");
+    let bar = crate::progress::progress_bar(total as u64, "runs");
     bar.set_message("paper job");
     let cache = sa.cache();
     let sink = Mutex::new(Vec::new());

@@ -1,10 +1,10 @@
 //! `rockjoint predict`: peak and residual strength from a saved ROM.
 
-use crate::io::rom_file;
-use crate::UsageError;
+use crate::InputError;
 use clap::Args;
 use rockjoint_core::rom::model::predict;
 use rockjoint_core::rom::Condition;
+use rockjoint_run::rom_file;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -44,7 +44,7 @@ pub fn run(args: &PredictArgs) -> anyhow::Result<()> {
             "amplitude" => "--amplitude",
             _ => "--cycles",
         };
-        UsageError(format!("{flag}: {}", e.reason))
+        InputError(format!("{flag}: {}", e.reason))
     })?;
     let p = predict(&rom.spec, &rom.params, &c);
     if args.json {

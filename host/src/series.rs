@@ -7,11 +7,11 @@
 //! and the copies run in parallel with the chain. Used by `paper` and by `compare` /
 //! `diagnose --model dem`, in FIFO scopes (work spawned first is taken first).
 
-use crate::cyclic::{CyclicResult, CyclicRun, Stop};
-use crate::sim::Specimen;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::CyclicSpec;
+use rockjoint_run::shear_test::{CyclicResult, CyclicRun, Stop};
+use rockjoint_run::specimen::Specimen;
 use std::time::Instant;
 
 /// What a member of a series cost, in seconds of one thread.

@@ -14,17 +14,17 @@
 //! is `K - 1` modulo `N`; `rockjoint sweep merge --out DIR SHARD...` joins the shards into
 //! the table the unsharded sweep writes (byte for byte).
 
-use crate::exec::Rayon;
+use crate::args::parse_resolution;
 use crate::io::output::{write_atomic, OutputDir};
-use crate::io::packing_cache::PackingCache;
 use crate::io::plan::{Condition, Plan};
-use crate::shear::{self, parse_resolution};
-use crate::sim::{build_specimen, warm_packings};
-use crate::UsageError;
+use crate::specimen::{build_specimen, warm_packings};
+use crate::InputError;
 use clap::{Args, Subcommand};
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::packing_cache::PackingCache;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -111,8 +111,8 @@ fn direct_key(c: &Condition) -> String {
     key
 }
 
-fn parse_shard(s: &str) -> Result<[usize; 2], UsageError> {
-    let err = || UsageError(format!("--shard: expected K/N with 1 <= K <= N, got `{s}`"));
+fn parse_shard(s: &str) -> Result<[usize; 2], InputError> {
+    let err = || InputError(format!("--shard: expected K/N with 1 <= K <= N, got `{s}`"));
     let (k, n) = s.split_once('/').ok_or_else(err)?;
     let (k, n): (usize, usize) = (
         k.trim().parse().map_err(|_| err())?,
@@ -124,16 +124,16 @@ fn parse_shard(s: &str) -> Result<[usize; 2], UsageError> {
     Ok([k, n])
 }
 
-fn params(base: &RunParams, c: &Condition) -> Result<RunParams, UsageError> {
+fn params(base: &RunParams, c: &Condition) -> Result<RunParams, InputError> {
     let mut p = *base;
     p.specimen.angle_deg = c.angle_deg;
     p.loading.normal_stress_pa = c.normal_stress_mpa * 1e6;
     p.specimen.seed = c.seed;
     p.specimen.radius_factor = parse_resolution(&c.resolution)?.0;
     p.loading.max_disp_m = c.max_disp_mm * 1e-3;
-    shear::apply_effects(&mut p, &c.effects)?;
+    crate::args::apply_effects(&mut p, &c.effects)?;
     p.validate()
-        .map_err(|e| UsageError(format!("condition {}: {e}", c.test_id)))?;
+        .map_err(|e| InputError(format!("condition {}: {e}", c.test_id)))?;
     Ok(p)
 }
 
@@ -154,7 +154,7 @@ fn open_dir(out: &Path, info: &SweepInfo, plan_text: &str, force: bool) -> anyho
         match read_json::<SweepInfo>(&marker) {
             Some(existing) if existing == *info && !force => return Ok(()), // resume
             Some(existing) if !force => {
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "--out {}: holds a sweep of {} (plan {}, shard {:?}), not of this plan \
                      ({}, shard {:?}); use a new directory, or --force to start over",
                     out.display(),
@@ -194,17 +194,17 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let plan_path = args
         .plan
         .as_ref()
-        .ok_or_else(|| UsageError("--plan: required".into()))?;
+        .ok_or_else(|| InputError("--plan: required".into()))?;
     let out = args
         .out
         .as_ref()
-        .ok_or_else(|| UsageError("--out: required".into()))?;
+        .ok_or_else(|| InputError("--out: required".into()))?;
     let plan_text = std::fs::read_to_string(plan_path)
-        .map_err(|e| UsageError(format!("{}: cannot read: {e}", plan_path.display())))?;
+        .map_err(|e| InputError(format!("{}: cannot read: {e}", plan_path.display())))?;
     let plan = Plan::parse(plan_path, &plan_text)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let base = match &plan.config {
-        Some(c) => crate::io::config::load(c)?,
+        Some(c) => rockjoint_run::config::load(c)?,
         None => RunParams::default(),
     };
     // Check every condition before any work.
@@ -212,7 +212,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         params(&base, c)?;
     }
     if args.threads == Some(0) {
-        return Err(UsageError("--threads: must be at least 1".into()).into());
+        return Err(InputError("--threads: must be at least 1".into()).into());
     }
     let info = SweepInfo {
         plan_hash: format!("{:016x}", plan.hash),
@@ -264,7 +264,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         todo.len(),
         directs_todo.len()
     );
-    let bar = shear::progress_bar((directs_todo.len() + todo.len()) as u64, "runs");
+    let bar = crate::progress::progress_bar((directs_todo.len() + todo.len()) as u64, "runs");
     bar.set_message("sweep");
 
     let warm: Vec<RunParams> = directs_todo
@@ -338,7 +338,7 @@ fn direct_run(base: &RunParams, c: &Condition, cache: &PackingCache) -> anyhow::
     let p = params(base, c)?;
     let pool1 = Rayon::new(1)?;
     let mut spec = build_specimen(&p, &pool1, Some(cache))?;
-    let r = shear::run_direct(&mut spec, &p, &Serial, |_| {})?;
+    let r = rockjoint_run::shear_test::direct::run_direct(&mut spec, &p, &Serial, |_| {})?;
     let tally = spec.world.state.cracks;
     Ok(RunRecord {
         condition: Condition {
@@ -384,7 +384,8 @@ fn condition_run(
     };
     let pool1 = Rayon::new(1)?;
     let mut spec = build_specimen(&p, &pool1, Some(cache))?;
-    let r = crate::cyclic::run_cyclic(&mut spec, &p, &spec_c, &Serial, |_, _| {})?;
+    let r =
+        rockjoint_run::shear_test::cyclic::run_cyclic(&mut spec, &p, &spec_c, &Serial, |_, _| {})?;
     let tally = spec.world.state.cracks;
     Ok(RunRecord {
         condition: c.clone(),
@@ -412,7 +413,7 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
         "specimen",
         "effects",
     ];
-    w.write_record(crate::io::measurements::REQUIRED.iter().chain(&extra))?;
+    w.write_record(rockjoint_run::measurements::REQUIRED.iter().chain(&extra))?;
     let mut sorted: Vec<&RunRecord> = records.iter().filter(|r| r.status == "complete").collect();
     sorted.sort_by(|a, b| a.condition.test_id.cmp(&b.condition.test_id));
     for r in sorted {
@@ -441,17 +442,17 @@ fn merge(out: &Path, force: bool, shards: &[PathBuf]) -> anyhow::Result<()> {
     let mut records: BTreeMap<String, RunRecord> = BTreeMap::new();
     for dir in shards {
         let info: SweepInfo = read_json(&dir.join("sweep.json")).ok_or_else(|| {
-            UsageError(format!(
+            InputError(format!(
                 "{}: not a sweep directory (no sweep.json)",
                 dir.display()
             ))
         })?;
         let text = std::fs::read_to_string(dir.join("plan.toml"))
-            .map_err(|e| UsageError(format!("{}: plan.toml: {e}", dir.display())))?;
+            .map_err(|e| InputError(format!("{}: plan.toml: {e}", dir.display())))?;
         match &plan {
             None => plan = Some((info.clone(), text)),
             Some((first, _)) if first.plan_hash != info.plan_hash => {
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "{}: a shard of plan {}, the others are of plan {}",
                     dir.display(),
                     info.plan_hash,
@@ -463,26 +464,26 @@ fn merge(out: &Path, force: bool, shards: &[PathBuf]) -> anyhow::Result<()> {
         }
         seen.push(info.shard);
         let entries = std::fs::read_dir(dir.join("results"))
-            .map_err(|e| UsageError(format!("{}: results: {e}", dir.display())))?;
+            .map_err(|e| InputError(format!("{}: results: {e}", dir.display())))?;
         for e in entries.flatten() {
             if let Some(r) = read_json::<RunRecord>(&e.path()) {
                 records.insert(r.condition.test_id.clone(), r);
             }
         }
     }
-    let (info, text) = plan.ok_or_else(|| UsageError("no shard directories given".into()))?;
+    let (info, text) = plan.ok_or_else(|| InputError("no shard directories given".into()))?;
     // The shards must be 1..N of one N, each once (or one unsharded sweep).
     let n = info.shard.map_or(1, |s| s[1]);
     let mut ks: Vec<usize> = seen.iter().map(|s| s.map_or(1, |s| s[0])).collect();
     ks.sort_unstable();
     if seen.iter().any(|s| s.map_or(1, |s| s[1]) != n) || ks != (1..=n).collect::<Vec<_>>() {
-        return Err(UsageError(format!(
+        return Err(InputError(format!(
             "shards {seen:?} are not the slices 1/{n} .. {n}/{n} of one plan, each once"
         ))
         .into());
     }
     if records.len() != info.conditions {
-        return Err(UsageError(format!(
+        return Err(InputError(format!(
             "the shards hold {} of the plan's {} runs: finish them first",
             records.len(),
             info.conditions

@@ -1,7 +1,8 @@
 //! The command line: bad arguments are refused with exit code 2 and a message naming the
 //! argument, nothing is written; two identical runs give byte-identical results.
 
-use rockjoint::io::checkpoint::{Checkpoint, SavedTest};
+use rockjoint_run::checkpoint::Checkpoint;
+use rockjoint_run::shear_test::ShearTest;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -333,12 +334,12 @@ fn a_direct_run_resumed_from_a_periodic_checkpoint_gives_the_uninterrupted_bytes
         .count()
         - 1;
     match Checkpoint::load(&ck).expect("checkpoint").test {
-        SavedTest::Direct(run) => assert!(
+        ShearTest::Direct(run) => assert!(
             run.curve.len() > rows / 3 && run.curve.len() < rows,
             "saved at row {} of {rows}",
             run.curve.len()
         ),
-        SavedTest::Cyclic { .. } => panic!("a direct run saved a cyclic test"),
+        ShearTest::Cyclic { .. } => panic!("a direct run saved a cyclic test"),
     }
     let ck = ck.to_str().unwrap();
     let resumed = run_into(
@@ -417,7 +418,7 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
     }
     let latest = saved.join("checkpoint-latest.rjck");
     match Checkpoint::load(&latest).expect("checkpoint").test {
-        SavedTest::Cyclic { run, .. } => {
+        ShearTest::Cyclic { run, .. } => {
             assert!(
                 run.cycles.len() < 2,
                 "saved after {} cycles",
@@ -425,7 +426,7 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
             );
             assert!(run.curve.len() > 2, "saved before shearing");
         }
-        SavedTest::Direct(_) => panic!("a cyclic run saved a direct test"),
+        ShearTest::Direct(_) => panic!("a cyclic run saved a direct test"),
     }
     let resumed = run_into(
         "ck-cyclic-resumed",
@@ -442,4 +443,36 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
         &["shear", "--resume", latest.to_str().unwrap(), "--out", o],
         "cyclic test",
     );
+}
+
+/// docs/cli.md is the reference of the command line: every subcommand and every option
+/// that `--help` lists must be named there, so an option added without its documentation
+/// fails here.
+#[test]
+fn the_cli_reference_names_every_command_and_option() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/cli.md"))
+        .expect("docs/cli.md");
+    let help = |args: &[&str]| String::from_utf8_lossy(&rockjoint(args).stdout).into_owned();
+    let top = help(&["--help"]);
+    let commands: Vec<&str> = top
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .collect();
+    assert!(commands.len() >= 10, "commands: {commands:?}");
+    for c in &commands {
+        assert!(doc.contains(&format!("`{c}`")), "docs/cli.md does not name `{c}`");
+        let text = help(&[c, "--help"]);
+        let options: Vec<&str> = text
+            .split(|ch: char| ch.is_whitespace() || ch == ',')
+            .filter(|w| w.starts_with("--") && w.len() > 2 && *w != "--help")
+            .map(|w| w.trim_end_matches(|ch: char| !ch.is_alphanumeric()))
+            .collect();
+        for o in options {
+            assert!(doc.contains(o), "docs/cli.md does not name `{c} {o}`");
+        }
+    }
 }

@@ -247,9 +247,15 @@ static void test_direct_run(const char *dir) {
     CHECK(rj_test_checkpoint_load(buf, len - 1, 1, &again) == RJ_STATUS_INVALID_CHECKPOINT, "truncated");
     CHECK(strstr(last_error(), "truncated") != NULL, "message: %s", last_error());
     buf[len / 2] ^= 0x10;
-    CHECK(rj_test_checkpoint_load(buf, len, 1, &again) == RJ_STATUS_INVALID_CHECKPOINT, "bit flip");
+    CHECK(rj_test_checkpoint_load(buf, len, 1, &again) == RJ_STATUS_CHECKPOINT_CORRUPT, "bit flip");
     CHECK(strstr(last_error(), "checksum") != NULL, "message: %s", last_error());
     buf[len / 2] ^= 0x10;
+    /* The format version follows the 8-byte magic: another version is told apart from
+       damage (a build of that version reads it). */
+    buf[8] ^= 0x01;
+    CHECK(rj_test_checkpoint_load(buf, len, 1, &again) == RJ_STATUS_CHECKPOINT_VERSION, "version");
+    CHECK(strstr(last_error(), "format version") != NULL, "message: %s", last_error());
+    buf[8] ^= 0x01;
     CHECK(again == NULL, "handle written on failure");
     s = rj_test_checkpoint_load(buf, len, 1, &again);
     CHECK(s == RJ_STATUS_OK && again != NULL, "load: %s", last_error());

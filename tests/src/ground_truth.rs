@@ -251,7 +251,7 @@ pub fn noise_rmse(rows: &[Row]) -> f64 {
     (s / rows.len() as f64).sqrt()
 }
 
-/// The table as measurement CSV (DESIGN.md section 5), with the `moisture` column.
+/// The table as measurement CSV (docs/measurements.md), with the `moisture` column.
 pub fn csv(rows: &[Row]) -> String {
     csv_with(rows, None)
 }

@@ -2,12 +2,13 @@
 
 pub mod ground_truth;
 
-use rockjoint::exec::Rayon;
-use rockjoint::io::packing_cache::PackingCache;
-use rockjoint::shear::{run_direct, ShearResult};
-use rockjoint::sim::build_specimen;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::observe::{mm, stress_pa};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::packing_cache::PackingCache;
+use rockjoint_run::results::ShearResult;
+use rockjoint_run::shear_test::direct::run_direct;
+use rockjoint_run::specimen::build_specimen;
 use std::path::PathBuf;
 
 /// Coarse-resolution parameters with unbreakable bonds on a single-order sawtooth

@@ -16,14 +16,14 @@
 //! that break in tension carry a median tenth of their shear strength (see the README,
 //! "What is verified").
 
-use rockjoint::cyclic::{CyclicRun, Stop};
-use rockjoint::exec::Rayon;
-use rockjoint::shear::run_direct;
-use rockjoint::sim::build_specimen;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cracks::CrackTally;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::shear_test::direct::run_direct;
+use rockjoint_run::shear_test::{CyclicRun, Stop};
+use rockjoint_run::specimen::build_specimen;
 use rockjoint_tests::cache;
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");

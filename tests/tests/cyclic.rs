@@ -1,14 +1,16 @@
-//! Pre-peak cyclic shear (DESIGN.md section 3): the frame reverses at the bounds, the
+//! Pre-peak cyclic shear (docs/design.md): the frame reverses at the bounds, the
 //! cycles are counted and recorded, the monotonic stage follows, an unreachable bound is
 //! an error, and the bits do not depend on the thread count.
 
-use rockjoint::cyclic::{run_cyclic, CyclicRun, Stop};
-use rockjoint::exec::Rayon;
-use rockjoint::io::checkpoint::{Checkpoint, SavedTest};
-use rockjoint::sim::build_specimen;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_core::protocol::observe::{mm, stress_pa};
+use rockjoint_run::checkpoint::Checkpoint;
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::shear_test::cyclic::run_cyclic;
+use rockjoint_run::shear_test::ShearTest;
+use rockjoint_run::shear_test::{CyclicRun, Stop};
+use rockjoint_run::specimen::build_specimen;
 use rockjoint_tests::cache;
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");
@@ -36,7 +38,7 @@ fn spec(peak_mpa: f64, cycles: u32, lower_bound: LowerBound) -> CyclicSpec {
     }
 }
 
-fn run(p: &RunParams, s: &CyclicSpec, threads: usize) -> rockjoint::cyclic::CyclicResult {
+fn run(p: &RunParams, s: &CyclicSpec, threads: usize) -> rockjoint_run::shear_test::CyclicResult {
     let exec = Rayon::new(threads).expect("pool");
     let mut specimen = build_specimen(p, &exec, Some(&cache(TMP))).expect("specimen");
     run_cyclic(&mut specimen, p, s, &exec, |_, _| {}).expect("cyclic run")
@@ -117,7 +119,15 @@ fn an_upper_bound_above_the_strength_is_an_error_not_a_hang() {
     // A x peak = 10 MPa on a joint that fails near 3.5 MPa: the frame reaches max_disp.
     let r = run(&params(1.0), &spec(20.0, 3, LowerBound::Zero), 2);
     let err = r.run.error.expect("must stop with an error");
-    assert!(err.contains("upper bound"), "{err}");
+    // Typed, so a C caller gets RJ_STATUS_TARGET_NOT_REACHED rather than a string.
+    assert!(
+        matches!(
+            err.error,
+            rockjoint_core::error::Error::TargetNotReached { .. }
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("upper bound"), "{err}");
     assert!(r.cycles.is_empty());
 }
 
@@ -136,8 +146,8 @@ fn bad_specs_are_refused() {
 }
 
 /// A cyclic test to checkpoint.
-fn saved(s: &CyclicSpec, run: &CyclicRun) -> SavedTest {
-    SavedTest::Cyclic {
+fn saved(s: &CyclicSpec, run: &CyclicRun) -> ShearTest {
+    ShearTest::Cyclic {
         spec: *s,
         peak_source: "--peak-mpa".into(),
         run: run.clone(),
@@ -147,8 +157,8 @@ fn saved(s: &CyclicSpec, run: &CyclicRun) -> SavedTest {
 /// The cyclic run a checkpoint holds.
 fn cyclic_run(ck: Checkpoint) -> CyclicRun {
     match ck.test {
-        SavedTest::Cyclic { run, .. } => run,
-        SavedTest::Direct(_) => panic!("a cyclic checkpoint was saved"),
+        ShearTest::Cyclic { run, .. } => run,
+        ShearTest::Direct(_) => panic!("a cyclic checkpoint was saved"),
     }
 }
 
@@ -156,7 +166,10 @@ fn cyclic_run(ck: Checkpoint) -> CyclicRun {
 fn to_cycling_done(
     p: &RunParams,
     s: &CyclicSpec,
-) -> (rockjoint::sim::Specimen, rockjoint::cyclic::CyclicRun) {
+) -> (
+    rockjoint_run::specimen::Specimen,
+    rockjoint_run::shear_test::CyclicRun,
+) {
     let exec = Rayon::new(2).expect("pool");
     let mut specimen = build_specimen(p, &exec, Some(&cache(TMP))).expect("specimen");
     let mut run = CyclicRun::new(p, s, specimen.assembly.timestep_s).expect("protocol");
@@ -166,8 +179,8 @@ fn to_cycling_done(
 }
 
 fn finish(
-    specimen: &mut rockjoint::sim::Specimen,
-    mut run: rockjoint::cyclic::CyclicRun,
+    specimen: &mut rockjoint_run::specimen::Specimen,
+    mut run: rockjoint_run::shear_test::CyclicRun,
     p: &RunParams,
 ) -> u64 {
     let exec = Rayon::new(2).expect("pool");

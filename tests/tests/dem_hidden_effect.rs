@@ -10,9 +10,9 @@
 
 use rockjoint::compare::{dem_scored, report};
 use rockjoint::dem_model::{predict, search, DemArgs, Test};
-use rockjoint::io::measurements::Table;
 use rockjoint::model_choice::ModelArgs;
 use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_run::measurements::Table;
 use std::path::{Path, PathBuf};
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");

@@ -6,12 +6,12 @@
 //! an odd chunking. A change of this hash must be a conscious, explained change (physics
 //! or integer scales changed): update it in the same commit and say why.
 
-use rockjoint::exec::Rayon;
 use rockjoint_core::exec::{Chunked, Executor, Serial};
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::direct::{DirectShear, Event};
 use rockjoint_core::specimen::{assembly, packing};
 use rockjoint_core::world::{Store, World};
+use rockjoint_run::exec::Rayon;
 
 /// Golden state hash (see module docs). History: `cf618d0682d2cda4` until the calibrated
 /// smooth joint became the default (2026-12-15: joint planes averaged over two contact
@@ -39,7 +39,7 @@ fn run_with<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64, u64) {
     (world.state_hash(), world.state.step, cracks)
 }
 
-type TestWorld = World<rockjoint::store::VecStore>;
+type TestWorld = World<rockjoint_run::store::VecStore>;
 
 /// Packing genesis, assembly, then `before_shear` (a test's change to the assembled world)
 /// and the direct shear of `p` to its end.
@@ -49,7 +49,7 @@ fn sheared<E: Executor>(
     before_shear: impl FnOnce(&mut TestWorld),
 ) -> TestWorld {
     let n = packing::particle_count(p);
-    let store = rockjoint::store::VecStore::new(n + 1, assembly::grid_cells(p));
+    let store = rockjoint_run::store::VecStore::new(n + 1, assembly::grid_cells(p));
     let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
     packing::generate(&mut world, p, exec).expect("packing");
     let report = assembly::assemble(&mut world, p).expect("assembly");

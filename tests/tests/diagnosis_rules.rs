@@ -6,8 +6,8 @@
 //! user's table would be. Rates are over seeds; the thresholds are those the diagnosis
 //! promises (docs/diagnosis.md).
 
-use rockjoint::diagnose::Report;
 use rockjoint::model_choice::ModelArgs;
+use rockjoint_run::diagnosis::Report;
 use rockjoint_tests::ground_truth::{csv_with, table_of, Hidden, HiddenColumn, ResidualLaw, Setup};
 
 /// Diagnoses the table of `setup` (seed `seed`) with the model `effects`, through the CSV.
@@ -30,7 +30,7 @@ fn diagnose(setup: &Setup, seed: u64, column: Option<&str>, effects: &[&str]) ->
 }
 
 /// The verdict on quantity `q` (`peak`, `residual`).
-fn on<'a>(r: &'a Report, q: &str) -> &'a rockjoint::diagnose::QuantityOut {
+fn on<'a>(r: &'a Report, q: &str) -> &'a rockjoint_run::diagnosis::QuantityOut {
     r.quantities
         .iter()
         .find(|x| x.quantity == q)

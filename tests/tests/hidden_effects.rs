@@ -104,7 +104,7 @@ fn check_hidden(hidden: Hidden, current: &[&str], expected: &str) {
 }
 
 /// The command's report on `rows` (written as CSV) with the model `current`.
-fn report_of(rows: &[Row], name: &str, current: &[&str]) -> rockjoint::diagnose::Report {
+fn report_of(rows: &[Row], name: &str, current: &[&str]) -> rockjoint_run::diagnosis::Report {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("hidden-report");
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join(format!("{name}.csv"));
@@ -267,7 +267,7 @@ fn forward_selection_picks_the_hidden_effect() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("degradation.csv");
     std::fs::write(&file, csv(&table(Hidden::Degradation, 4, ROWS))).unwrap();
-    let t = rockjoint::io::measurements::Table::read(&file).unwrap();
+    let t = rockjoint_run::measurements::Table::read(&file).unwrap();
     let spec = rockjoint::fit::select(&t).unwrap();
     let names: Vec<&str> = spec.effects().map(|i| CATALOGUE[i].name()).collect();
     assert_eq!(names, ["asperity_degradation"]);

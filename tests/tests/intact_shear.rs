@@ -3,13 +3,13 @@
 //! strength envelope of the bonded rock, to set against the sandstone's (paper section 2:
 //! c = 6.25 MPa, phi = 41.29 deg).
 
-use rockjoint::exec::Rayon;
-use rockjoint::shear::run_direct;
-use rockjoint::sim::build_specimen;
 use rockjoint_core::contact::{BreakKind, Model};
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::world::Store;
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::shear_test::direct::run_direct;
+use rockjoint_run::specimen::build_specimen;
 use rockjoint_tests::cache;
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");

@@ -3,7 +3,6 @@
 //! for bit: in a free assembly the contact and bond forces sum to exactly zero.
 
 use proptest::prelude::*;
-use rockjoint::store::VecStore;
 use rockjoint_core::contact::linear::LinearParams;
 use rockjoint_core::contact::parallel_bond::{BondSpec, BondState};
 use rockjoint_core::contact::Model;
@@ -13,6 +12,7 @@ use rockjoint_core::params::SpecimenParams;
 use rockjoint_core::units::{convert, FRACTION_ONE, INV_INERTIA_SHIFT, INV_MASS_SHIFT};
 use rockjoint_core::world::{Constants, Particle, Side, Store, World};
 use rockjoint_core::Error;
+use rockjoint_run::store::VecStore;
 
 const MM: f64 = 1e-3;
 

@@ -2,10 +2,10 @@
 //! `firmware/cortex-m`, see .ci/run): its state hash is golden, and the same in a
 //! fixed-array store (the firmware's) as in the host's `Vec` store.
 
-use rockjoint::store::VecStore;
 use rockjoint_core::reference;
 use rockjoint_core::specimen::{assembly::grid_cells, packing::particle_count};
 use rockjoint_core::store::ArrayStore;
+use rockjoint_run::store::VecStore;
 
 /// The reference run's state hash after [`reference::STEPS`] steps. A change is a change of
 /// the physics or of its integer arithmetic: explain it in the commit.

@@ -69,7 +69,7 @@ proptest! {
         rows in prop::collection::vec((observation(), 0u8..3, 0.0..10.0f64), 12..30),
         replicate in any::<bool>(),
     ) {
-        use rockjoint::io::measurements::{Covariate, Row, Table};
+        use rockjoint_run::measurements::{Covariate, Row, Table};
         let mut rows = rows;
         if replicate {
             // Copies of the first rows: replicate tests, so the noise floor comes from them.
@@ -88,7 +88,7 @@ proptest! {
             text_columns: vec!["site".into()],
             text_values: vec![rows.iter().map(|r| ["a", "b", ""][r.1 as usize].to_string()).collect()],
         };
-        match rockjoint::diagnose::report_with(&ModelSpec::BASELINE, None, "arbitrary", &table) {
+        match rockjoint_run::diagnosis::report_with(&ModelSpec::BASELINE, None, "arbitrary", &table) {
             Ok(r) => {
                 prop_assert!(!r.quantities.is_empty());
                 for q in &r.quantities {

@@ -1,11 +1,11 @@
 //! A bonded specimen in uniaxial compression (issue test 3): its elastic modulus does not
 //! depend on the resolution (within 5 %), and it fails past a peak by bond breakage.
 
-use rockjoint::exec::Rayon;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::observe::stress_pa;
 use rockjoint_core::protocol::uniaxial::{Event, UniaxialCompression};
 use rockjoint_core::units::convert::length_m;
+use rockjoint_run::exec::Rayon;
 use rockjoint_tests::{cache, slope};
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");
@@ -17,7 +17,8 @@ fn compress(radius_factor: f64, max_strain: f64, seed: u64) -> Vec<(f64, f64, u6
     p.specimen.radius_factor = radius_factor;
     p.specimen.seed = seed;
     let exec = Rayon::new(1).expect("pool");
-    let mut spec = rockjoint::sim::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
+    let mut spec =
+        rockjoint_run::specimen::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
     let h = p.specimen.height_m;
     let mut proto = UniaxialCompression::new(
         0.05,
@@ -118,7 +119,8 @@ fn an_unjointed_specimen_has_no_joint() {
     p.specimen.jointed = false;
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     let exec = Rayon::new(1).expect("pool");
-    let mut spec = rockjoint::sim::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
+    let mut spec =
+        rockjoint_run::specimen::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
     assert_eq!(spec.assembly.joint_contacts, 0);
     assert_eq!(spec.world.joint_contacts(), 0);
     assert!(spec.world.profile.is_none());

@@ -78,7 +78,7 @@ fn sawtooth_follows_patton() {
     }
 }
 
-/// DESIGN.md section 3: the shear rate is quasi-static when halving it moves the peak by
+/// docs/design.md: the shear rate is quasi-static when halving it moves the peak by
 /// under 2 %. One specimen's peak moves by several per cent with any perturbation of its
 /// history (measured with the paper's parameters at 15 deg / 1 MPa, 1.5 mm: coarse seeds
 /// 1-3 +1.7, -1.4, -2.6 % on halving the rate; medium seed 1: 3.69, 3.39, 3.52 MPa at 0.2,

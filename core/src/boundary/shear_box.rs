@@ -9,7 +9,7 @@
 //!
 //! Shear stress is the horizontal reaction of the specimen on the upper frame divided by
 //! the nominal area `W t`; shear displacement and dilation are the frame's horizontal and
-//! vertical displacement (DESIGN.md section 3).
+//! vertical displacement (docs/design.md).
 
 use crate::contact::ContactForce;
 use crate::state_hash::StateHasher;

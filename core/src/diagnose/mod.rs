@@ -1,4 +1,4 @@
-//! Model vs measurement (DESIGN.md section 5): how wrong a model is, and which physical
+//! Model vs measurement (docs/measurements.md): how wrong a model is, and which physical
 //! effect it is missing.
 //!
 //! - [`residuals`]: errors of a model on a table (RMSE, MAPE) and the trend of its

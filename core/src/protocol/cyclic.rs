@@ -1,4 +1,4 @@
-//! Pre-peak cyclic shear under constant normal load (DESIGN.md section 3; paper sections 2
+//! Pre-peak cyclic shear under constant normal load (docs/design.md; paper sections 2
 //! and 4.4, Fig. 3).
 //!
 //! 1. **Consolidation**, exactly as for direct shear ([`super::direct`]).

@@ -1,11 +1,11 @@
 //! What a test measures, in SI units (output side: floats allowed).
 //!
 //! - shear stress `tau = -R_x / (W t)`: the horizontal force the upper frame needs against
-//!   the specimen's reaction `R_x`, over the nominal area (DESIGN.md section 3);
+//!   the specimen's reaction `R_x`, over the nominal area (docs/design.md);
 //! - normal stress `sigma = R_y / (W t)`;
 //! - shear displacement and dilation: the upper frame's displacement since shearing began.
 //! - peak strength: the largest shear stress of the curve; residual strength: the mean
-//!   shear stress over the last 20 % of the shear displacement (the rule of DESIGN.md).
+//!   shear stress over the last 20 % of the shear displacement (the rule of docs/design.md).
 
 use crate::units::convert::{force_n, length_m};
 

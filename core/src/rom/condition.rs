@@ -1,6 +1,6 @@
 //! One test: its conditions and what was measured.
 
-/// The conditions of one shear test (DESIGN.md section 5 columns).
+/// The conditions of one shear test (docs/measurements.md columns).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Condition {
     /// Primary asperity angle `i_w` (deg), 0 <= i_w < 90.

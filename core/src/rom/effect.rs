@@ -46,7 +46,7 @@ impl Quantity {
     }
 }
 
-/// Names of the [`Condition`] fields as table columns (DESIGN.md section 5).
+/// Names of the [`Condition`] fields as table columns (docs/measurements.md).
 pub const CONDITION_COLUMNS: [&str; 4] = ["angle_deg", "normal_stress_mpa", "amplitude", "cycles"];
 
 /// One parameter of an effect: name, unit, bounds and prior default.

@@ -1,5 +1,5 @@
-//! Reduced-order model (ROM) of joint strength under pre-peak cyclic shear (DESIGN.md
-//! section 4): a physically readable law, not a black box.
+//! Reduced-order model (ROM) of joint strength under pre-peak cyclic shear
+//! (docs/design.md): a physically readable law, not a black box.
 //!
 //! Baseline (Patton 1966), with the basic friction angle `phi_b` fitted:
 //!

@@ -14,17 +14,17 @@
 
 pub mod search;
 
-use crate::cyclic::CyclicResult;
-use crate::exec::Rayon;
-use crate::io::measurements::Table;
-use crate::io::packing_cache::PackingCache;
-use crate::shear::{self, SpecimenArgs};
-use crate::sim::{build_specimen, warm_packings};
-use crate::UsageError;
+use crate::args::SpecimenArgs;
+use crate::specimen::{build_specimen, warm_packings};
+use crate::InputError;
 use clap::Args;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
+use rockjoint_run::exec::Rayon;
+use rockjoint_run::measurements::Table;
+use rockjoint_run::packing_cache::PackingCache;
+use rockjoint_run::shear_test::CyclicResult;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -76,7 +76,7 @@ impl DemArgs {
     }
 
     /// The DEM model with the micro-effects `effects` switched on.
-    pub fn model(&self, effects: &[&str]) -> Result<DemModel, UsageError> {
+    pub fn model(&self, effects: &[&str]) -> Result<DemModel, InputError> {
         let sa = SpecimenArgs {
             angle: None,
             normal_stress: None,
@@ -93,12 +93,12 @@ impl DemArgs {
             effects: None,
         };
         let (mut base, resolution) = sa.params()?;
-        shear::set_max_disp(&mut base, self.max_disp_mm)?;
+        crate::args::set_max_disp(&mut base, self.max_disp_mm)?;
         let mut names: Vec<String> = effects.iter().map(|s| s.to_string()).collect();
         names.sort();
         names.dedup();
-        shear::apply_effects(&mut base, &names)?;
-        base.validate().map_err(|e| UsageError(e.to_string()))?;
+        crate::args::apply_effects(&mut base, &names)?;
+        base.validate().map_err(|e| InputError(e.to_string()))?;
         Ok(DemModel {
             base,
             resolution,
@@ -173,7 +173,7 @@ pub struct Test {
 }
 
 /// The tests of a table's rows, checked (file and line in every error).
-pub fn tests_of(table: &Table) -> Result<Vec<Test>, UsageError> {
+pub fn tests_of(table: &Table) -> Result<Vec<Test>, InputError> {
     let file = table.path.display();
     table
         .rows
@@ -181,7 +181,7 @@ pub fn tests_of(table: &Table) -> Result<Vec<Test>, UsageError> {
         .map(|r| {
             let c = r.observation.condition;
             let at = |field: &str, why: String| {
-                UsageError(format!(
+                InputError(format!(
                     "{file}:{}: {field}: {why} (test {}, for the DEM)",
                     r.line, r.test_id
                 ))
@@ -254,9 +254,9 @@ fn specimen_params(variants: &[RunParams], &(v, angle, sigma): &SpecimenKey) -> 
     p
 }
 
-fn outcome_of(r: &shear::ShearResult, cracks: (u64, u64)) -> Outcome {
+fn outcome_of(r: &rockjoint_run::results::ShearResult, cracks: (u64, u64)) -> Outcome {
     match &r.error {
-        Some(e) => Err(e.clone()),
+        Some(e) => Err(e.to_string()),
         None if !r.peak_mpa.is_finite() => Err("no shear stress recorded".into()),
         None => Ok(Prediction {
             peak_mpa: r.peak_mpa,
@@ -309,7 +309,7 @@ pub fn predict(
         .collect();
     for ((_, angle, sigma), p) in &specimens {
         p.validate().map_err(|e| {
-            UsageError(format!(
+            InputError(format!(
                 "the DEM test at {} deg / {} MPa: {e}",
                 f64::from_bits(*angle),
                 f64::from_bits(*sigma)
@@ -349,7 +349,12 @@ pub fn predict(
                 let run = move || -> anyhow::Result<()> {
                     let mut spec = build_specimen(&p, &Rayon::new(1)?, cache)?;
                     let pristine = spec.clone();
-                    let r = shear::run_direct(&mut spec, &p, &Serial, |_| {})?;
+                    let r = rockjoint_run::shear_test::direct::run_direct(
+                        &mut spec,
+                        &p,
+                        &Serial,
+                        |_| {},
+                    )?;
                     bar.inc(1);
                     let tally = spec.world.state.cracks;
                     let direct = outcome_of(&r, (tally.tensile, tally.shear));

@@ -17,15 +17,16 @@
 //! follow a column, otherwise `no_missing_effect`.
 
 use super::{predict, tests_of, DemModel, Outcome};
-use crate::diagnose::{CandidateOut, FittedOut, ModelOut, Report, VerdictOut};
-use crate::io::measurements::Table;
-use crate::model_choice::{effect_names, trends_of, ModelArgs};
-use crate::shear::progress_bar;
-use crate::UsageError;
+use crate::model_choice::ModelArgs;
+use crate::progress::progress_bar;
+use crate::InputError;
 use rockjoint_core::diagnose::select::{aicc_of, CV_FOLDS};
 use rockjoint_core::diagnose::verdict::{significant, strongest_trend, SIGNIFICANT_DELTA_IC};
 use rockjoint_core::params::RunParams;
 use rockjoint_core::specimen::strength_scatter::Distribution;
+use rockjoint_run::diagnosis::{CandidateOut, FittedOut, ModelOut, Report, VerdictOut};
+use rockjoint_run::measurements::Table;
+use rockjoint_run::rom_model::{effect_names, trends_of};
 
 /// What the search varies.
 #[derive(Clone, Copy, Debug)]
@@ -90,14 +91,7 @@ const DISTRIBUTIONS: [(Distribution, &str); 3] = [
     (Distribution::None, "none"),
 ];
 
-/// One value a search tried.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Tried {
-    pub value: f64,
-    pub label: String,
-    /// `None` when a simulation failed at this value.
-    pub rmse_mpa: Option<f64>,
-}
+pub use rockjoint_run::diagnosis::Tried;
 
 /// A parameter set of the search and what it is.
 #[derive(Clone, Debug)]
@@ -258,7 +252,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
             .zip(&current)
             .find_map(|(r, o)| o.as_ref().err().map(|e| (r, e.clone())))
             .map_or((None, String::new()), |(r, e)| (Some(r), e));
-        UsageError(format!(
+        InputError(format!(
             "{}:{}: the current DEM's run of test {} failed ({why}): nothing to diagnose",
             table.path.display(),
             row.map_or(0, |r| r.line),
@@ -447,7 +441,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
     Ok(Report {
         data_file: table.path.display().to_string(),
         rows: table.rows.len(),
-        replicate_scatter_mpa: crate::diagnose::replicate_scatter(table),
+        replicate_scatter_mpa: rockjoint_run::diagnosis::replicate_scatter(table),
         model: ModelOut {
             effects: model.effects.clone(),
             rmse_mpa: rmse0,
@@ -462,7 +456,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
         },
         candidates: cands,
         verdict,
-        trends: crate::diagnose::trend_outs(&trends),
+        trends: rockjoint_run::diagnosis::trend_outs(&trends),
         quantities: vec![],
         column_terms: vec![],
         columns_skipped: vec![],

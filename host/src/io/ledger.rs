@@ -7,7 +7,7 @@
 //! compare never truncates the history.
 
 use crate::io::output::write_atomic;
-use crate::UsageError;
+use crate::InputError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -42,19 +42,19 @@ pub fn default_path(measurements: &Path) -> PathBuf {
 }
 
 /// Reads a ledger (an absent file is an empty ledger).
-pub fn read(path: &Path) -> Result<Vec<Entry>, UsageError> {
+pub fn read(path: &Path) -> Result<Vec<Entry>, InputError> {
     if !path.exists() {
         return Ok(Vec::new());
     }
     let file = path.display();
     let mut reader = csv::Reader::from_path(path)
-        .map_err(|e| UsageError(format!("{file}: cannot read the ledger: {e}")))?;
+        .map_err(|e| InputError(format!("{file}: cannot read the ledger: {e}")))?;
     reader
         .deserialize()
         .map(|r| {
             r.map_err(|e: csv::Error| {
                 let line = e.position().map(|p| p.line()).unwrap_or(0);
-                UsageError(format!("{file}:{line}: not a ledger line: {e}"))
+                InputError(format!("{file}:{line}: not a ledger line: {e}"))
             })
         })
         .collect()

@@ -1,11 +1,8 @@
-//! Input and output: configuration, result directories, writers, caches.
+//! Input and output of the commands: result directories, SVG plots, sweep plans, the
+//! ledger file. (Configurations, tables, checkpoints and saved ROMs are read and written
+//! by the run library.)
 
-pub mod checkpoint;
-pub mod config;
 pub mod ledger;
-pub mod measurements;
 pub mod output;
-pub mod packing_cache;
 pub mod plan;
 pub mod plot;
-pub mod rom_file;

@@ -27,8 +27,8 @@
 //! DEM micro-effects to switch on (`bond_fatigue`, `joint_dilation`; their parameters come
 //! from the `config` file's `[effects.NAME]`).
 
-use crate::shear::parse_resolution;
-use crate::UsageError;
+use crate::args::parse_resolution;
+use crate::InputError;
 use std::path::{Path, PathBuf};
 
 #[derive(serde::Deserialize, Debug, Default, Clone)]
@@ -102,21 +102,21 @@ pub struct Plan {
     pub hash: u64,
 }
 
-fn bad(path: &Path, msg: String) -> UsageError {
-    UsageError(format!("{}: {msg}", path.display()))
+fn bad(path: &Path, msg: String) -> InputError {
+    InputError(format!("{}: {msg}", path.display()))
 }
 
 impl Plan {
     /// Reads and checks a plan file.
-    pub fn read(path: &Path) -> Result<Plan, UsageError> {
+    pub fn read(path: &Path) -> Result<Plan, InputError> {
         let text =
             std::fs::read_to_string(path).map_err(|e| bad(path, format!("cannot read: {e}")))?;
         Plan::parse(path, &text)
     }
 
     /// Parses and checks plan text; `path` is for messages and relative `config` paths.
-    pub fn parse(path: &Path, text: &str) -> Result<Plan, UsageError> {
-        let file: PlanFile = crate::io::config::parse_as(text).map_err(|e| bad(path, e))?;
+    pub fn parse(path: &Path, text: &str) -> Result<Plan, InputError> {
+        let file: PlanFile = rockjoint_run::config::parse_as(text).map_err(|e| bad(path, e))?;
         let d = &file.defaults;
         let mut raw: Vec<RunEntry> = Vec::new();
         if let Some(g) = &file.grid {
@@ -220,7 +220,7 @@ impl Plan {
             effects.sort();
             effects.dedup();
             let mut probe = rockjoint_core::params::RunParams::default();
-            crate::shear::apply_effects(&mut probe, &effects)
+            crate::args::apply_effects(&mut probe, &effects)
                 .map_err(|e| at("effects", e.0.trim_start_matches("--effects: ").into()))?;
             let max_disp_mm = d.max_disp_mm.unwrap_or(10.0);
             if !(max_disp_mm.is_finite() && max_disp_mm > 0.0 && max_disp_mm <= 50.0) {
@@ -251,7 +251,7 @@ impl Plan {
         Ok(Plan {
             conditions,
             config,
-            hash: crate::io::measurements::fnv1a(text.as_bytes()),
+            hash: rockjoint_run::measurements::fnv1a(text.as_bytes()),
         })
     }
 }
@@ -260,7 +260,7 @@ impl Plan {
 mod tests {
     use super::*;
 
-    fn parse(text: &str) -> Result<Plan, UsageError> {
+    fn parse(text: &str) -> Result<Plan, InputError> {
         Plan::parse(Path::new("plan.toml"), text)
     }
 

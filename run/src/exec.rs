@@ -16,7 +16,7 @@ const MIN_PARALLEL: usize = 1024;
 
 impl Rayon {
     /// A pool of `threads` workers (0 = all cores).
-    pub fn new(threads: usize) -> anyhow::Result<Self> {
+    pub fn new(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;

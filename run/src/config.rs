@@ -12,15 +12,15 @@
 //! Unknown keys are errors (with line and column), so a typo never silently falls back
 //! to a default.
 
-use crate::UsageError;
+use crate::error::InputError;
 use rockjoint_core::params::RunParams;
 use std::path::Path;
 
 /// Reads a TOML configuration file.
-pub fn load(path: &Path) -> Result<RunParams, UsageError> {
+pub fn load(path: &Path) -> Result<RunParams, InputError> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| UsageError(format!("{}: cannot read: {e}", path.display())))?;
-    parse(&text).map_err(|e| UsageError(format!("{}: {e}", path.display())))
+        .map_err(|e| InputError(format!("{}: cannot read: {e}", path.display())))?;
+    parse(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))
 }
 
 /// Whether the configuration file sets `[table] key` itself (rather than leaving it to the
@@ -101,7 +101,7 @@ mod tests {
 
     #[test]
     fn the_bundled_paper_parameters_restore_table_4() {
-        let p = parse(include_str!("../../../data/paper-parameters.toml")).unwrap();
+        let p = parse(include_str!("../../data/paper-parameters.toml")).unwrap();
         assert_eq!(p.material.joint_friction, 0.3, "Table 4");
         assert_eq!(p.material.joint_plane_window, 0.0);
         let mut calibrated = RunParams::default();
@@ -112,7 +112,7 @@ mod tests {
 
     #[test]
     fn the_bundled_medium_quasistatic_set_scales_table_3_strengths() {
-        let p = parse(include_str!("../../../data/medium-quasistatic.toml")).unwrap();
+        let p = parse(include_str!("../../data/medium-quasistatic.toml")).unwrap();
         let d = RunParams::default();
         let m = &p.material;
         assert_eq!(

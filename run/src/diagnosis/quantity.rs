@@ -13,9 +13,9 @@
 //! floor is tested on its own relative residuals.
 
 use super::columns::TableColumn;
-use crate::io::measurements::Table;
-use crate::model_choice::{trends_of, CovariateTrend};
-use crate::UsageError;
+use crate::error::InputError;
+use crate::measurements::Table;
+use crate::rom_model::{trends_of, CovariateTrend};
 use rockjoint_core::diagnose::column_term::ColumnTerm;
 use rockjoint_core::diagnose::noise::{self, FloorTest, Scatter, Source};
 use rockjoint_core::diagnose::select::{
@@ -76,8 +76,8 @@ pub struct Noise<'a> {
     pub table: &'a Table,
 }
 
-fn err(table: &Table) -> impl Fn(RomError) -> UsageError + '_ {
-    move |e| UsageError(format!("{}: {e}", table.path.display()))
+fn err(table: &Table) -> impl Fn(RomError) -> InputError + '_ {
+    move |e| InputError(format!("{}: {e}", table.path.display()))
 }
 
 /// Relative residuals `(y - f) / y` of quantity `q` (rows with `y > 0`).
@@ -123,7 +123,7 @@ pub fn judge(
     noise: &Noise,
     added: Option<usize>,
     joint: Option<&Diagnosis>,
-) -> Result<Judged, UsageError> {
+) -> Result<Judged, InputError> {
     let table = noise.table;
     let has_residual = data.iter().any(|o| o.residual_mpa.is_some());
     let scope = scope_of(q, has_residual);
@@ -239,7 +239,7 @@ pub fn judge(
             }
         })
         .collect();
-    let reads = |c: &str| crate::model_choice::reads(spec, c);
+    let reads = |c: &str| crate::rom_model::reads(spec, c);
     let trends = trends_of(&residuals, reads, table);
     let core_trends: Vec<_> = trends.iter().map(|t| t.trend).collect();
     let best = |it: &mut dyn Iterator<Item = (usize, f64, f64)>| {
@@ -298,7 +298,7 @@ fn scatter_of(
     model: &Evaluated,
     effects: &[EffectTried],
     columns: &[ColumnTried],
-) -> Result<Scatter, UsageError> {
+) -> Result<Scatter, InputError> {
     if let Some(s) = noise.given {
         return Ok(Scatter {
             relative_sd: s,
@@ -361,7 +361,7 @@ fn scatter_of(
         ),
     };
     noise::robust_scatter(&mut r, free).ok_or_else(|| {
-        UsageError(format!(
+        InputError(format!(
             "{}: too few {} strengths to estimate their scatter",
             table.path.display(),
             q.as_str()
@@ -378,7 +378,7 @@ pub fn judge_all(
     data: &[Observation],
     noise: &Noise,
     joint: &Diagnosis,
-) -> Result<Vec<Judged>, UsageError> {
+) -> Result<Vec<Judged>, InputError> {
     let peak = judge(Quantity::Peak, spec, start, data, noise, None, Some(joint))?;
     let mut out = vec![];
     let residual_points = data.iter().filter(|o| o.residual_mpa.is_some()).count();

@@ -9,7 +9,7 @@
 //! kept). A level column each of whose levels sits at a single test condition only labels
 //! conditions (the paper table's `mode`): it is skipped, and the report says so.
 
-use crate::io::measurements::Table;
+use crate::measurements::Table;
 use rockjoint_core::diagnose::column_term::{ColumnForm, MAX_LEVELS};
 use std::collections::BTreeMap;
 
@@ -180,7 +180,7 @@ fn follows_a_read_column(
         .into_iter()
         .filter(|c| reads(c))
         .find(|&column| {
-            let value = |r: &crate::io::measurements::Row| {
+            let value = |r: &crate::measurements::Row| {
                 let c = r.observation.condition;
                 match column {
                     "angle_deg" => c.angle_deg,

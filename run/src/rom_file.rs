@@ -2,7 +2,7 @@
 //! came from. Versioned: a file of another format version, a corrupt file, an unknown
 //! effect or a missing or out-of-bounds parameter is refused with a message saying which.
 
-use crate::UsageError;
+use crate::error::InputError;
 use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::{ModelSpec, Params};
 use serde::{Deserialize, Serialize};
@@ -79,15 +79,15 @@ impl Rom {
 pub fn spec_from_names<'a>(
     names: impl IntoIterator<Item = &'a str>,
     what: &str,
-) -> Result<ModelSpec, UsageError> {
+) -> Result<ModelSpec, InputError> {
     let mut spec = ModelSpec::BASELINE;
     for name in names {
         spec = match spec.with_name(name) {
             Some(Ok(s)) => s,
-            Some(Err(e)) => return Err(UsageError(format!("{what}: {e}"))),
+            Some(Err(e)) => return Err(InputError(format!("{what}: {e}"))),
             None => {
                 let known: Vec<&str> = CATALOGUE.iter().map(|e| e.name()).collect();
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "{what}: unknown effect `{name}` (known: {}; `rockjoint effects` explains them)",
                     known.join(", ")
                 )));
@@ -96,7 +96,7 @@ pub fn spec_from_names<'a>(
     }
     for i in spec.effects() {
         if !spec.admits(i) {
-            return Err(UsageError(format!(
+            return Err(InputError(format!(
                 "{what}: `{}` needs {} in the model too",
                 CATALOGUE[i].name(),
                 CATALOGUE[i].requires().join(", ")
@@ -123,15 +123,15 @@ impl SavedRom {
     }
 
     /// Checks the file's version and contents and builds the model.
-    pub fn to_rom(&self, file: &str) -> Result<Rom, UsageError> {
+    pub fn to_rom(&self, file: &str) -> Result<Rom, InputError> {
         if self.format != FORMAT {
-            return Err(UsageError(format!(
+            return Err(InputError(format!(
                 "{file}: not a rockjoint ROM (format `{}`, expected `{FORMAT}`)",
                 self.format
             )));
         }
         if self.version != VERSION {
-            return Err(UsageError(format!(
+            return Err(InputError(format!(
                 "{file}: ROM format version {} but this rockjoint reads version {VERSION}; refit it with `rockjoint fit`",
                 self.version
             )));
@@ -145,10 +145,10 @@ impl SavedRom {
                 .iter()
                 .find(|p| p.owner == owner && p.name == s.name)
                 .ok_or_else(|| {
-                    UsageError(format!("{file}: parameter `{owner}.{}` is missing", s.name))
+                    InputError(format!("{file}: parameter `{owner}.{}` is missing", s.name))
                 })?;
             if !(saved.value.is_finite() && s.lower <= saved.value && saved.value <= s.upper) {
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "{file}: parameter `{owner}.{}` = {} is outside [{}, {}]",
                     s.name, saved.value, s.lower, s.upper
                 )));
@@ -156,25 +156,25 @@ impl SavedRom {
             values.push(saved.value);
         }
         if self.params.len() != values.len() {
-            return Err(UsageError(format!(
+            return Err(InputError(format!(
                 "{file}: {} parameters saved, the model has {}",
                 self.params.len(),
                 values.len()
             )));
         }
         let params =
-            Params::from_slice(&spec, &values).map_err(|e| UsageError(format!("{file}: {e}")))?;
+            Params::from_slice(&spec, &values).map_err(|e| InputError(format!("{file}: {e}")))?;
         Ok(Rom { spec, params })
     }
 }
 
 /// Reads a ROM file.
-pub fn load(path: &Path) -> Result<(Rom, SavedRom), UsageError> {
+pub fn load(path: &Path) -> Result<(Rom, SavedRom), InputError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| UsageError(format!("{file}: cannot read: {e}")))?;
+        .map_err(|e| InputError(format!("{file}: cannot read: {e}")))?;
     let saved: SavedRom = serde_json::from_str(&text)
-        .map_err(|e| UsageError(format!("{file}: not a valid ROM file: {e}")))?;
+        .map_err(|e| InputError(format!("{file}: not a valid ROM file: {e}")))?;
     Ok((saved.to_rom(&file)?, saved))
 }
 

@@ -1,4 +1,4 @@
-//! Strength tables (DESIGN.md section 5): measurements, or DEM sweep results.
+//! Strength tables (docs/measurements.md): measurements, or DEM sweep results.
 //!
 //! CSV with a header; lines starting with `#` are comments. Required columns:
 //! `test_id, angle_deg, normal_stress_mpa, amplitude, cycles, peak_mpa`; `residual_mpa` is
@@ -6,12 +6,12 @@
 //! covariate: numeric when every non-empty cell is a number, otherwise as text (reported,
 //! not trended). Errors name the file, line and column.
 
-use crate::UsageError;
+use crate::error::InputError;
 use rockjoint_core::rom::{Condition, Observation};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-/// Required columns, in the order of DESIGN.md section 5.
+/// Required columns, in the order of docs/measurements.md.
 pub const REQUIRED: [&str; 6] = [
     "test_id",
     "angle_deg",
@@ -66,14 +66,14 @@ impl Table {
     }
 
     /// Reads and checks a table.
-    pub fn read(path: &Path) -> Result<Table, UsageError> {
+    pub fn read(path: &Path) -> Result<Table, InputError> {
         let bytes = std::fs::read(path)
-            .map_err(|e| UsageError(format!("{}: cannot read: {e}", path.display())))?;
+            .map_err(|e| InputError(format!("{}: cannot read: {e}", path.display())))?;
         Self::parse(path, &bytes)
     }
 
     /// Parses a table from bytes; `path` names it in errors.
-    pub fn parse(path: &Path, bytes: &[u8]) -> Result<Table, UsageError> {
+    pub fn parse(path: &Path, bytes: &[u8]) -> Result<Table, InputError> {
         let file = path.display().to_string();
         // Line numbers from byte offsets: the csv reader does not count comment lines.
         let newlines: Vec<usize> = bytes
@@ -99,14 +99,14 @@ impl Table {
             .trim(csv::Trim::All)
             .flexible(false)
             .from_reader(bytes);
-        let header_err = |e: csv::Error| UsageError(format!("{file}: header: {e}"));
+        let header_err = |e: csv::Error| InputError(format!("{file}: header: {e}"));
         let headers = reader.headers().map_err(header_err)?.clone();
         let header_line = line_of(headers.position());
         let names: Vec<String> = headers.iter().map(|h| h.to_string()).collect();
         let mut seen = HashSet::new();
         for n in &names {
             if !seen.insert(n.as_str()) {
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "{file}:{header_line}: column `{n}` appears twice in the header"
                 )));
             }
@@ -115,7 +115,7 @@ impl Table {
         let mut required = [0usize; 6];
         for (slot, name) in required.iter_mut().zip(REQUIRED) {
             *slot = col(name).ok_or_else(|| {
-                UsageError(format!(
+                InputError(format!(
                     "{file}:{header_line}: missing column `{name}` (required: {})",
                     REQUIRED.join(", ")
                 ))
@@ -132,20 +132,20 @@ impl Table {
         for record in reader.records() {
             let record = record.map_err(|e| {
                 let line = line_of(e.position());
-                UsageError(format!("{file}:{line}: {e}"))
+                InputError(format!("{file}:{line}: {e}"))
             })?;
             let line = line_of(record.position());
             let cell = |i: usize| record.get(i).unwrap_or("");
-            let number = |i: usize| -> Result<f64, UsageError> {
+            let number = |i: usize| -> Result<f64, InputError> {
                 let text = cell(i);
                 let v: f64 = text.parse().map_err(|_| {
-                    UsageError(format!(
+                    InputError(format!(
                         "{file}:{line}: column `{}`: `{text}` is not a number",
                         names[i]
                     ))
                 })?;
                 if !v.is_finite() {
-                    return Err(UsageError(format!(
+                    return Err(InputError(format!(
                         "{file}:{line}: column `{}`: `{text}` is not a finite number",
                         names[i]
                     )));
@@ -154,12 +154,12 @@ impl Table {
             };
             let test_id = cell(required[0]).to_string();
             if test_id.is_empty() {
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "{file}:{line}: column `test_id` is empty"
                 )));
             }
             if !ids.insert(test_id.clone()) {
-                return Err(UsageError(format!(
+                return Err(InputError(format!(
                     "{file}:{line}: column `test_id`: `{test_id}` appears twice"
                 )));
             }
@@ -178,7 +178,7 @@ impl Table {
                 residual_mpa,
             };
             observation.validate().map_err(|e| {
-                UsageError(format!("{file}:{line}: column `{}`: {}", e.field, e.reason))
+                InputError(format!("{file}:{line}: column `{}`: {}", e.field, e.reason))
             })?;
             for (cells, &i) in extra_cells.iter_mut().zip(&extra) {
                 cells.push(cell(i).to_string());
@@ -190,7 +190,7 @@ impl Table {
             });
         }
         if rows.is_empty() {
-            return Err(UsageError(format!("{file}: the table has no rows")));
+            return Err(InputError(format!("{file}: the table has no rows")));
         }
         let mut covariates = Vec::new();
         let mut text_columns = Vec::new();
@@ -232,7 +232,7 @@ impl Table {
 mod tests {
     use super::*;
 
-    fn parse(text: &str) -> Result<Table, UsageError> {
+    fn parse(text: &str) -> Result<Table, InputError> {
         Table::parse(Path::new("lab.csv"), text.as_bytes())
     }
 

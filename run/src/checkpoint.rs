@@ -15,16 +15,14 @@
 //! search rewrites them before reading: the cell grid and the merge scratch. The joint profile is
 //! rebuilt from the parameters (it is a pure function of them).
 
-use crate::cyclic::CyclicRun;
-use crate::io::output::write_atomic;
-use crate::shear::DirectRun;
-use crate::sim::Specimen;
+use crate::error::CheckpointError;
+use crate::files::write_atomic;
+use crate::shear_test::ShearTest;
+use crate::specimen::Specimen;
 use crate::store::VecStore;
-use anyhow::{bail, Context};
 use rockjoint_core::contact::{Contact, ContactForce};
 use rockjoint_core::geometry::JointProfile;
 use rockjoint_core::params::RunParams;
-use rockjoint_core::protocol::cyclic::CyclicSpec;
 use rockjoint_core::specimen::assembly::{grid_cells, AssemblyReport};
 use rockjoint_core::specimen::packing::PackingReport;
 use rockjoint_core::state_hash::StateHasher;
@@ -39,34 +37,12 @@ const MAGIC: &[u8; 8] = b"RJCKPT01";
 pub const FORMAT_VERSION: u32 = 8;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 
-/// The test a checkpoint holds.
-#[derive(serde::Serialize, serde::Deserialize, Clone, Debug)]
-pub enum SavedTest {
-    Direct(DirectRun),
-    Cyclic {
-        spec: CyclicSpec,
-        /// Where the direct peak came from (`direct run` or `--peak-mpa`).
-        peak_source: String,
-        run: CyclicRun,
-    },
-}
-
-impl SavedTest {
-    /// `direct` or `cyclic`: which subcommand resumes it.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            SavedTest::Direct(_) => "direct",
-            SavedTest::Cyclic { .. } => "cyclic",
-        }
-    }
-}
-
 /// Everything a resumed run needs.
 #[derive(serde::Serialize, serde::Deserialize)]
 pub struct Checkpoint {
     pub params: RunParams,
     pub resolution: String,
-    pub test: SavedTest,
+    pub test: ShearTest,
     pub constants: Constants,
     pub state: WorldState,
     pub particles: Vec<Particle>,
@@ -93,7 +69,7 @@ impl Checkpoint {
         spec: &mut Specimen,
         params: &RunParams,
         resolution: &str,
-        test: SavedTest,
+        test: ShearTest,
     ) -> Checkpoint {
         let state = spec.world.state;
         let state_hash = spec.world.state_hash();
@@ -118,8 +94,8 @@ impl Checkpoint {
     }
 
     /// The file bytes.
-    pub fn encode(&self) -> anyhow::Result<Vec<u8>> {
-        let payload = postcard::to_allocvec(self).context("encoding the checkpoint")?;
+    pub fn encode(&self) -> Result<Vec<u8>, CheckpointError> {
+        let payload = postcard::to_allocvec(self).map_err(CheckpointError::Encode)?;
         let mut out = Vec::with_capacity(HEADER_BYTES + payload.len() + 8);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -131,9 +107,9 @@ impl Checkpoint {
     }
 
     /// Parses file bytes; every refusal says why.
-    pub fn decode(bytes: &[u8]) -> anyhow::Result<Checkpoint> {
+    pub fn decode(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
         if bytes.len() < HEADER_BYTES + 8 || &bytes[..8] != MAGIC {
-            bail!("not a rockjoint checkpoint (no RJCKPT01 header)");
+            return Err(CheckpointError::NotACheckpoint);
         }
         let word = |at: usize, n: usize| -> u64 {
             let mut b = [0u8; 8];
@@ -142,29 +118,32 @@ impl Checkpoint {
         };
         let version = word(8, 4) as u32;
         if version != FORMAT_VERSION {
-            bail!("checkpoint format version {version}; this build reads version {FORMAT_VERSION}");
+            return Err(CheckpointError::Version {
+                found: version,
+                reads: FORMAT_VERSION,
+            });
         }
         let len = word(12, 8);
         let expected = (HEADER_BYTES as u64)
             .checked_add(len)
             .and_then(|x| x.checked_add(8));
         if expected != Some(bytes.len() as u64) {
-            bail!(
-                "truncated or padded: the header announces {len} payload bytes, the file has {}",
-                bytes.len()
-            );
+            return Err(CheckpointError::Length {
+                announced: len,
+                actual: bytes.len(),
+            });
         }
         let body_end = bytes.len() - 8;
         if checksum(&bytes[..body_end]) != word(body_end, 8) {
-            bail!("corrupt: checksum mismatch");
+            return Err(CheckpointError::Checksum);
         }
         let ck: Checkpoint = postcard::from_bytes(&bytes[HEADER_BYTES..body_end])
-            .context("corrupt: the payload does not decode")?;
+            .map_err(CheckpointError::Payload)?;
         ck.check_counts()?;
         Ok(ck)
     }
 
-    fn check_counts(&self) -> anyhow::Result<()> {
+    fn check_counts(&self) -> Result<(), CheckpointError> {
         let n = self.particles.len();
         let ok = n == self.state.particles as usize
             && self.contacts.len() == self.state.contacts as usize
@@ -181,29 +160,29 @@ impl Checkpoint {
                 .iter()
                 .all(|c| c.a < c.b && (c.b as usize) < n);
         if !ok {
-            bail!("corrupt: particle, contact and adjacency counts disagree");
+            return Err(CheckpointError::Counts);
         }
-        self.params
-            .validate()
-            .map_err(|e| anyhow::anyhow!("corrupt: saved parameters invalid ({e})"))?;
-        if let SavedTest::Cyclic { spec, .. } = &self.test {
-            spec.validate()
-                .map_err(|e| anyhow::anyhow!("corrupt: saved cyclic spec invalid ({e})"))?;
+        self.params.validate().map_err(CheckpointError::Params)?;
+        if let ShearTest::Cyclic { spec, .. } = &self.test {
+            spec.validate().map_err(CheckpointError::CyclicSpec)?;
         }
         Ok(())
     }
 
     /// Rebuilds the specimen; checks that it hashes to the saved state.
-    pub fn restore(&self) -> anyhow::Result<Specimen> {
+    pub fn restore(&self) -> Result<Specimen, CheckpointError> {
         let p = &self.params;
         let n = self.particles.len();
         let capacity = rockjoint_core::specimen::packing::particle_count(p) + 1;
         if n > capacity {
-            bail!("corrupt: {n} particles, more than the specimen's {capacity}");
+            return Err(CheckpointError::TooManyParticles {
+                particles: n,
+                capacity,
+            });
         }
         let mut store = VecStore::new(capacity, grid_cells(p));
         if self.contacts.len() > store.contact_capacity() {
-            bail!("corrupt: more contacts than a specimen of this size can hold");
+            return Err(CheckpointError::TooManyContacts);
         }
         {
             let s = store.slices();
@@ -217,16 +196,16 @@ impl Checkpoint {
         let mut world = World::new(store, self.constants);
         world.state = self.state;
         world.profile = if p.specimen.has_smooth_joint() {
-            Some(JointProfile::new(&p.specimen)?)
+            Some(JointProfile::new(&p.specimen).map_err(CheckpointError::Profile)?)
         } else {
             None
         };
         let hash = world.state_hash();
         if hash != self.state_hash {
-            bail!(
-                "corrupt: the restored state hashes to {hash:016x}, saved as {:016x}",
-                self.state_hash
-            );
+            return Err(CheckpointError::StateHash {
+                restored: hash,
+                saved: self.state_hash,
+            });
         }
         Ok(Specimen {
             world,
@@ -234,19 +213,27 @@ impl Checkpoint {
             assembly: self.assembly,
             cached: self.packing_cached,
             store_bytes,
+            warnings: vec![],
         })
     }
 
     /// Writes the checkpoint atomically.
-    pub fn save(&self, path: &Path) -> anyhow::Result<()> {
-        write_atomic(path, &self.encode()?)
-            .with_context(|| format!("writing checkpoint {}", path.display()))
+    pub fn save(&self, path: &Path) -> Result<(), CheckpointError> {
+        write_atomic(path, &self.encode()?).map_err(|error| CheckpointError::Write {
+            path: path.to_path_buf(),
+            error,
+        })
     }
 
     /// Reads a checkpoint file.
-    pub fn load(path: &Path) -> anyhow::Result<Checkpoint> {
-        let bytes = std::fs::read(path)
-            .with_context(|| format!("reading checkpoint {}", path.display()))?;
-        Checkpoint::decode(&bytes).with_context(|| format!("checkpoint {}", path.display()))
+    pub fn load(path: &Path) -> Result<Checkpoint, CheckpointError> {
+        let bytes = std::fs::read(path).map_err(|error| CheckpointError::Read {
+            path: path.to_path_buf(),
+            error,
+        })?;
+        Checkpoint::decode(&bytes).map_err(|reason| CheckpointError::File {
+            path: path.to_path_buf(),
+            reason: Box::new(reason),
+        })
     }
 }

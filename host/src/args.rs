@@ -1,0 +1,217 @@
+//! The options the commands share: the specimen's (`--angle`, `--resolution`, `--config`,
+//! `--effects`, ...) and a single run's (`--out`, `--max-disp-mm`, `--checkpoint-every`),
+//! checked here into the run library's [`RunParams`].
+
+use crate::InputError;
+use clap::Args;
+use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_run::packing_cache::PackingCache;
+use std::path::PathBuf;
+
+/// Options shared by the commands that build a specimen.
+#[derive(Args, Debug, Clone)]
+pub struct SpecimenArgs {
+    /// Primary asperity angle i_w in degrees, 0 <= a < 75 (0 = planar joint).
+    #[arg(long, allow_negative_numbers = true)]
+    pub angle: Option<f64>,
+    /// Constant normal stress in MPa (> 0).
+    #[arg(long = "normal-stress", allow_negative_numbers = true)]
+    pub normal_stress: Option<f64>,
+    /// coarse (~1/16 of the paper's 20,316 particles), medium (~1/4), paper, or a radius factor.
+    #[arg(long)]
+    pub resolution: Option<String>,
+    /// Seed of the packing and of the bond-strength scatter.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// TOML file with any parameter of docs/design.md (defaults: paper Tables 3-4).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Where generated packings are cached (default: ~/.cache/rockjoint).
+    #[arg(long = "cache-dir")]
+    pub cache_dir: Option<PathBuf>,
+    /// Do not read or write the packing cache.
+    #[arg(long = "no-cache")]
+    pub no_cache: bool,
+    /// DEM micro-effects to switch on, comma separated: bond_fatigue, joint_dilation
+    /// (parameters in the config's [effects.NAME]).
+    #[arg(long, value_delimiter = ',')]
+    pub effects: Option<Vec<String>>,
+}
+
+/// The DEM micro-effects `--effects` can switch on.
+pub const DEM_EFFECTS: [&str; 2] = ["bond_fatigue", "joint_dilation"];
+
+/// Switches on the named DEM micro-effects.
+pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), InputError> {
+    for name in names {
+        match name.trim() {
+            "bond_fatigue" => p.effects.bond_fatigue.enabled = true,
+            "joint_dilation" => p.effects.joint_dilation.enabled = true,
+            "strength_scatter" => {
+                return Err(InputError(
+                    "--effects: strength_scatter is on by default (normal, Table 3); choose \
+                     its distribution in the config: [effects.strength_scatter] \
+                     distribution = \"normal\" | \"uniform\" | \"none\""
+                        .into(),
+                ))
+            }
+            n => {
+                return Err(InputError(format!(
+                    "--effects: unknown DEM effect `{n}` (available: {})",
+                    DEM_EFFECTS.join(", ")
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Options shared by the commands that run one test into a directory.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Shear displacement at which the test stops, in mm (default 10).
+    #[arg(long = "max-disp-mm", allow_negative_numbers = true)]
+    pub max_disp_mm: Option<f64>,
+    /// Output directory (must be new or empty unless --force).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace the results in an existing non-empty --out directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Save the whole state to `checkpoint-latest.rjck` in --out every this many steps
+    /// (at the first curve row past each multiple), to resume an interrupted run with
+    /// --resume.
+    #[arg(long = "checkpoint-every")]
+    pub checkpoint_every: Option<u64>,
+}
+
+/// Name of the periodic checkpoint (`--checkpoint-every`), replaced at each save.
+pub const LATEST_CHECKPOINT_FILE: &str = "checkpoint-latest.rjck";
+
+impl RunArgs {
+    /// `--checkpoint-every`, checked.
+    pub fn checkpoint_every(&self) -> Result<Option<u64>, InputError> {
+        match self.checkpoint_every {
+            Some(0) => Err(InputError(
+                "--checkpoint-every: must be at least 1 step".into(),
+            )),
+            n => Ok(n),
+        }
+    }
+}
+
+/// Refuses, with `--resume`, the options whose values come from the checkpoint.
+pub fn refuse_with_resume(given: &[(bool, &str)], allowed: &str) -> Result<(), InputError> {
+    match given.iter().find(|(g, _)| *g) {
+        Some((_, flag)) => Err(InputError(format!(
+            "{flag}: not allowed with --resume (the test's parameters come from the \
+             checkpoint; only {allowed} apply)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+impl SpecimenArgs {
+    /// The specimen options given (for [`refuse_with_resume`]; not --threads).
+    pub fn given(&self) -> Vec<(bool, &'static str)> {
+        vec![
+            (self.angle.is_some(), "--angle"),
+            (self.normal_stress.is_some(), "--normal-stress"),
+            (self.resolution.is_some(), "--resolution"),
+            (self.seed.is_some(), "--seed"),
+            (self.config.is_some(), "--config"),
+            (self.effects.is_some(), "--effects"),
+        ]
+    }
+}
+
+/// Parses `--resolution`.
+pub fn parse_resolution(s: &str) -> Result<(f64, String), InputError> {
+    let named = match s {
+        "coarse" => Some(Resolution::Coarse),
+        "medium" => Some(Resolution::Medium),
+        "paper" => Some(Resolution::Paper),
+        _ => None,
+    };
+    if let Some(r) = named {
+        return Ok((r.radius_factor(), r.name().to_string()));
+    }
+    match s.parse::<f64>() {
+        Ok(f) if f.is_finite() && (0.5..=20.0).contains(&f) => Ok((f, format!("factor {f}"))),
+        _ => Err(InputError(format!(
+            "--resolution: expected coarse, medium, paper or a radius factor in [0.5, 20], got `{s}`"
+        ))),
+    }
+}
+
+impl SpecimenArgs {
+    /// The run parameters: defaults, then `--config`, then the flags.
+    pub fn params(&self) -> Result<(RunParams, String), InputError> {
+        let mut p = match &self.config {
+            Some(path) => rockjoint_run::config::load(path)?,
+            None => RunParams::default(),
+        };
+        let mut resolution = "medium".to_string();
+        if let Some(a) = self.angle {
+            if !(a.is_finite() && (0.0..75.0).contains(&a)) {
+                return Err(InputError(format!(
+                    "--angle: must be in [0, 75) degrees, got {a}"
+                )));
+            }
+            p.specimen.angle_deg = a;
+        }
+        if let Some(s) = self.normal_stress {
+            if !(s.is_finite() && s > 0.0 && s <= 100.0) {
+                return Err(InputError(format!(
+                    "--normal-stress: must be in (0, 100] MPa, got {s}"
+                )));
+            }
+            p.loading.normal_stress_pa = s * 1e6;
+        }
+        if let Some(r) = &self.resolution {
+            let (f, name) = parse_resolution(r)?;
+            p.specimen.radius_factor = f;
+            resolution = name;
+        } else if self.config.is_some() {
+            resolution = format!("factor {}", p.specimen.radius_factor);
+        }
+        if let Some(seed) = self.seed {
+            p.specimen.seed = seed;
+        }
+        if self.threads == Some(0) {
+            return Err(InputError("--threads: must be at least 1".into()));
+        }
+        if let Some(names) = &self.effects {
+            apply_effects(&mut p, names)?;
+        }
+        Ok((p, resolution))
+    }
+
+    pub fn cache(&self) -> Option<PackingCache> {
+        if self.no_cache {
+            None
+        } else {
+            Some(PackingCache::new(
+                self.cache_dir
+                    .clone()
+                    .unwrap_or_else(PackingCache::default_dir),
+            ))
+        }
+    }
+}
+
+/// Applies `--max-disp-mm`.
+pub fn set_max_disp(p: &mut RunParams, max_disp_mm: Option<f64>) -> Result<(), InputError> {
+    if let Some(d) = max_disp_mm {
+        if !(d.is_finite() && d > 0.0 && d <= 50.0) {
+            return Err(InputError(format!(
+                "--max-disp-mm: must be in (0, 50] mm, got {d}"
+            )));
+        }
+        p.loading.max_disp_m = d * 1e-3;
+    }
+    Ok(())
+}

@@ -1,0 +1,34 @@
+//! rockjoint's run library: what every front end (the `rockjoint` CLI, the C ABI, tests,
+//! benches) needs to run the core's DEM and to read and write its files. No argument
+//! parsing, no plotting, no progress bars, no printing: warnings are returned to the
+//! caller, errors are values ([`RunError`]).
+//!
+//! Layers, bottom up (each module imports only those above it in this list):
+//! - [`error`]: [`RunError`] and its families ([`InputError`], [`TestFailure`],
+//!   [`CheckpointError`]), the core's [`rockjoint_core::error::Error`] kept as it is;
+//! - [`files`]: atomic writes;
+//! - [`store`], [`exec`]: heap storage and the rayon executor for the core's world;
+//! - [`config`]: TOML configurations into [`rockjoint_core::params::RunParams`];
+//! - [`packing_cache`], [`specimen`]: building a jointed specimen (packing, assembly);
+//! - [`results`]: what a test produced (curve, cracks, strengths), `summary.json` and the
+//!   CSV files;
+//! - [`shear_test`]: a direct or cyclic test driven event by event;
+//! - [`checkpoint`]: a test and its world saved whole, to resume bit for bit;
+//! - [`measurements`], [`rom_file`]: strength tables and saved reduced-order models.
+
+pub mod checkpoint;
+pub mod config;
+pub mod diagnosis;
+pub mod error;
+pub mod exec;
+pub mod files;
+pub mod measurements;
+pub mod packing_cache;
+pub mod results;
+pub mod rom_file;
+pub mod rom_model;
+pub mod shear_test;
+pub mod specimen;
+pub mod store;
+
+pub use error::{CheckpointError, InputError, RunError, TestFailure};

@@ -1,0 +1,66 @@
+//! What a test produced, as the results files hold it: the curve, the cracks, the peak
+//! and residual strength ([`ShearResult`]), the summary of `summary.json`
+//! ([`summary::Summary`]), the CSV files ([`csv`]) and the crack statistics of the
+//! paper's Figs. 11-17 ([`cracks`]).
+
+pub mod cracks;
+pub mod csv;
+pub mod summary;
+
+use crate::error::TestFailure;
+use crate::store::VecStore;
+use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cracks::CrackEvent;
+use rockjoint_core::protocol::direct::CurvePoint;
+use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
+use rockjoint_core::world::World;
+
+/// Everything a direct shear run produced.
+pub struct ShearResult {
+    pub curve: Vec<CurvePoint>,
+    pub cracks: Vec<CrackEvent>,
+    pub consolidation_steps: u64,
+    pub consolidation_converged: bool,
+    pub state_hash: u64,
+    pub steps: u64,
+    pub peak_mpa: f64,
+    pub residual_mpa: f64,
+    /// Why the run stopped early (the curve and cracks up to then are kept).
+    pub error: Option<TestFailure>,
+}
+
+/// (shear displacement in mm, shear stress in MPa) of curve rows.
+pub fn stress_curve<'a>(
+    rows: impl Iterator<Item = &'a CurvePoint>,
+    p: &RunParams,
+) -> Vec<(f64, f64)> {
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    rows.map(|c| (mm(c.shear_disp), stress_pa(c.shear_force, w, t) * 1e-6))
+        .collect()
+}
+
+impl ShearResult {
+    /// A run's result: its records, the peak and residual strength of `tau` (the stress
+    /// curve of the stage that counts), the final state, and why it stopped early, if it did.
+    pub fn new(
+        curve: Vec<CurvePoint>,
+        cracks: Vec<CrackEvent>,
+        (consolidation_steps, consolidation_converged): (u64, bool),
+        tau: &[(f64, f64)],
+        world: &mut World<VecStore>,
+        failure: Option<TestFailure>,
+    ) -> ShearResult {
+        let (peak_mpa, residual_mpa) = peak_and_residual(tau).unwrap_or((f64::NAN, f64::NAN));
+        ShearResult {
+            curve,
+            cracks,
+            consolidation_steps,
+            consolidation_converged,
+            state_hash: world.state_hash(),
+            steps: world.state.step,
+            peak_mpa,
+            residual_mpa,
+            error: failure,
+        }
+    }
+}

@@ -1,0 +1,184 @@
+//! A pre-peak cyclic shear test under CNL (paper section 4.4): the core's [`CyclicShear`]
+//! protocol (consolidation, N cycles between a lower bound and A x the direct peak, then
+//! monotonic shear) and its records.
+
+use super::{at_step, Stop};
+use crate::error::TestFailure;
+use crate::results::{stress_curve, ShearResult};
+use crate::specimen::Specimen;
+use crate::store::VecStore;
+use rockjoint_core::exec::Executor;
+use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cracks::CrackEvent;
+use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicShear, CyclicSpec, Event};
+use rockjoint_core::protocol::direct::CurvePoint;
+use rockjoint_core::protocol::observe::mm;
+use rockjoint_core::world::World;
+
+/// a checkpoint ([`crate::checkpoint`]).
+#[derive(serde::Serialize, serde::Deserialize, Clone, Debug)]
+pub struct CyclicRun {
+    pub protocol: CyclicShear,
+    pub curve: Vec<CurvePoint>,
+    /// Per curve row: `true` in the monotonic stage.
+    pub stages: Vec<bool>,
+    pub cycles: Vec<CycleRecord>,
+    pub cracks: Vec<CrackEvent>,
+    pub consolidation_steps: u64,
+    pub consolidation_converged: bool,
+    /// State hash when cycling ended.
+    pub hash_after_cycling: Option<u64>,
+}
+
+impl CyclicRun {
+    /// A fresh run of `cyclic` on a specimen whose timestep is `dt_s`.
+    pub fn new(
+        p: &RunParams,
+        cyclic: &CyclicSpec,
+        dt_s: f64,
+    ) -> Result<Self, rockjoint_core::error::Error> {
+        Ok(CyclicRun {
+            protocol: CyclicShear::new(p, cyclic, dt_s)?,
+            curve: vec![],
+            stages: vec![],
+            cycles: vec![],
+            cracks: vec![],
+            consolidation_steps: 0,
+            consolidation_converged: false,
+            hash_after_cycling: None,
+        })
+    }
+
+    /// Steps the protocol until cycling ends (when `pause_after_cycling`), the test
+    /// finishes, or the simulation fails. `progress` gets (completed cycles, displacement
+    /// in mm).
+    pub fn drive<E: Executor>(
+        &mut self,
+        world: &mut World<VecStore>,
+        exec: &E,
+        pause_after_cycling: bool,
+        progress: impl FnMut(u32, f64),
+    ) -> Stop {
+        self.drive_until(world, exec, pause_after_cycling, u64::MAX, progress)
+    }
+
+    /// As [`CyclicRun::drive`], and also pauses ([`Stop::Paused`]) at the first event at
+    /// or after step `pause_step`.
+    pub fn drive_until<E: Executor>(
+        &mut self,
+        world: &mut World<VecStore>,
+        exec: &E,
+        pause_after_cycling: bool,
+        pause_step: u64,
+        mut progress: impl FnMut(u32, f64),
+    ) -> Stop {
+        loop {
+            match self.next_event(world, exec) {
+                Err(e) => return Stop::Failed(e),
+                Ok(Event::Point { point, .. }) => {
+                    progress(self.cycles.len() as u32, mm(point.shear_disp))
+                }
+                Ok(Event::Cycle(_)) => {
+                    progress(self.cycles.len() as u32, mm(world.state.frame.offset[0]))
+                }
+                Ok(Event::CyclingDone) if pause_after_cycling => return Stop::CyclingDone,
+                Ok(Event::Finished) => return Stop::Finished,
+                Ok(Event::Consolidated { .. } | Event::CyclingDone) => {}
+            }
+            if world.state.step >= pause_step {
+                return Stop::Paused;
+            }
+        }
+    }
+
+    /// Runs the protocol to its next event and records it (curve row, cycle, cracks, the
+    /// state hash when cycling ends). A failure says at which step.
+    pub fn next_event<E: Executor>(
+        &mut self,
+        world: &mut World<VecStore>,
+        exec: &E,
+    ) -> Result<Event, TestFailure> {
+        let event = at_step(self.protocol.advance(world, exec), world);
+        world.drain_cracks(|e| self.cracks.push(*e));
+        let event = event?;
+        match event {
+            Event::Consolidated { steps, converged } => {
+                self.consolidation_steps = steps;
+                self.consolidation_converged = converged;
+            }
+            Event::Point { point, monotonic } => {
+                self.curve.push(point);
+                self.stages.push(monotonic);
+            }
+            Event::Cycle(record) => self.cycles.push(record),
+            Event::CyclingDone => self.hash_after_cycling = Some(world.state_hash()),
+            Event::Finished => {}
+        }
+        Ok(event)
+    }
+
+    /// The result once driven to the end (or failure): the strength is that of the
+    /// monotonic stage after cycling.
+    pub fn finish(self, world: &mut World<VecStore>, p: &RunParams, stop: Stop) -> CyclicResult {
+        let monotonic = stress_curve(
+            self.curve
+                .iter()
+                .zip(&self.stages)
+                .filter(|(_, &m)| m)
+                .map(|(c, _)| c),
+            p,
+        );
+        let consolidation = (self.consolidation_steps, self.consolidation_converged);
+        CyclicResult {
+            run: ShearResult::new(
+                self.curve,
+                self.cracks,
+                consolidation,
+                &monotonic,
+                world,
+                stop.failure(),
+            ),
+            stages: self.stages,
+            cycles: self.cycles,
+            hash_after_cycling: self.hash_after_cycling,
+        }
+    }
+}
+
+/// Everything a cyclic run produced.
+pub struct CyclicResult {
+    pub run: ShearResult,
+    /// Curve rows with `true` for the monotonic stage.
+    pub stages: Vec<bool>,
+    pub cycles: Vec<CycleRecord>,
+    pub hash_after_cycling: Option<u64>,
+}
+
+impl CyclicResult {
+    /// The cracks formed up to the end of the last cycle (those the paper's Figs. 11-16
+    /// show), without the monotonic stage's.
+    pub fn cracks_after_cycling(&self) -> Vec<CrackEvent> {
+        let end = self.cycles.last().map_or(0, |c| c.step);
+        self.run
+            .cracks
+            .iter()
+            .filter(|e| e.step <= end)
+            .copied()
+            .collect()
+    }
+}
+
+/// Checks the cyclic options (exit code 2 on a bad one).
+
+/// Runs the whole cyclic protocol on a specimen (no checkpoint).
+pub fn run_cyclic<E: Executor>(
+    spec: &mut Specimen,
+    p: &RunParams,
+    cyclic: &CyclicSpec,
+    exec: &E,
+    progress: impl FnMut(u32, f64),
+) -> Result<CyclicResult, rockjoint_core::error::Error> {
+    let mut run = CyclicRun::new(p, cyclic, spec.assembly.timestep_s)?;
+    let stop = run.drive(&mut spec.world, exec, false, progress);
+    Ok(run.finish(&mut spec.world, p, stop))
+}
