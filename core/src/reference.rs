@@ -11,7 +11,8 @@ use crate::error::Error;
 use crate::exec::Serial;
 use crate::params::{Resolution, RunParams};
 use crate::specimen::{assembly, packing};
-use crate::world::{Store, World};
+use crate::store::Store;
+use crate::world::World;
 
 /// Steps after assembly.
 pub const STEPS: u64 = 2000;

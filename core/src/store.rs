@@ -1,12 +1,46 @@
-//! A [`Store`] in fixed-size arrays, for firmware and tests (no allocation).
+//! Caller-provided storage: the [`Store`] trait lends the world its buffers as
+//! [`Slices`] (the core never allocates); [`ArrayStore`] keeps them in fixed-size arrays,
+//! for firmware and tests.
 //!
-//! Capacities are const generics: `P` particles, `C` contacts, `G` grid cells, `K` crack
-//! events between drains. Place large stores in a `static` (firmware) or on the heap (host
+//! `ArrayStore`'s capacities are const generics: `P` particles, `C` contacts, `G` grid
+//! cells, `K` crack events between drains. Place large stores in a `static` (firmware) or on the heap (host
 //! code uses its own `Vec`-backed store).
 
 use crate::contact::{Contact, ContactForce, Model};
-use crate::protocol::cracks::CrackEvent;
-use crate::world::{Particle, Slices, Store};
+use crate::cracks::CrackEvent;
+use crate::particle::Particle;
+
+/// Mutable views of every buffer the world works in.
+pub struct Slices<'a> {
+    pub particles: &'a mut [Particle],
+    pub contacts: &'a mut [Contact],
+    /// Merge target of the neighbour search; same capacity as `contacts`.
+    pub scratch: &'a mut [Contact],
+    /// Per contact, what it exerts this step; same capacity as `contacts`.
+    pub forces: &'a mut [ContactForce],
+    /// Cell grid: `cells + 1` start offsets.
+    pub cell_start: &'a mut [u32],
+    /// Cell grid: particle indices sorted by cell; capacity = particles.
+    pub cell_items: &'a mut [u32],
+    /// Per particle: start of its entries in `adjacency`; capacity = particles + 1.
+    pub adjacency_start: &'a mut [u32],
+    /// Contact index << 1 | (particle is `b`); capacity = 2 x contacts.
+    pub adjacency: &'a mut [u32],
+    /// Crack events not yet taken by the caller.
+    pub cracks: &'a mut [CrackEvent],
+}
+
+/// Caller-provided storage (host: `Vec`s; firmware: static arrays).
+pub trait Store {
+    fn slices(&mut self) -> Slices<'_>;
+}
+
+/// A borrowed store (firmware keeps its arrays in a `static` and lends them).
+impl<S: Store + ?Sized> Store for &mut S {
+    fn slices(&mut self) -> Slices<'_> {
+        (**self).slices()
+    }
+}
 
 /// Storage in arrays.
 pub struct ArrayStore<const P: usize, const C: usize, const G: usize, const K: usize> {

@@ -21,8 +21,8 @@
 //!
 //! Sizing against the worst cases of the determinism contract (docs/design.md): positions
 //! to 0.2 m use 2^53.7 units; a per-step increment of 1e-10 m is 7.2e6 units (relative
-//! resolution 1.4e-7); overlaps of 1e-6 m are 7.2e10 units; forces to 1e6 N use 2^43.9 units. The fine length
-//! unit is for the velocity: a force of 1 N on a disc with `dt^2/m = 1e-11 m/N` changes its
+//! resolution 1.4e-7); overlaps of 1e-6 m are 7.2e10 units; forces to 1e6 N use 2^43.9
+//! units. The fine length unit is for the velocity: a force of 1 N on a disc with `dt^2/m = 1e-11 m/N` changes its
 //! velocity by 7.2e5 units per step, so small out-of-balance forces are resolved. Squared
 //! distances (to 2^108) are formed in `u128`. Stiffness to
 //! 3e10 N/m times displacement increments is formed in `i128` before the shift, so the

@@ -51,7 +51,7 @@
 #define RJ_RULE_NOTHING_SIGNIFICANT 4
 
 /**
- * Resolutions of DESIGN.md (`specimen.radius_factor` of each).
+ * Resolutions of docs/design.md (`specimen.radius_factor` of each).
  */
 #define RJ_RESOLUTION_COARSE 0
 
@@ -513,7 +513,7 @@ enum rj_status rj_resolution_radius_factor(uint32_t resolution, double *factor);
 
 /**
  * Builds a specimen from configuration text (the TOML of `rockjoint --config`: every
- * parameter of DESIGN.md section 3, defaults for the rest) and prepares its direct shear
+ * parameter of docs/design.md, defaults for the rest) and prepares its direct shear
  * test. The packing is generated (no cache). `threads` = 0 uses all cores, at most
  * [`RJ_MAX_THREADS`]; the results do not depend on it. On success `*test` owns a new
  * handle (release it with [`rj_test_free`]); on failure `*test` is left unchanged.

@@ -41,30 +41,26 @@ pub struct SpecimenArgs {
     pub effects: Option<Vec<String>>,
 }
 
-/// The DEM micro-effects `--effects` can switch on.
-pub const DEM_EFFECTS: [&str; 2] = ["bond_fatigue", "joint_dilation"];
-
-/// Switches on the named DEM micro-effects.
+/// Switches on the named DEM micro-effects ([`rockjoint_core::micro_effects::CATALOGUE`]).
 pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), InputError> {
+    use rockjoint_core::micro_effects::{by_name, CATALOGUE};
     for name in names {
-        match name.trim() {
-            "bond_fatigue" => p.effects.bond_fatigue.enabled = true,
-            "joint_dilation" => p.effects.joint_dilation.enabled = true,
-            "strength_scatter" => {
-                return Err(InputError(
-                    "--effects: strength_scatter is on by default (normal, Table 3); choose \
-                     its distribution in the config: [effects.strength_scatter] \
-                     distribution = \"normal\" | \"uniform\" | \"none\""
-                        .into(),
-                ))
-            }
-            n => {
-                return Err(InputError(format!(
-                    "--effects: unknown DEM effect `{n}` (available: {})",
-                    DEM_EFFECTS.join(", ")
-                )))
-            }
-        }
+        let n = name.trim();
+        let Some(effect) = by_name(n) else {
+            // The ones a name switches on (not those always on, chosen in the config).
+            let available: Vec<&str> = CATALOGUE
+                .iter()
+                .filter(|e| e.enable(&mut Default::default()).is_ok())
+                .map(|e| e.name())
+                .collect();
+            return Err(InputError(format!(
+                "--effects: unknown DEM effect `{n}` (available: {})",
+                available.join(", ")
+            )));
+        };
+        effect
+            .enable(&mut p.effects)
+            .map_err(|why| InputError(format!("--effects: {why}")))?;
     }
     Ok(())
 }

@@ -464,7 +464,10 @@ fn the_cli_reference_names_every_command_and_option() {
         .collect();
     assert!(commands.len() >= 10, "commands: {commands:?}");
     for c in &commands {
-        assert!(doc.contains(&format!("`{c}`")), "docs/cli.md does not name `{c}`");
+        assert!(
+            doc.contains(&format!("`{c}`")),
+            "docs/cli.md does not name `{c}`"
+        );
         let text = help(&[c, "--help"]);
         let options: Vec<&str> = text
             .split(|ch: char| ch.is_whitespace() || ch == ',')

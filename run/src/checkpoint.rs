@@ -23,10 +23,12 @@ use crate::store::VecStore;
 use rockjoint_core::contact::{Contact, ContactForce};
 use rockjoint_core::geometry::JointProfile;
 use rockjoint_core::params::RunParams;
+use rockjoint_core::particle::Particle;
 use rockjoint_core::specimen::assembly::{grid_cells, AssemblyReport};
 use rockjoint_core::specimen::packing::PackingReport;
 use rockjoint_core::state_hash::StateHasher;
-use rockjoint_core::world::{Constants, Particle, Store, World, WorldState};
+use rockjoint_core::store::Store;
+use rockjoint_core::world::{Constants, World, WorldState};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"RJCKPT01";
@@ -36,6 +38,8 @@ const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// 7: `material.joint_contact_moment`; 8: the loads of each crack event).
 pub const FORMAT_VERSION: u32 = 8;
 const HEADER_BYTES: usize = 8 + 4 + 8;
+/// Versions count up from 1 by one per format change: a larger value is no version.
+const MAX_FORMAT_VERSION: u32 = 0xFFFF;
 
 /// Everything a resumed run needs.
 #[derive(serde::Serialize, serde::Deserialize)]
@@ -117,6 +121,9 @@ impl Checkpoint {
             u64::from_le_bytes(b)
         };
         let version = word(8, 4) as u32;
+        if version == 0 || version > MAX_FORMAT_VERSION {
+            return Err(CheckpointError::Header(version));
+        }
         if version != FORMAT_VERSION {
             return Err(CheckpointError::Version {
                 found: version,
@@ -235,5 +242,65 @@ impl Checkpoint {
             path: path.to_path_buf(),
             reason: Box::new(reason),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A header announcing `len` payload bytes, the payload, then the checksum (`sum`, or
+    /// the right one).
+    fn framed(version: u32, payload: &[u8], sum: Option<u64>) -> Vec<u8> {
+        let mut b = MAGIC.to_vec();
+        b.extend_from_slice(&version.to_le_bytes());
+        b.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        b.extend_from_slice(payload);
+        let s = sum.unwrap_or_else(|| checksum(&b));
+        b.extend_from_slice(&s.to_le_bytes());
+        b
+    }
+
+    fn refusal(bytes: &[u8]) -> CheckpointError {
+        match Checkpoint::decode(bytes) {
+            Ok(_) => panic!("decoded {} bytes of junk", bytes.len()),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn each_refusal_says_what_is_wrong() {
+        assert!(matches!(
+            refusal(b"not a checkpoint at all, really"),
+            CheckpointError::NotACheckpoint
+        ));
+        let junk = b"RJCKPT01 but not really a checkpoint";
+        assert!(matches!(refusal(junk), CheckpointError::Header(_)));
+        let older = framed(FORMAT_VERSION - 1, &[1, 2, 3], None);
+        let e = refusal(&older);
+        assert!(e.is_version() && !e.is_corrupt(), "{e}");
+        let mut short = framed(FORMAT_VERSION, &[1, 2, 3], None);
+        short.pop();
+        assert!(matches!(
+            refusal(&short),
+            CheckpointError::Length { announced: 3, .. }
+        ));
+        let flipped = framed(FORMAT_VERSION, &[1, 2, 3], Some(7));
+        let e = refusal(&flipped);
+        assert!(
+            matches!(e, CheckpointError::Checksum) && e.is_corrupt(),
+            "{e}"
+        );
+        let garbage = framed(FORMAT_VERSION, &[0xff; 16], None);
+        let e = refusal(&garbage);
+        assert!(
+            matches!(e, CheckpointError::Payload(_)) && e.is_corrupt(),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("corrupt: the payload does not decode"),
+            "{e}"
+        );
     }
 }

@@ -25,6 +25,10 @@ pub struct TestFailure {
 pub enum CheckpointError {
     #[error("not a rockjoint checkpoint (no RJCKPT01 header)")]
     NotACheckpoint,
+    /// The header's version field holds no format version (versions are small numbers):
+    /// the bytes only start like a checkpoint.
+    #[error("not a rockjoint checkpoint (its header's version field, {0}, is no format version)")]
+    Header(u32),
     #[error("checkpoint format version {found}; this build reads version {reads}")]
     Version { found: u32, reads: u32 },
     #[error("truncated or padded: the header announces {announced} payload bytes, the file has {actual}")]
@@ -87,6 +91,7 @@ impl CheckpointError {
         !matches!(
             self.reason(),
             CheckpointError::NotACheckpoint
+                | CheckpointError::Header(_)
                 | CheckpointError::Version { .. }
                 | CheckpointError::Length { .. }
                 | CheckpointError::Encode(_)

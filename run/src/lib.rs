@@ -3,7 +3,8 @@
 //! parsing, no plotting, no progress bars, no printing: warnings are returned to the
 //! caller, errors are values ([`RunError`]).
 //!
-//! Layers, bottom up (each module imports only those above it in this list):
+//! Layers, bottom up (no two modules import each other, directly or through others:
+//! `tests/tests/layering.rs`):
 //! - [`error`]: [`RunError`] and its families ([`InputError`], [`TestFailure`],
 //!   [`CheckpointError`]), the core's [`rockjoint_core::error::Error`] kept as it is;
 //! - [`files`]: atomic writes;

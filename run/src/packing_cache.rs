@@ -8,9 +8,11 @@
 use crate::files::write_atomic;
 use crate::store::VecStore;
 use rockjoint_core::params::RunParams;
+use rockjoint_core::particle::Particle;
 use rockjoint_core::specimen::packing::PackingReport;
 use rockjoint_core::state_hash::StateHasher;
-use rockjoint_core::world::{Particle, Store, World};
+use rockjoint_core::store::Store;
+use rockjoint_core::world::World;
 use std::path::PathBuf;
 
 const MAGIC: &[u8; 8] = b"RJPACK01";

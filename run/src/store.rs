@@ -1,8 +1,9 @@
 //! A `Vec`-backed [`Store`] sized for a specimen.
 
 use rockjoint_core::contact::{Contact, ContactForce, Model};
-use rockjoint_core::protocol::cracks::CrackEvent;
-use rockjoint_core::world::{Particle, Slices, Store};
+use rockjoint_core::cracks::CrackEvent;
+use rockjoint_core::particle::Particle;
+use rockjoint_core::store::{Slices, Store};
 
 /// Heap storage for the core's world.
 #[derive(Clone)]

@@ -16,9 +16,9 @@
 //! that break in tension carry a median tenth of their shear strength (see the README,
 //! "What is verified").
 
+use rockjoint_core::cracks::CrackTally;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::{Resolution, RunParams};
-use rockjoint_core::protocol::cracks::CrackTally;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_run::exec::Rayon;
 use rockjoint_run::shear_test::direct::run_direct;

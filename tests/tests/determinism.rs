@@ -10,7 +10,8 @@ use rockjoint_core::exec::{Chunked, Executor, Serial};
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::direct::{DirectShear, Event};
 use rockjoint_core::specimen::{assembly, packing};
-use rockjoint_core::world::{Store, World};
+use rockjoint_core::store::Store;
+use rockjoint_core::world::World;
 use rockjoint_run::exec::Rayon;
 
 /// Golden state hash (see module docs). History: `cf618d0682d2cda4` until the calibrated

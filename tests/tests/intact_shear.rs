@@ -4,9 +4,9 @@
 //! c = 6.25 MPa, phi = 41.29 deg).
 
 use rockjoint_core::contact::{BreakKind, Model};
+use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::params::{Resolution, RunParams};
-use rockjoint_core::protocol::cracks::CrackEvent;
-use rockjoint_core::world::Store;
+use rockjoint_core::store::Store;
 use rockjoint_run::exec::Rayon;
 use rockjoint_run::shear_test::direct::run_direct;
 use rockjoint_run::specimen::build_specimen;

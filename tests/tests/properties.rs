@@ -9,8 +9,10 @@ use rockjoint_core::contact::Model;
 use rockjoint_core::exec::{Chunked, Serial};
 use rockjoint_core::geometry::JointProfile;
 use rockjoint_core::params::SpecimenParams;
+use rockjoint_core::particle::{Particle, Side};
+use rockjoint_core::store::Store;
 use rockjoint_core::units::{convert, FRACTION_ONE, INV_INERTIA_SHIFT, INV_MASS_SHIFT};
-use rockjoint_core::world::{Constants, Particle, Side, Store, World};
+use rockjoint_core::world::{Constants, World};
 use rockjoint_core::Error;
 use rockjoint_run::store::VecStore;
 
@@ -164,7 +166,7 @@ proptest! {
 #[test]
 fn a_fragment_thrown_out_of_the_box_escapes_and_stops_forcing_searches() {
     use rockjoint_core::boundary::Containment;
-    use rockjoint_core::world::Role;
+    use rockjoint_core::particle::Role;
     let still = Disc {
         x_mm: 10.0,
         y_mm: 5.0,

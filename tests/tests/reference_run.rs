@@ -51,8 +51,8 @@ fn a_store_too_small_is_an_error_not_a_panic() {
 #[test]
 fn firmware_store_size_per_particle() {
     use rockjoint_core::contact::{Contact, ContactForce};
-    use rockjoint_core::protocol::cracks::CrackEvent;
-    use rockjoint_core::world::Particle;
+    use rockjoint_core::cracks::CrackEvent;
+    use rockjoint_core::particle::Particle;
     use std::mem::size_of;
     // The formula of firmware/cortex-m's docs: P (particle + 2 index words) + C (2 contacts,
     // a force, an adjacency pair) + 4 G + K crack events. (Host sizes equal the

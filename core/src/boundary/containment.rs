@@ -11,13 +11,13 @@
 //! Rule: a free particle **escapes** when its centre is more than `margin` outside the box
 //! `[0, W] x [0, H]`, the box widened by the upper frame's current displacement (the upper
 //! block travels with it), and it receives no contact force. An escaped particle stops
-//! (velocity and spin zero), gets [`Role::Escaped`](crate::world::Role) and loses its
+//! (velocity and spin zero), gets [`Role::Escaped`](crate::particle::Role) and loses its
 //! contacts at the next neighbour search; bonds to it are dropped without a crack event
 //! (the fragment broke off earlier, with its cracks counted then). `margin = 4 R_max`, two
 //! frame layers, so particles bulging out at the joint gap while still in contact are never
 //! taken.
 
-use crate::world::Particle;
+use crate::particle::Particle;
 
 /// The box particles must stay near (length units).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -12,9 +12,10 @@
 //! vertical displacement (docs/design.md).
 
 use crate::contact::ContactForce;
+use crate::dynamics::gather::gather;
+use crate::particle::{Particle, Role, Side};
 use crate::state_hash::StateHasher;
 use crate::units::{Overflow, Quantity};
-use crate::world::{gather, Particle, Role, Side};
 
 /// State of the rigid upper frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -18,8 +18,11 @@
 
 use super::{smooth_joint::JointState, Contact, Model};
 use crate::error::Error;
+use crate::geometry::vector::separation;
 use crate::geometry::JointProfile;
-use crate::world::{separation, Constants, Role, Slices, WorldState};
+use crate::particle::Role;
+use crate::store::Slices;
+use crate::world::{Constants, WorldState};
 use heapless::Vec;
 
 /// Most neighbour candidates one particle may have (discs of size ratio <= 1.46 in 2D
@@ -277,7 +280,7 @@ pub fn rebuild(
 pub fn new_contact(
     a: u32,
     b: u32,
-    particles: &[crate::world::Particle],
+    particles: &[crate::particle::Particle],
     k: &Constants,
     profile: Option<&JointProfile>,
 ) -> Contact {
@@ -290,7 +293,7 @@ pub fn new_contact(
             // The plane is chosen when the discs first touch (see smooth_joint).
             Model::Joint(JointState {
                 normal: super::smooth_joint::UNASSIGNED,
-                upper_is_b: pb.side == crate::world::Side::Upper,
+                upper_is_b: pb.side == crate::particle::Side::Upper,
                 normal_disp: 0,
                 shear_force: 0,
                 dilation: 0,
@@ -301,4 +304,89 @@ pub fn new_contact(
         _ => Model::Linear,
     };
     Contact::new(a, b, model)
+}
+
+/// The two largest of a set of values (order-free: any merge order gives the same pair).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Largest2 {
+    pub first: u128,
+    pub second: u128,
+}
+
+impl Largest2 {
+    #[inline(always)]
+    pub fn push(&mut self, v: u128) {
+        if v > self.first {
+            self.second = self.first;
+            self.first = v;
+        } else if v > self.second {
+            self.second = v;
+        }
+    }
+
+    pub fn merge(mut self, o: Largest2) -> Largest2 {
+        self.push(o.first);
+        self.push(o.second);
+        self
+    }
+
+    /// Verlet criterion: some pair may have closed the skin when the two largest
+    /// displacements together exceed it (`sqrt` of each, rounded up).
+    pub fn exceeds(&self, skin: i64) -> bool {
+        let up = |d2: u128| {
+            let r = crate::units::isqrt_u128(d2);
+            if r * r < d2 {
+                r + 1
+            } else {
+                r
+            }
+        };
+        up(self.first) + up(self.second) > skin.max(0) as u128
+    }
+}
+
+#[cfg(test)]
+mod verlet_tests {
+    use super::Largest2;
+
+    #[test]
+    fn largest_two_in_any_merge_order() {
+        let values = [9u128, 1, 25, 4, 25, 16, 0];
+        let mut all = Largest2::default();
+        values.iter().for_each(|&v| all.push(v));
+        assert_eq!(
+            all,
+            Largest2 {
+                first: 25,
+                second: 25
+            }
+        );
+        let (mut a, mut b) = (Largest2::default(), Largest2::default());
+        values[..3].iter().for_each(|&v| a.push(v));
+        values[3..].iter().for_each(|&v| b.push(v));
+        assert_eq!(a.merge(b), all);
+        assert_eq!(b.merge(a), all);
+    }
+
+    #[test]
+    fn verlet_criterion_adds_rounded_up_roots() {
+        // sqrt(16) + sqrt(9) = 7: not more than a skin of 7, more than 6.
+        let d = Largest2 {
+            first: 16,
+            second: 9,
+        };
+        assert!(!d.exceeds(7));
+        assert!(d.exceeds(6));
+        // sqrt(10) rounds up to 4: 4 + 3 > 6.
+        let d = Largest2 {
+            first: 10,
+            second: 9,
+        };
+        assert!(d.exceeds(6));
+        assert!(!d.exceeds(7));
+        assert!(
+            !Largest2::default().exceeds(-1),
+            "negative skin is treated as 0"
+        );
+    }
 }

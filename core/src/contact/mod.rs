@@ -15,6 +15,7 @@
 
 pub mod bond_fatigue;
 pub mod detect;
+pub mod kernel;
 pub mod linear;
 pub mod parallel_bond;
 pub mod smooth_joint;

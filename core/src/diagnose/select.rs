@@ -307,7 +307,8 @@ pub fn diagnose_scoped(
             Err(e) => return Err(e),
         };
         let delta_ic = evaluated.aicc - model.aicc;
-        let significant = super::verdict::supports(&model, &evaluated, delta_ic);
+        let significant =
+            super::criteria::significant(delta_ic, evaluated.cv_rmse_mpa, model.cv_rmse_mpa);
         // Capacity: the catalogue has at most 32 effects (ModelSpec is a u32 set).
         let _ = candidates.push(Candidate {
             effect,

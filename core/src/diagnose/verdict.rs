@@ -11,9 +11,9 @@
 //! 3. Otherwise `no_missing_effect`.
 //!
 //! Judged per quantity ([`decide`]), for peak and residual strength apart, a candidate
-//! *passes* ([`passes`]) when, on that quantity's points, it lowers AICc by more than
-//! [`SIGNIFICANT_DELTA_IC`], lowers the cross-validated error and removes at least
-//! [`MIN_ERROR_CUT`] of the RMSE. The rules, in order:
+//! *passes* ([`passes`](super::criteria::passes)) when, on that quantity's points, it
+//! lowers AICc by more than [`SIGNIFICANT_DELTA_IC`], lowers the cross-validated error
+//! and removes at least [`MIN_ERROR_CUT`](super::criteria::MIN_ERROR_CUT) of the RMSE. The rules, in order:
 //!
 //! 0. **Noise floor** ([`super::noise`]): a misfit consistent with the measurements'
 //!    scatter is `no_missing_effect`, whatever small gain a flexible candidate finds.
@@ -26,18 +26,9 @@
 //!    the combined fit.
 //! 3. **Trend** (rule 2 above) on this quantity's residuals, then nothing.
 
+use super::criteria::SIGNIFICANT_DELTA_IC;
 use super::residuals::Trend;
-use super::select::{Diagnosis, Evaluated};
-
-/// AICc drop a candidate needs (Burnham & Anderson 2002: > 10, no support for the other).
-pub const SIGNIFICANT_DELTA_IC: f64 = 10.0;
-
-/// Share of a quantity's RMSE a candidate must remove to be named (practical
-/// significance). A flexible term bending the model towards a misfit of another origin (a
-/// law the model has in another form) gains AICc too; on the null tables of
-/// `tests/tests/diagnosis_rules.rs` such gains cut 12-20 % of the error, a missing effect
-/// of the catalogue 30-91 %.
-pub const MIN_ERROR_CUT: f64 = 0.25;
+use super::select::Diagnosis;
 
 /// Family-wise significance level of the residual trend tests.
 pub const TREND_ALPHA: f64 = 0.01;
@@ -100,7 +91,8 @@ impl Rule {
 
 /// A candidate (effect or column term) as the rules see it: its index in the caller's
 /// list, its AICc against the current model and its cross-validated RMSE, both on the
-/// quantity judged. Only candidates that pass ([`passes`]) are contenders.
+/// quantity judged. Only candidates that pass ([`passes`](super::criteria::passes)) are
+/// contenders.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contender {
     pub index: usize,
@@ -181,30 +173,6 @@ pub fn decide(
             ),
         },
     }
-}
-
-/// True when a candidate is supported by both criteria.
-pub fn supports(model: &Evaluated, candidate: &Evaluated, delta_ic: f64) -> bool {
-    significant(delta_ic, candidate.cv_rmse_mpa, model.cv_rmse_mpa)
-}
-
-/// Rule 1 per quantity: [`significant`], and the candidate's RMSE at least
-/// [`MIN_ERROR_CUT`] below the model's.
-pub fn passes(
-    delta_ic: f64,
-    candidate_cv_rmse: f64,
-    model_cv_rmse: f64,
-    candidate_rmse: f64,
-    model_rmse: f64,
-) -> bool {
-    significant(delta_ic, candidate_cv_rmse, model_cv_rmse)
-        && candidate_rmse <= (1.0 - MIN_ERROR_CUT) * model_rmse
-}
-
-/// Rule 1 on plain numbers: AICc lower by more than [`SIGNIFICANT_DELTA_IC`] and a lower
-/// cross-validated error.
-pub fn significant(delta_ic: f64, candidate_cv_rmse: f64, model_cv_rmse: f64) -> bool {
-    delta_ic < -SIGNIFICANT_DELTA_IC && candidate_cv_rmse < model_cv_rmse
 }
 
 /// Rule 2: the covariate whose trend is significant after the Bonferroni correction, the

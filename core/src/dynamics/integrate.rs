@@ -17,11 +17,11 @@
 //! with mu_j = 0.3 then shears at tau/sigma = 0.300, instead of 0.33 with absolute damping. Products are formed in `i128` and rounded to
 //! nearest; every narrowing is checked.
 
+use crate::particle::Particle;
 use crate::units::{
     mul_shift_round, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, FRACTION_SHIFT,
     INV_INERTIA_SHIFT, INV_MASS_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
 };
-use crate::world::Particle;
 
 /// Shift from (force units x `dt^2/m` units) to velocity units.
 pub const FORCE_TO_VELOCITY_SHIFT: u32 = INV_MASS_SHIFT + FORCE_SHIFT - LENGTH_SHIFT;

@@ -44,8 +44,9 @@ use super::direct::{CurvePoint, DirectShear, Event as DirectEvent, RowMean};
 use crate::error::Error;
 use crate::exec::Executor;
 use crate::params::RunParams;
+use crate::store::Store;
 use crate::units::{convert, isqrt_u128};
-use crate::world::{Store, World};
+use crate::world::World;
 
 /// Target time constant of the trigger's moving average (s): about the P-wave transit time
 /// through the 120 mm specimen, `h / sqrt(E / rho)` = 0.12 m / 2,210 m/s = 54 us with the

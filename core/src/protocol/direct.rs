@@ -16,8 +16,9 @@
 use crate::error::Error;
 use crate::exec::Executor;
 use crate::params::RunParams;
+use crate::store::Store;
 use crate::units::convert;
-use crate::world::{Store, World};
+use crate::world::World;
 
 /// Steps per consolidation window.
 pub const CONSOLIDATION_WINDOW: u64 = 200;

@@ -1,7 +1,6 @@
 //! Test protocols and what they observe: direct and pre-peak cyclic shear under CNL,
 //! uniaxial compression of the intact material, crack records.
 
-pub mod cracks;
 pub mod cyclic;
 pub mod direct;
 pub mod failure_mode;

@@ -12,8 +12,9 @@
 
 use crate::error::Error;
 use crate::exec::Executor;
+use crate::store::Store;
 use crate::units::convert;
-use crate::world::{Store, World};
+use crate::world::World;
 
 /// Relative stress drop after the peak that ends the test.
 pub const POST_PEAK_DROP: f64 = 0.3;

@@ -30,9 +30,11 @@ use crate::dynamics::timestep;
 use crate::error::{Error, Site};
 use crate::geometry::JointProfile;
 use crate::params::{MaterialParams, RunParams};
+use crate::particle::{Role, Side};
 use crate::rng::Rng;
+use crate::store::Store;
 use crate::units::{convert, Quantity, INV_INERTIA_SHIFT, INV_MASS_SHIFT};
-use crate::world::{Constants, Role, Side, Store, World};
+use crate::world::{Constants, World};
 
 /// What the assembly built.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -18,10 +18,13 @@ use crate::contact::linear::LinearParams;
 use crate::dynamics::timestep;
 use crate::error::Error;
 use crate::exec::Executor;
+use crate::geometry::vector::separation;
 use crate::params::RunParams;
+use crate::particle::Particle;
 use crate::rng::Rng;
+use crate::store::Store;
 use crate::units::convert;
-use crate::world::{separation, Constants, Particle, Store, World};
+use crate::world::{Constants, World};
 
 /// Growth stages of the radius expansion.
 pub const GROWTH_STAGES: u32 = 10;

@@ -148,18 +148,15 @@ impl DemModel {
     }
 }
 
-/// The parameters of a switched-on micro-effect, for people and the ledger.
+/// The parameters of a switched-on micro-effect, for people and the ledger (empty for a
+/// name the catalogue does not know).
 pub fn effect_params(p: &RunParams, effect: &str) -> String {
-    let e = &p.effects;
-    match effect {
-        "bond_fatigue" => format!(
-            "threshold={}, rate={}",
-            e.bond_fatigue.threshold, e.bond_fatigue.rate
-        ),
-        "joint_dilation" => format!("angle_deg={}", e.joint_dilation.angle_deg),
-        "strength_scatter" => format!("distribution={:?}", e.strength_scatter.distribution),
-        _ => String::new(),
+    let mut out = String::new();
+    if let Some(e) = rockjoint_core::micro_effects::by_name(effect) {
+        // Writing into a String cannot fail.
+        let _ = e.describe(&p.effects, &mut out);
     }
+    out
 }
 
 /// The test a row asks for.

@@ -20,76 +20,32 @@ use super::{predict, tests_of, DemModel, Outcome};
 use crate::model_choice::ModelArgs;
 use crate::progress::progress_bar;
 use crate::InputError;
+use rockjoint_core::diagnose::criteria::{significant, SIGNIFICANT_DELTA_IC};
 use rockjoint_core::diagnose::select::{aicc_of, CV_FOLDS};
-use rockjoint_core::diagnose::verdict::{significant, strongest_trend, SIGNIFICANT_DELTA_IC};
+use rockjoint_core::diagnose::verdict::strongest_trend;
+use rockjoint_core::micro_effects::{MicroEffect, Search, SearchValues, CATALOGUE};
 use rockjoint_core::params::RunParams;
-use rockjoint_core::specimen::strength_scatter::Distribution;
 use rockjoint_run::diagnosis::{CandidateOut, FittedOut, ModelOut, Report, VerdictOut};
 use rockjoint_run::measurements::Table;
 use rockjoint_run::rom_model::{effect_names, trends_of};
+use std::sync::LazyLock;
 
-/// What the search varies.
-#[derive(Clone, Copy, Debug)]
-pub enum Values {
-    /// `points` log-spaced values over `[lo, hi]`, then the midpoints beside the best.
-    Log { lo: f64, hi: f64, points: usize },
-    /// The strength-scatter distributions other than the current one.
-    Distributions,
-}
-
-/// A candidate micro-effect and the parameter its search fits.
-#[derive(Clone, Copy, Debug)]
+/// A candidate micro-effect ([`CATALOGUE`]) and the parameter its search fits.
+#[derive(Clone, Copy)]
 pub struct Knob {
-    pub effect: &'static str,
-    /// The config key of the parameter.
-    pub param: &'static str,
-    pub unit: &'static str,
-    pub mechanism: &'static str,
-    pub values: Values,
+    pub effect: &'static dyn MicroEffect,
+    pub search: Search,
 }
 
-/// The DEM micro-effects `diagnose --model dem` tries, with their search ranges. Ranges:
-/// `rate` from a loss of 0.5 % per cycle at full over-stress (0.01: nothing visible in
-/// tens of cycles) to failure in the first cycle that over-stresses a bond by a third of
-/// its margin (100); `psi` from 1 deg to 30 deg (sandstone joints dilate at up to ~30 deg
-/// at low stress; Barton & Choubey 1977).
-pub const KNOBS: [Knob; 3] = [
-    Knob {
-        effect: "bond_fatigue",
-        param: "effects.bond_fatigue.rate",
-        unit: "- (strength loss 2 Delta K / K per cycle at full over-stress)",
-        mechanism: "parallel bonds lose strength with every load cycle above an endurance threshold (Miner-type fatigue), so the joint weakens with the number of cycles",
-        values: Values::Log {
-            lo: 0.01,
-            hi: 100.0,
-            points: 5,
-        },
-    },
-    Knob {
-        effect: "joint_dilation",
-        param: "effects.joint_dilation.angle_deg",
-        unit: "deg",
-        mechanism: "the smooth joint opens as it slides (a dilation angle), so a sliding joint climbs and, under constant normal load, shears at a different stress",
-        values: Values::Log {
-            lo: 1.0,
-            hi: 30.0,
-            points: 3,
-        },
-    },
-    Knob {
-        effect: "strength_scatter",
-        param: "effects.strength_scatter.distribution",
-        unit: "-",
-        mechanism: "the bond strengths scatter otherwise than Table 3's normal +-5 MPa, which moves where and when the first bonds fail",
-        values: Values::Distributions,
-    },
-];
-
-const DISTRIBUTIONS: [(Distribution, &str); 3] = [
-    (Distribution::Normal, "normal"),
-    (Distribution::Uniform, "uniform"),
-    (Distribution::None, "none"),
-];
+/// The DEM micro-effects `diagnose --model dem` tries, with their search ranges (each
+/// effect's file in `rockjoint_core::micro_effects` says why its range): every catalogue
+/// entry with a searched parameter.
+pub static KNOBS: LazyLock<Vec<Knob>> = LazyLock::new(|| {
+    CATALOGUE
+        .iter()
+        .filter_map(|&effect| effect.search().map(|search| Knob { effect, search }))
+        .collect()
+});
 
 pub use rockjoint_run::diagnosis::Tried;
 
@@ -104,21 +60,7 @@ struct Setting {
 
 fn set(knob: &Knob, base: &RunParams, value: f64) -> RunParams {
     let mut p = *base;
-    match knob.effect {
-        "bond_fatigue" => {
-            p.effects.bond_fatigue.enabled = true;
-            p.effects.bond_fatigue.rate = value;
-        }
-        "joint_dilation" => {
-            p.effects.joint_dilation.enabled = true;
-            p.effects.joint_dilation.angle_deg = value;
-        }
-        _ => {
-            // Distributions: `value` indexes DISTRIBUTIONS (set by `first_settings`).
-            let i = (value as usize).min(DISTRIBUTIONS.len() - 1);
-            p.effects.strength_scatter.distribution = DISTRIBUTIONS[i].0;
-        }
-    }
+    knob.effect.set(&mut p.effects, value);
     p
 }
 
@@ -135,18 +77,18 @@ fn setting(k: usize, base: &RunParams, value: f64, label: String) -> Setting {
 fn first_settings(base: &RunParams, candidates: &[usize]) -> Vec<Setting> {
     let mut out = Vec::new();
     for &k in candidates {
-        match KNOBS[k].values {
-            Values::Log { lo, hi, points } => {
+        match KNOBS[k].search.values {
+            SearchValues::Log { lo, hi, points } => {
                 for i in 0..points {
                     let v = lo * (hi / lo).powf(i as f64 / (points - 1).max(1) as f64);
                     let v = round3(v);
                     out.push(setting(k, base, v, format!("{v}")));
                 }
             }
-            Values::Distributions => {
-                let current = base.effects.strength_scatter.distribution;
-                for (i, (d, name)) in DISTRIBUTIONS.iter().enumerate() {
-                    if *d != current {
+            SearchValues::Choices(names) => {
+                let current = KNOBS[k].effect.choice(&base.effects);
+                for (i, name) in names.iter().enumerate() {
+                    if current != Some(i) {
                         out.push(setting(k, base, i as f64, (*name).to_string()));
                     }
                 }
@@ -231,7 +173,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
     let model: DemModel = args.dem.model(&names)?;
     let tests = tests_of(table)?;
     let candidates: Vec<usize> = (0..KNOBS.len())
-        .filter(|&k| !model.effects.iter().any(|e| e == KNOBS[k].effect))
+        .filter(|&k| !model.effects.iter().any(|e| e == KNOBS[k].effect.name()))
         .collect();
     let bar = progress_bar(0, "simulations");
     bar.set_message("diagnose --model dem");
@@ -263,7 +205,7 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
     // Stage 2: the midpoints beside the best grid value of each log-spaced search.
     let mut refine = Vec::new();
     for &k in &candidates {
-        let Values::Log { lo, hi, points } = KNOBS[k].values else {
+        let SearchValues::Log { lo, hi, points } = KNOBS[k].search.values else {
             continue;
         };
         let mine: Vec<usize> = (0..settings.len())
@@ -351,17 +293,17 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
             let cv = cross_validated(&valid);
             let delta = aicc - aicc0;
             Some(CandidateOut {
-                effect: knob.effect.into(),
+                effect: knob.effect.name().into(),
                 rmse_mpa: (r / n.max(1) as f64).sqrt(),
                 cv_rmse_mpa: cv,
                 delta_ic: delta,
                 significant: significant(delta, cv, rmse0),
                 cv_rank: 0,
-                mechanism: knob.mechanism.into(),
+                mechanism: knob.effect.mechanism().into(),
                 acts_on: vec![],
                 fitted: Some(FittedOut {
-                    param: knob.param.into(),
-                    unit: knob.unit.into(),
+                    param: knob.search.param.into(),
+                    unit: knob.search.unit.into(),
                     value: s.tried[best].value,
                     label: s.tried[best].label.clone(),
                     tried: s.tried.clone(),

@@ -484,8 +484,8 @@ fn quantity_verdict(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Verd
         }
         Rule::Nothing => format!(
             "no missing effect found in the {q} strength: no candidate acting on it lowers its AICc by more than {} with a lower cross-validated error and cuts its RMSE by {:.0} % or more, and its residuals follow no column; RMSE {:.3} MPa. But its misfit ({:.1} %) stands above the measurements' scatter ({:.1} %, {}; chi-square p = {:.1e}): something is missing that neither the catalogue, nor a column term, nor a linear trend in one column captures (too few distinct conditions to tell more?).",
-            diagnose::verdict::SIGNIFICANT_DELTA_IC,
-            100.0 * diagnose::verdict::MIN_ERROR_CUT,
+            diagnose::criteria::SIGNIFICANT_DELTA_IC,
+            100.0 * diagnose::criteria::MIN_ERROR_CUT,
             m.rmse_mpa,
             100.0 * f.relative_rmse,
             100.0 * f.scatter.relative_sd,
@@ -582,13 +582,13 @@ fn decision_lines(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Vec<St
     let skipped: Vec<String> = j
         .effects
         .iter()
-        .filter(|e| !e.acts && e.delta_ic < -diagnose::verdict::SIGNIFICANT_DELTA_IC)
+        .filter(|e| !e.acts && e.delta_ic < -diagnose::criteria::SIGNIFICANT_DELTA_IC)
         .map(|e| format!("`{}`", CATALOGUE[e.effect].name()))
         .collect();
     out.push(format!(
         "  passing on the {q} points (AICc lower by more than {}, lower cross-validated error, RMSE cut by at least {:.0} %): effects {effects}; column terms {columns}{}.",
-        diagnose::verdict::SIGNIFICANT_DELTA_IC,
-        100.0 * diagnose::verdict::MIN_ERROR_CUT,
+        diagnose::criteria::SIGNIFICANT_DELTA_IC,
+        100.0 * diagnose::criteria::MIN_ERROR_CUT,
         if skipped.is_empty() {
             String::new()
         } else {

@@ -21,7 +21,7 @@ use rockjoint_core::diagnose::noise::{self, FloorTest, Scatter, Source};
 use rockjoint_core::diagnose::select::{
     self, diagnose_scoped, screen_scoped, with_cross_validation, Diagnosis, Evaluated,
 };
-use rockjoint_core::diagnose::verdict::{self, decide, Contender, QuantityVerdict};
+use rockjoint_core::diagnose::verdict::{decide, Contender, QuantityVerdict};
 use rockjoint_core::rom::fit::Scope;
 use rockjoint_core::rom::{ModelSpec, Observation, Params, Quantity, RomError};
 
@@ -137,7 +137,7 @@ pub fn judge(
     };
     let model = d.model;
     let ic0 = model.quantity_aicc(q);
-    let passes = verdict::passes;
+    let passes = rockjoint_core::diagnose::criteria::passes;
     let effects: Vec<EffectTried> = d
         .candidates
         .iter()

@@ -2,7 +2,7 @@
 //! angle of each crack's plane (the rose diagram of the paper's Fig. 17).
 
 use rockjoint_core::contact::BreakKind;
-use rockjoint_core::protocol::cracks::{BreakLoads, CrackEvent};
+use rockjoint_core::cracks::{BreakLoads, CrackEvent};
 
 /// `tensile` or `shear`: the `kind` column of `cracks.csv`.
 pub fn kind_name(k: BreakKind) -> &'static str {

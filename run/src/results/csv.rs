@@ -3,8 +3,8 @@
 
 use super::cracks::{crack_angle_deg, kind_name, load_ratios};
 use crate::error::RunError;
+use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::params::RunParams;
-use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::cyclic::CycleRecord;
 use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::{mm, stress_pa};

@@ -9,8 +9,8 @@ pub mod summary;
 
 use crate::error::TestFailure;
 use crate::store::VecStore;
+use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::params::RunParams;
-use rockjoint_core::protocol::cracks::CrackEvent;
 use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
 use rockjoint_core::world::World;

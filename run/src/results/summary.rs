@@ -5,8 +5,8 @@ use super::cracks::load_ratios;
 use super::ShearResult;
 use crate::specimen::Specimen;
 use rockjoint_core::contact::BreakKind;
+use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::params::RunParams;
-use rockjoint_core::protocol::cracks::CrackEvent;
 
 /// The summary written to `summary.json`.
 #[derive(serde::Serialize, serde::Deserialize, Debug)]

@@ -17,7 +17,8 @@ use rockjoint_core::exec::Executor;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicSpec};
 use rockjoint_core::protocol::direct::CurvePoint;
-use rockjoint_core::world::{Store, World};
+use rockjoint_core::store::Store;
+use rockjoint_core::world::World;
 
 pub use cyclic::{CyclicResult, CyclicRun};
 pub use direct::DirectRun;
