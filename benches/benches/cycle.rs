@@ -5,7 +5,7 @@
 //! Report: median time per cycle; steps per cycle and particle count are printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rockjoint::paper::table2_cases;
+use rockjoint_cli::paper::table2_cases;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};

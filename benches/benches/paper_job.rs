@@ -1,4 +1,4 @@
-//! The README's main job (`rockjoint paper`, coarse, default parameters), timed whole.
+//! The paper job (`rockjoint paper`, coarse, default parameters), timed whole.
 //!
 //! `paper/quick`: the three Table 2 direct cases to 10 mm (`paper --quick`), all cores.
 //! `paper/full`: the whole job (direct cases and the cyclic series N = 20 .. 500); about
@@ -9,7 +9,7 @@
 
 use clap::Parser;
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
-use rockjoint::paper::PaperArgs;
+use rockjoint_cli::paper::PaperArgs;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -45,13 +45,13 @@ fn paper(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(60));
     let quick = job(&["--quick"]);
     group.bench_function("quick", |b| {
-        b.iter(|| rockjoint::paper::run(&quick).expect("paper --quick"))
+        b.iter(|| rockjoint_cli::paper::run(&quick).expect("paper --quick"))
     });
     if std::env::var_os("ROCKJOINT_BENCH_FULL_PAPER").is_some() {
         let full = job(&[]);
         group.measurement_time(Duration::from_secs(600));
         group.bench_function("full", |b| {
-            b.iter(|| rockjoint::paper::run(&full).expect("paper"))
+            b.iter(|| rockjoint_cli::paper::run(&full).expect("paper"))
         });
     }
     group.finish();

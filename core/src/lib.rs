@@ -5,7 +5,7 @@
 //! constant normal load, after Liu, Liu, Lu & Kou, "Experimental and numerical study on
 //! pre-peak cyclic shear mechanism of artificial rock joints".
 //!
-//! `no_std`, no allocation (the caller provides every buffer through a [`world::Store`]),
+//! `no_std`, no allocation (the caller provides every buffer through a [`store::Store`]),
 //! no `unsafe`, no floating point in the stepping loop. Same inputs give the same bits on
 //! every target, build profile and thread count: the integer units are in [`units`], the
 //! contract in the repository's docs/design.md.

@@ -6,7 +6,7 @@
 //! Table 3 (particles and parallel bonds), Table 4 (smooth joint), section 2 and 4.3
 //! (specimen and loading).
 //!
-//! Calibrated away from the paper (issue 4), two smooth-joint parameters:
+//! Calibrated away from the paper (docs/calibration.md), two smooth-joint parameters:
 //!
 //! | parameter | paper | default | why |
 //! |---|---|---|---|
@@ -254,7 +254,7 @@ impl Resolution {
     }
 }
 
-/// DEM micro-effects beyond the paper's model (issue 4); each leaves the paper's model
+/// DEM micro-effects beyond the paper's model ([`crate::micro_effects`]); each leaves the paper's model
 /// when at its default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -324,6 +324,34 @@ pub struct RunParams {
     pub specimen: SpecimenParams,
     pub loading: LoadingParams,
     pub effects: EffectsParams,
+}
+
+/// Run parameters that passed [`RunParams::validate`]. The only way to make one is
+/// [`RunParams::checked`], so what takes one (the packing, the assembly) checks nothing
+/// again: parameters are validated once, where they enter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ValidParams(RunParams);
+
+impl ValidParams {
+    /// The parameters.
+    pub fn get(&self) -> &RunParams {
+        &self.0
+    }
+}
+
+impl core::ops::Deref for ValidParams {
+    type Target = RunParams;
+    fn deref(&self) -> &RunParams {
+        &self.0
+    }
+}
+
+impl RunParams {
+    /// The parameters, checked once ([`RunParams::validate`]).
+    pub fn checked(self) -> Result<ValidParams, Error> {
+        self.validate()?;
+        Ok(ValidParams(self))
+    }
 }
 
 fn check(ok: bool, name: &'static str, reason: &'static str) -> Result<(), Error> {

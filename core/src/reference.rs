@@ -31,7 +31,7 @@ pub fn params() -> RunParams {
 /// Builds the reference specimen in `store` and runs it; returns the final state hash.
 /// A store too small for it gives [`Error`] (capacity), never a panic.
 pub fn run<S: Store>(store: S, steps: u64) -> Result<u64, Error> {
-    let p = params();
+    let p = params().checked()?;
     let mut world = World::new(store, packing::packing_constants(&p)?);
     packing::generate(&mut world, &p, &Serial)?;
     assembly::assemble(&mut world, &p)?;

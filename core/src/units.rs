@@ -180,7 +180,7 @@ pub fn distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
         }
     }
     let dist = isqrt_u128(d2) as u64;
-    if dist < 1 << 30 || dist >= 1 << 60 {
+    if !(1 << 30..1 << 60).contains(&dist) {
         return (dist, 0);
     }
     (dist, ((1u128 << RECIP_SHIFT) / dist as u128) as u64)
@@ -452,7 +452,7 @@ mod tests {
     /// The Newton step as first written (all in u128), the reference of the split forms.
     fn reference_distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
         const ONE: u128 = 1 << 62;
-        if guess != 0 && d2 >= 1 << 60 && d2 < 1 << 120 {
+        if guess != 0 && (1 << 60..1 << 120).contains(&d2) {
             let r = guess as u128;
             let a = d2 >> 32;
             let q = (a * r) >> 44;
@@ -464,7 +464,7 @@ mod tests {
             }
         }
         let dist = isqrt_u128(d2) as u64;
-        if dist < 1 << 30 || dist >= 1 << 60 {
+        if !(1 << 30..1 << 60).contains(&dist) {
             return (dist, 0);
         }
         (dist, ((1u128 << RECIP_SHIFT) / dist as u128) as u64)

@@ -73,7 +73,7 @@ pub struct WorldState {
     pub cracks: CrackTally,
     /// Crack events in the buffer, not yet drained.
     pub pending_cracks: u32,
-    /// Particles that left the box ([`Role::Escaped`]).
+    /// Particles that left the box ([`crate::particle::Role::Escaped`]).
     pub escaped: u32,
 }
 

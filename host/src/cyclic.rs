@@ -395,14 +395,14 @@ fn write_results(
     // The paper's Figs. 11-16 show the cracks after the cycles; the full map adds the
     // monotonic stage's.
     write_crack_plots(
-        &out,
+        out,
         "cracks-after-cycling",
         &result.cracks_after_cycling(),
         p,
         &format!("{title}: cracks after {} cycles", result.cycles.len()),
     )?;
     write_crack_plots(
-        &out,
+        out,
         "cracks",
         &run.cracks,
         p,

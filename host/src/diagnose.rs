@@ -1,19 +1,11 @@
 //! `rockjoint diagnose`: which physical effect is the model missing?
 //!
-//! Calibrates the current model (baseline plus `--effects`, or a `--model` ROM, refitted
-//! from its parameters) to the measurements, then each admissible candidate effect added
-//! to it with every parameter refitted, and ranks them by AICc and 10-fold cross-validated
-//! RMSE (`rockjoint_core::diagnose`). The verdict names the missing effect, says that none
-//! is missing, or names the column the residuals still follow when no candidate explains it.
-//!
-//! Peak and residual strength are judged apart ([`quantity`]), each against the noise
-//! floor of its measurements first, and the columns the model does not read compete with
-//! the catalogue as column terms ([`columns`]); the verdict names the quantity it is about,
-//! and `decision` says in plain words which rule decided, with its numbers.
-
-//!
-//! The report is the run library's ([`rockjoint_run::diagnosis`]); this module reads the
-//! options, picks the model (a ROM, or the DEM: [`crate::dem_model::search`]) and prints.
+//! The current model is the baseline plus `--effects`, a `--model` ROM (refitted from its
+//! parameters), or `--model dem`. The report (candidates ranked by AICc and 10-fold
+//! cross-validated RMSE, peak and residual strength judged apart against the noise floor,
+//! column terms, the verdict and its decision path) is the run library's
+//! ([`rockjoint_run::diagnosis`]) for a ROM and [`crate::dem_model::search`]'s for the
+//! DEM; this module reads the options and prints it.
 
 use crate::model_choice::ModelArgs;
 use crate::InputError;

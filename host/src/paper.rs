@@ -73,7 +73,7 @@ pub struct PaperArgs {
     /// Replace the results in an existing non-empty --out directory.
     #[arg(long)]
     pub force: bool,
-    /// Resolution (default coarse for this job: see README), seed, config, threads, cache.
+    /// Resolution (default coarse for this job: see docs/cli.md), seed, config, threads, cache.
     #[command(flatten)]
     pub specimen: SpecimenArgs,
 }
@@ -311,7 +311,7 @@ fn run_case<'s>(
         cracks_svg: crate::figures::cracks_svg(&r.cracks, p, &title)?,
     };
     let particles = spec.assembly.particles;
-    if quick || r.error.is_some() || !(r.peak_mpa > 0.0) {
+    if quick || r.error.is_some() || r.peak_mpa.is_nan() || r.peak_mpa <= 0.0 {
         return Ok((direct, file, particles));
     }
     // The cyclic chain on a fresh copy of the same specimen.

@@ -34,7 +34,7 @@ use std::sync::Mutex;
 pub struct SweepArgs {
     #[command(subcommand)]
     pub command: Option<SweepCommand>,
-    /// The plan (TOML): a [grid] and/or [[run]] entries.
+    /// The plan (TOML): a `[grid]` table and/or `[[run]]` entries.
     #[arg(long)]
     pub plan: Option<PathBuf>,
     /// Sweep directory (new, or one of the same plan to resume).

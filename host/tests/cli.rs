@@ -471,8 +471,16 @@ fn the_cli_reference_names_every_command_and_option() {
         let text = help(&[c, "--help"]);
         let options: Vec<&str> = text
             .split(|ch: char| ch.is_whitespace() || ch == ',')
-            .filter(|w| w.starts_with("--") && w.len() > 2 && *w != "--help")
-            .map(|w| w.trim_end_matches(|ch: char| !ch.is_alphanumeric()))
+            .filter_map(|w| {
+                // The option name: `--` then letters, digits and dashes (`--model's` is
+                // `--model`).
+                let rest = w.strip_prefix("--")?;
+                let n = rest
+                    .find(|ch: char| !(ch.is_ascii_alphanumeric() || ch == '-'))
+                    .unwrap_or(rest.len());
+                let name = rest[..n].trim_end_matches('-');
+                (!name.is_empty() && name != "help").then(|| &w[..2 + name.len()])
+            })
             .collect();
         for o in options {
             assert!(doc.contains(o), "docs/cli.md does not name `{c} {o}`");

@@ -112,7 +112,7 @@ fn paper_refuses_what_it_does_not_take() {
     }
 }
 
-/// The calibration targets of issue 4, at the job's default resolution (coarse) with the
+/// The calibration targets (docs/calibration.md), at the job's default resolution (coarse) with the
 /// default (calibrated) parameters, sheared 10 mm as the paper's tests: each direct peak
 /// within 15 % of the Table 2 mean and each failure mode as the paper classifies it. With
 /// the paper's own smooth joint (`data/paper-parameters.toml`) the 15 deg case is +263 %.

@@ -80,7 +80,7 @@ fn table2_shear_through_is_found_and_the_ledger_shows_the_error_falling() {
     assert_eq!(diag["verdict"]["effect"], "shear_through");
     assert_eq!(diag["candidates"][0]["effect"], "shear_through");
     assert_eq!(diag["model"]["effects"].as_array().unwrap().len(), 0);
-    // The JSON shape of issue 3: model, candidates (sorted by delta_ic), verdict.
+    // The JSON shape of `diagnose --json`: model, candidates (sorted by delta_ic), verdict.
     assert!(diag["model"]["rmse_mpa"].as_f64().unwrap() > 0.0);
     assert!(diag["verdict"]["covariate"].is_null());
     let cands = diag["candidates"].as_array().unwrap();

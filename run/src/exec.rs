@@ -33,7 +33,7 @@ impl Rayon {
     /// until it is done, twice per step.
     ///
     /// While `f` runs, every other worker polls the pool for work instead of going to
-    /// sleep between passes ([`keep_stealing`]): a pass lasts a fraction of a millisecond,
+    /// sleep between passes (`keep_stealing`): a pass lasts a fraction of a millisecond,
     /// about what a sleeping worker takes to be woken on this VM, and an idle rayon worker
     /// falls asleep after a few dozen empty rounds. The polling workers burn their cores
     /// while `f` runs, as a compute job may.

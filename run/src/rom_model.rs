@@ -88,10 +88,13 @@ pub fn trends(rom: &Rom, table: &Table) -> Vec<CovariateTrend> {
     trends_of(&residuals(rom, table), |c| reads(&rom.spec, c), table)
 }
 
+/// A condition column of a row.
+type ColumnOf = fn(&crate::measurements::Row) -> f64;
+
 /// Trends of the peak residuals `e` (one per row) against the four condition columns and
 /// every numeric extra column; `in_model` says which columns the model reads.
 pub fn trends_of(e: &[f64], in_model: impl Fn(&str) -> bool, table: &Table) -> Vec<CovariateTrend> {
-    let conditions: [(&str, fn(&crate::measurements::Row) -> f64); 4] = [
+    let conditions: [(&str, ColumnOf); 4] = [
         ("angle_deg", |r| r.observation.condition.angle_deg),
         ("normal_stress_mpa", |r| {
             r.observation.condition.normal_stress_mpa

@@ -5,7 +5,7 @@ use crate::error::{InputError, RunError};
 use crate::exec::Rayon;
 use crate::packing_cache::PackingCache;
 use crate::store::VecStore;
-use rockjoint_core::params::RunParams;
+use rockjoint_core::params::{RunParams, ValidParams};
 use rockjoint_core::specimen::assembly::{assemble, AssemblyReport};
 use rockjoint_core::specimen::packing::{self, PackingReport};
 use rockjoint_core::world::World;
@@ -30,7 +30,7 @@ pub fn build_specimen(
     exec: &Rayon,
     cache: Option<&PackingCache>,
 ) -> Result<Specimen, RunError> {
-    p.validate().map_err(|e| InputError(e.to_string()))?;
+    let p = &p.checked().map_err(|e| InputError(e.to_string()))?;
     let n = packing::particle_count(p);
     let store = VecStore::new(n + 1, rockjoint_core::specimen::assembly::grid_cells(p));
     let store_bytes = store.bytes();
@@ -57,7 +57,7 @@ pub fn build_specimen(
 }
 
 fn generate(
-    p: &RunParams,
+    p: &ValidParams,
     world: &mut World<VecStore>,
     exec: &Rayon,
     cache: Option<&PackingCache>,

@@ -62,9 +62,9 @@ for line in sys.stdin:
 valgrind --quiet --error-exitcode=3 "$fuzz_bin" fuzz --skip test_constructors >"$out/fuzz.log" 2>&1 \
     || { cat "$out/fuzz.log" >&2; echo "the fuzz properties failed under valgrind" >&2; exit 1; }
 
-# The README's example, built through ffi/install.sh and pkg-config (shared library).
+# The example of docs/c-abi.md, built through ffi/install.sh and pkg-config (shared library).
 bash ffi/install.sh "$out/prefix" >/dev/null
-sed -n '/^## C ABI/,/^## The same bits/p' README.md | sed -n '/^```c$/,/^```$/p' | sed '1d;$d' \
+sed -n '/^```c$/,/^```$/p' docs/c-abi.md | sed '1d;$d' \
     > "$out/example.c"
 export PKG_CONFIG_PATH="$out/prefix/lib/pkgconfig"
 # shellcheck disable=SC2046 # pkg-config's flags are words
@@ -72,7 +72,7 @@ cc -std=c11 -Wall -Wextra -Werror "$out/example.c" $(pkg-config --cflags --libs 
     -o "$out/example"
 LD_LIBRARY_PATH="$out/prefix/lib" "$out/example" > "$out/example.out"
 if [ "$(grep -c ' mm ' "$out/example.out")" != 5 ]; then
-    echo "the README example printed no curve of 5 rows:" >&2
+    echo "the example of docs/c-abi.md printed no curve of 5 rows:" >&2
     cat "$out/example.out" >&2
     exit 1
 fi

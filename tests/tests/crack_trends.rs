@@ -13,7 +13,7 @@
 //! `bond_fatigue` micro-effect supplies that growth (tested below). Nor does it reproduce
 //! the shift from tensile to shear cracks with normal stress (Fig. 16): shear breaks stay a
 //! few per cent of all breaks at every stress. The crack record's loads say why: the bonds
-//! that break in tension carry a median tenth of their shear strength (see the README,
+//! that break in tension carry a median tenth of their shear strength (see docs/verification.md,
 //! "What is verified").
 
 use rockjoint_core::cracks::CrackTally;

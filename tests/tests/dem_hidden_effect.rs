@@ -1,4 +1,4 @@
-//! The missing-effect workflow at the DEM level (issue 4): "measurements" made by the DEM
+//! The missing-effect workflow at the DEM level: "measurements" made by the DEM
 //! with a micro-effect the model lacks (bond fatigue, parameters picked here), then
 //! `compare --model dem` (the misfit grows with the cycles), `diagnose --model dem` (the
 //! hidden effect is ranked first, its rate found by search) and `compare` with the effect
@@ -8,9 +8,9 @@
 //! sheared to 0.6 mm (past the peak at ~0.4 mm): about two minutes on two cores. Its own
 //! test binary, so it does not share the cores with other tests.
 
-use rockjoint::compare::{dem_scored, report};
-use rockjoint::dem_model::{predict, search, DemArgs, Test};
-use rockjoint::model_choice::ModelArgs;
+use rockjoint_cli::compare::{dem_scored, report};
+use rockjoint_cli::dem_model::{predict, search, DemArgs, Test};
+use rockjoint_cli::model_choice::ModelArgs;
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_run::measurements::Table;
 use std::path::{Path, PathBuf};

@@ -52,8 +52,9 @@ fn sheared<E: Executor>(
     let n = packing::particle_count(p);
     let store = rockjoint_run::store::VecStore::new(n + 1, assembly::grid_cells(p));
     let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
-    packing::generate(&mut world, p, exec).expect("packing");
-    let report = assembly::assemble(&mut world, p).expect("assembly");
+    let valid = p.checked().expect("valid parameters");
+    packing::generate(&mut world, &valid, exec).expect("packing");
+    let report = assembly::assemble(&mut world, &valid).expect("assembly");
     before_shear(&mut world);
     let mut proto = DirectShear::new(p, report.timestep_s).expect("protocol");
     while proto.advance(&mut world, exec).expect("step") != Event::Finished {}

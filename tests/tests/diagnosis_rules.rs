@@ -6,7 +6,7 @@
 //! user's table would be. Rates are over seeds; the thresholds are those the diagnosis
 //! promises (docs/diagnosis.md).
 
-use rockjoint::model_choice::ModelArgs;
+use rockjoint_cli::model_choice::ModelArgs;
 use rockjoint_run::diagnosis::Report;
 use rockjoint_tests::ground_truth::{csv_with, table_of, Hidden, HiddenColumn, ResidualLaw, Setup};
 
@@ -26,7 +26,7 @@ fn diagnose(setup: &Setup, seed: u64, column: Option<&str>, effects: &[&str]) ->
         ..Default::default()
     };
     let table = args.table().unwrap();
-    rockjoint::diagnose::report(&args, &table).unwrap()
+    rockjoint_cli::diagnose::report(&args, &table).unwrap()
 }
 
 /// The verdict on quantity `q` (`peak`, `residual`).

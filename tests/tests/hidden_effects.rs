@@ -1,4 +1,4 @@
-//! The missing-effect workflow on data with a hidden effect (issue 3).
+//! The missing-effect workflow on data with a hidden effect.
 //!
 //! Tables come from `rockjoint_tests::ground_truth`, an independent model with other
 //! functional forms and 3 % noise. For each hidden mechanism: `diagnose` ranks the matching
@@ -109,14 +109,14 @@ fn report_of(rows: &[Row], name: &str, current: &[&str]) -> rockjoint_run::diagn
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join(format!("{name}.csv"));
     std::fs::write(&file, rockjoint_tests::ground_truth::csv(rows)).unwrap();
-    let args = rockjoint::model_choice::ModelArgs {
+    let args = rockjoint_cli::model_choice::ModelArgs {
         measurements: file,
         effects: (!current.is_empty()).then(|| current.join(",")),
         json: true,
         ..Default::default()
     };
     let table = args.table().unwrap();
-    rockjoint::diagnose::report(&args, &table).unwrap()
+    rockjoint_cli::diagnose::report(&args, &table).unwrap()
 }
 
 #[test]
@@ -216,7 +216,7 @@ fn structure_no_effect_explains_names_its_column() {
 /// effect, or the extra column by its header.
 #[test]
 fn diagnose_command_reads_the_table_and_names_effect_or_column() {
-    use rockjoint::model_choice::ModelArgs;
+    use rockjoint_cli::model_choice::ModelArgs;
     use rockjoint_tests::ground_truth::csv;
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("hidden-cli");
     std::fs::create_dir_all(&dir).unwrap();
@@ -247,7 +247,7 @@ fn diagnose_command_reads_the_table_and_names_effect_or_column() {
         std::fs::write(&file, csv(&table(hidden, 3, ROWS))).unwrap();
         let a = args(&file);
         let t = a.table().unwrap();
-        let r = rockjoint::diagnose::report(&a, &t).unwrap();
+        let r = rockjoint_cli::diagnose::report(&a, &t).unwrap();
         assert_eq!(
             r.verdict.kind, kind,
             "{hidden:?}: {}",
@@ -268,7 +268,7 @@ fn forward_selection_picks_the_hidden_effect() {
     let file = dir.join("degradation.csv");
     std::fs::write(&file, csv(&table(Hidden::Degradation, 4, ROWS))).unwrap();
     let t = rockjoint_run::measurements::Table::read(&file).unwrap();
-    let spec = rockjoint::fit::select(&t).unwrap();
+    let spec = rockjoint_cli::fit::select(&t).unwrap();
     let names: Vec<&str> = spec.effects().map(|i| CATALOGUE[i].name()).collect();
     assert_eq!(names, ["asperity_degradation"]);
 }

@@ -117,7 +117,7 @@ fn the_intact_rock_is_far_stronger_than_its_joint_and_gains_strength_with_normal
     );
     // The load check of `run` saw both kinds of break, so it checked both criteria. Shear
     // breaks are rare in the bonded rock (230 tensile / 1 shear at 1 MPa, 269 / 0 at 4 MPa:
-    // bending reaches sigma_c first; see the README on Fig. 16).
+    // bending reaches sigma_c first; see docs/verification.md on Fig. 16).
     assert!(intact_1.cracks[0] + intact_4.cracks[0] > 0);
     assert!(intact_1.cracks[1] + intact_4.cracks[1] > 0);
     // Friction of the fractured material: the strength grows with the normal stress, at a

@@ -1,4 +1,4 @@
-//! Property tests of the stepping loop on random small assemblies (issue test 7):
+//! Property tests of the stepping loop on random small assemblies:
 //! it never panics (bad states become `Error::Overflow`), and Newton's third law holds bit
 //! for bit: in a free assembly the contact and bond forces sum to exactly zero.
 

@@ -1,4 +1,4 @@
-//! Property tests of the ROM fitter and the diagnosis (issue 3): on arbitrary finite
+//! Property tests of the ROM fitter and the diagnosis: on arbitrary finite
 //! tables they never panic and return finite results or an error; non-finite or
 //! out-of-range tables are errors naming the row.
 

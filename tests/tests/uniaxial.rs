@@ -1,4 +1,4 @@
-//! A bonded specimen in uniaxial compression (issue test 3): its elastic modulus does not
+//! A bonded specimen in uniaxial compression: its elastic modulus does not
 //! depend on the resolution (within 5 %), and it fails past a peak by bond breakage.
 
 use rockjoint_core::params::{Resolution, RunParams};

@@ -1,4 +1,4 @@
-//! Physics verification of the DEM against closed-form answers (issue tests 1 and 2).
+//! Physics verification of the DEM against closed-form answers.
 
 use rockjoint_tests::{direct_shear, ratios, slope, verification_params};
 

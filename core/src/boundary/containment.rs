@@ -5,7 +5,7 @@
 //! a fragment, once free of every contact, would fly on at constant velocity forever (local
 //! damping acts on force, and it has none) and, moving more than half the Verlet skin every
 //! few steps, would force a neighbour search every few steps for the rest of the run
-//! (measured: 83,546 searches in 452,885 steps of the README's main command, two thirds of
+//! (measured: 83,546 searches in 452,885 steps of the default `shear` run, two thirds of
 //! its time).
 //!
 //! Rule: a free particle **escapes** when its centre is more than `margin` outside the box

@@ -127,10 +127,8 @@ pub fn advance_upper_frame(
     let v = frame.velocity;
     frame.smoothed_vertical_velocity +=
         (v[1] - frame.smoothed_vertical_velocity) >> SMOOTHING_SHIFT;
-    for d in 0..2 {
-        frame.offset[d] = frame.offset[d]
-            .checked_add(v[d])
-            .ok_or(Overflow(Quantity::Length))?;
+    for (offset, dv) in frame.offset.iter_mut().zip(v) {
+        *offset = offset.checked_add(dv).ok_or(Overflow(Quantity::Length))?;
     }
     for p in &mut particles[range] {
         p.pos[0] = p.pos[0]

@@ -1,5 +1,5 @@
 //! The criteria a candidate (an effect or a column term) must meet to be named: what
-//! the verdict ([`super::verdict`]) and the candidates' ranking ([`super::select`]) both
+//! the verdict ([`mod@super::verdict`]) and the candidates' ranking ([`super::select`]) both
 //! read.
 //!
 //! A difference of AICc of 10 means "essentially no support" for the worse model (Burnham

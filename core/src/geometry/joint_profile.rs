@@ -165,7 +165,7 @@ impl JointProfile {
             }
         }
         // An odd number of profile crossings above the point: the point is below it.
-        crossings % 2 == 0
+        crossings.is_multiple_of(2)
     }
 
     /// The foot of the perpendicular from `p` on the nearest segment: squared distance,

@@ -120,11 +120,7 @@ mod tests {
                 Err(why) => assert!(!why.is_empty()),
             }
             let Some(search) = e.search() else { continue };
-            assert!(
-                search.param.starts_with(&"effects."[..]),
-                "{}",
-                search.param
-            );
+            assert!(search.param.starts_with("effects."), "{}", search.param);
             let (mut pa, mut pb) = (base, base);
             match search.values {
                 SearchValues::Log { lo, hi, points } => {

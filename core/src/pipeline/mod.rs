@@ -1,7 +1,7 @@
 //! One timestep: the only module that imports all the others. A step reads top to
 //! bottom:
 //!
-//! 1. [`contact::detect::rebuild`] when the two largest displacements since the last
+//! 1. [`crate::contact::detect::rebuild`] when the two largest displacements since the last
 //!    neighbour search add up to more than the skin (cell grid, O(N), contacts kept sorted
 //!    by `(a, b)`);
 //! 2. the **contact pass**: every contact computes its force from the particle state

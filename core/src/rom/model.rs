@@ -125,7 +125,7 @@ impl ModelSpec {
     };
 
     /// Patton's law alone, over another catalogue (at most 32 effects): how a program
-    /// tries effects of its own without changing this crate (see the README).
+    /// tries effects of its own without changing this crate (see docs/extending-rom.md).
     pub const fn baseline_in(catalogue: Catalogue) -> ModelSpec {
         ModelSpec { catalogue, bits: 0 }
     }

@@ -29,7 +29,7 @@ use crate::contact::Model;
 use crate::dynamics::timestep;
 use crate::error::{Error, Site};
 use crate::geometry::JointProfile;
-use crate::params::{MaterialParams, RunParams};
+use crate::params::{MaterialParams, RunParams, ValidParams};
 use crate::particle::{Role, Side};
 use crate::rng::Rng;
 use crate::store::Store;
@@ -186,8 +186,8 @@ fn bond_spec(
 }
 
 /// Turns the packing in `world` (particles `[0, N)`) into the jointed specimen.
-pub fn assemble<S: Store>(world: &mut World<S>, p: &RunParams) -> Result<AssemblyReport, Error> {
-    p.validate()?;
+pub fn assemble<S: Store>(world: &mut World<S>, p: &ValidParams) -> Result<AssemblyReport, Error> {
+    let p = p.get();
     let n = world.state.particles as usize;
     if n == 0 {
         return Err(Error::InvalidState {

@@ -19,7 +19,7 @@ use crate::dynamics::timestep;
 use crate::error::Error;
 use crate::exec::Executor;
 use crate::geometry::vector::separation;
-use crate::params::RunParams;
+use crate::params::{RunParams, ValidParams};
 use crate::particle::Particle;
 use crate::rng::Rng;
 use crate::store::Store;
@@ -129,10 +129,10 @@ fn pressure<S: Store>(world: &mut World<S>, p: &RunParams) -> (f64, u32, f64) {
 /// Generates the packing into `world` (its particles `[0, N)`; roles and sides unset).
 pub fn generate<S: Store, E: Executor>(
     world: &mut World<S>,
-    p: &RunParams,
+    p: &ValidParams,
     exec: &E,
 ) -> Result<PackingReport, Error> {
-    p.validate()?;
+    let p = p.get();
     let s = &p.specimen;
     let n = particle_count(p);
     let capacity = world.store.slices().particles.len();

@@ -33,7 +33,7 @@ use std::sync::Mutex;
 pub const DEM: &str = "dem";
 
 /// Resolution of the DEM model unless `--resolution` says otherwise: a table has many
-/// rows, and `paper` runs at coarse too (see README, Performance).
+/// rows, and `paper` runs at coarse too (see docs/performance.md).
 pub const DEFAULT_RESOLUTION: &str = "coarse";
 
 /// Options of the DEM model (only with `--model dem`).

@@ -135,7 +135,7 @@ fn rss(errors: &[(f64, usize)]) -> (f64, usize) {
 /// Cross-validated RMSE of a search: each fold takes the setting fitting the others best.
 fn cross_validated(settings: &[Vec<(f64, usize)>]) -> f64 {
     let rows = settings.first().map_or(0, Vec::len);
-    let folds = rows.min(CV_FOLDS).max(1);
+    let folds = rows.clamp(1, CV_FOLDS);
     let (mut sq, mut n) = (0.0, 0usize);
     for fold in 0..folds {
         let train = |errs: &Vec<(f64, usize)>| -> f64 {

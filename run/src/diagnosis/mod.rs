@@ -441,7 +441,7 @@ fn quantity_verdict(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Verd
             let c = &j.columns[v.column.unwrap_or(0)];
             let s = c.evaluated.score(j.quantity);
             format!(
-                "unexplained structure in the {q} strength: {}; no effect in the catalogue explains it. A column term on `{}` takes the {q} RMSE from {:.3} to {:.3} MPa (cross-validated {:.3} -> {:.3}, AICc {:+.1}){}. Look for the mechanism behind this column, or add it as an effect (README: \"Add an effect yourself\").",
+                "unexplained structure in the {q} strength: {}; no effect in the catalogue explains it. A column term on `{}` takes the {q} RMSE from {:.3} to {:.3} MPa (cross-validated {:.3} -> {:.3}, AICc {:+.1}){}. Look for the mechanism behind this column, or add it as an effect (docs/extending-rom.md).",
                 column_size(j, c, cols),
                 cols[c.column].name,
                 m.rmse_mpa,
@@ -475,7 +475,7 @@ fn quantity_verdict(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Verd
         Rule::Trend => {
             let t = &j.trends[v.covariate.unwrap_or(0)];
             format!(
-                "unexplained structure in the {q} strength: its residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}){}, and no effect in the catalogue explains it. Look for the mechanism behind this column, or add it as an effect (README: \"Add an effect yourself\").",
+                "unexplained structure in the {q} strength: its residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}){}, and no effect in the catalogue explains it. Look for the mechanism behind this column, or add it as an effect (docs/extending-rom.md).",
                 t.name,
                 t.trend.slope,
                 t.trend.p_value,

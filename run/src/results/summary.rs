@@ -56,8 +56,9 @@ pub struct Summary {
     pub cyclic: Option<CyclicSummary>,
 }
 
-/// Why the bonds broke, from the loads of each crack ([`BreakLoads`]): whether the tensile
-/// breaks were pulled apart or bent, and how near they came to the shear criterion.
+/// Why the bonds broke, from the loads of each crack
+/// ([`rockjoint_core::cracks::BreakLoads`]): whether the tensile breaks were pulled apart
+/// or bent, and how near they came to the shear criterion.
 #[derive(serde::Serialize, serde::Deserialize, Debug, Default, Clone, PartialEq)]
 pub struct BreakLoadSummary {
     /// Tensile breaks whose bending term `beta |M| R / I` exceeded the pull `-F_n / A`.

@@ -168,8 +168,6 @@ impl CyclicResult {
     }
 }
 
-/// Checks the cyclic options (exit code 2 on a bad one).
-
 /// Runs the whole cyclic protocol on a specimen (no checkpoint).
 pub fn run_cyclic<E: Executor>(
     spec: &mut Specimen,

@@ -70,6 +70,9 @@ pub(crate) fn at_step<T, S: Store>(
 /// A direct or cyclic test in progress. Saved whole in a checkpoint
 /// ([`crate::checkpoint`]); the variants' order and fields are part of its format.
 #[derive(serde::Serialize, serde::Deserialize, Clone, Debug)]
+// A program holds one or a few tests, each with a world of megabytes: the variants' size
+// difference (a few hundred bytes) does not matter, and boxing would change nothing else.
+#[allow(clippy::large_enum_variant)]
 pub enum ShearTest {
     Direct(DirectRun),
     Cyclic {
