@@ -172,7 +172,6 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
     }
     let (mut p, resolution) = args.specimen.params()?;
     args::set_max_disp(&mut p, args.run.max_disp_mm)?;
-    p.validate().map_err(|e| InputError(e.to_string()))?;
     // Check every option before any work: a placeholder peak when it is to be measured.
     let mut spec = cyclic_spec(args, args.peak_mpa.unwrap_or(1.0))?;
     let every = args.run.checkpoint_every()?;

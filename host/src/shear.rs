@@ -46,7 +46,6 @@ pub fn run(args: &ShearArgs) -> anyhow::Result<()> {
     }
     let (mut p, resolution) = args.specimen.params()?;
     set_max_disp(&mut p, args.run.max_disp_mm)?;
-    p.validate().map_err(|e| InputError(e.to_string()))?;
     let every = args.run.checkpoint_every()?;
     let out = OutputDir::check(&args.run.out, args.run.force)?;
     let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;

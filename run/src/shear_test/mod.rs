@@ -158,12 +158,4 @@ impl ShearTest {
             },
         })
     }
-
-    /// The curve rows so far.
-    pub fn curve(&self) -> &[CurvePoint] {
-        match self {
-            ShearTest::Direct(run) => &run.curve,
-            ShearTest::Cyclic { run, .. } => &run.curve,
-        }
-    }
 }

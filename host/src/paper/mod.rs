@@ -13,35 +13,36 @@
 //! Every simulation runs on one thread with the serial executor; simulations run side by
 //! side on `--threads` workers, in a FIFO scope: the cases (each a direct test, then its
 //! chain) are spawned first and so taken before the post-cycling copies their chains spawn,
-//! which keeps the long chains off the end of the job (LIFO: 10 min 21 s, FIFO: 8 min 51 s
-//! on 2 cores). The job prints, and `paper.json` holds under `cost`, the seconds of one
-//! thread spent in direct tests, cycling and post-cycling shear. Results do not depend on the schedule (each simulation is
-//! deterministic and independent), so the tables are the same bytes on any thread count.
+//! which keeps the long chains off the end of the job (measured in docs/performance.md).
+//! The job prints, and `paper.json` holds under `cost`, the seconds of one thread spent in
+//! direct tests, cycling and post-cycling shear. Results do not depend on the schedule
+//! (each simulation is deterministic and independent), so the tables are the same bytes
+//! on any thread count.
 //!
 //! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
 //! `runs/<name>.csv` (its curve) and `runs/<name>-cracks.svg` (its crack map; a cyclic
 //! run's at the end of its cycles) into `--out`.
 
+mod output;
+mod report;
+
+pub use report::{table2_cases, Case, CyclicRow, DirectRow, JobCost, PackingRow, Report};
+
 use crate::args::SpecimenArgs;
 use crate::io::output::OutputDir;
-use crate::io::plot::{self, Panel, Series};
 use crate::series;
 use crate::specimen::build_specimen;
 use crate::InputError;
 use clap::Args;
-use plotters::style::RGBColor;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
-use rockjoint_core::protocol::failure_mode::{self, FailureMode};
+use rockjoint_core::protocol::failure_mode;
 use rockjoint_core::protocol::observe::mm;
 use rockjoint_run::shear_test::CyclicResult;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
-
-/// The bundled Table 2 (data/paper_table2.csv).
-const TABLE2: &str = include_str!("../../data/paper_table2.csv");
 
 /// The paper's cyclic amplitude (section 2: 50 % of the direct peak).
 pub const PAPER_AMPLITUDE: f64 = 0.5;
@@ -78,144 +79,13 @@ pub struct PaperArgs {
     pub specimen: SpecimenArgs,
 }
 
-/// One case of Table 2 with its measured mean.
-#[derive(Clone, Debug)]
-pub struct Case {
-    pub angle_deg: f64,
-    pub normal_stress_mpa: f64,
-    pub measured_mpa: f64,
-    pub specimens: usize,
-    pub paper_mode: FailureMode,
-}
-
-/// The cases of the bundled Table 2, in file order.
-pub fn table2_cases() -> Vec<Case> {
-    let mut cases: Vec<Case> = Vec::new();
-    let mut reader = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_reader(TABLE2.as_bytes());
-    for record in reader.records().flatten() {
-        let num = |k: usize| record.get(k).and_then(|s| s.trim().parse::<f64>().ok());
-        let (Some(angle), Some(sigma), Some(peak)) = (num(1), num(2), num(5)) else {
-            continue;
-        };
-        let Some(mode) = record.get(7).and_then(FailureMode::from_paper) else {
-            continue;
-        };
-        match cases
-            .iter_mut()
-            .find(|c| c.angle_deg == angle && c.normal_stress_mpa == sigma)
-        {
-            Some(c) => {
-                c.measured_mpa += peak;
-                c.specimens += 1;
-            }
-            None => cases.push(Case {
-                angle_deg: angle,
-                normal_stress_mpa: sigma,
-                measured_mpa: peak,
-                specimens: 1,
-                paper_mode: mode,
-            }),
-        }
-    }
-    for c in &mut cases {
-        c.measured_mpa /= c.specimens as f64;
-    }
-    cases
-}
-
-/// A direct case's row of the report. With several packings, `peak_mpa`, `error_pct` and
-/// `failure_mode` (classified from the mean largest dilation) are over all of them; the
-/// other fields are the first packing's, the specimen of the cyclic series.
-#[derive(serde::Serialize, Clone, Debug)]
-pub struct DirectRow {
-    pub angle_deg: f64,
-    pub normal_stress_mpa: f64,
-    pub peak_mpa: f64,
-    pub measured_mpa: f64,
-    pub error_pct: f64,
-    /// Packings the peak is the mean of, their standard deviation (0 for one) and range.
-    pub packings: usize,
-    pub peak_sd_mpa: f64,
-    pub peak_min_mpa: f64,
-    pub peak_max_mpa: f64,
-    pub residual_mpa: f64,
-    pub failure_mode: String,
-    pub paper_mode: String,
-    pub climbing_index: Option<f64>,
-    pub cracks_tensile: u64,
-    pub cracks_shear: u64,
-    pub cracks_subordinate: u64,
-    pub cracks_primary: u64,
-    pub cracks_bulk: u64,
-    pub state_hash: String,
-    /// `complete` or `failed: <why>`.
-    pub status: String,
-    /// Seconds of one thread the direct test took (varies by run: not in the rows' JSON).
-    #[serde(skip)]
-    pub cost_s: f64,
-    /// Largest dilation (m), what the failure mode is classified from.
-    #[serde(skip)]
-    pub max_dilation_m: f64,
-}
-
-/// One packing's direct test of a case (`direct_packings.csv`).
-#[derive(serde::Serialize, Clone, Debug)]
-pub struct PackingRow {
-    pub angle_deg: f64,
-    pub normal_stress_mpa: f64,
-    pub seed: u64,
-    pub peak_mpa: f64,
-    pub error_pct: f64,
-    pub failure_mode: String,
-    pub climbing_index: Option<f64>,
-    pub state_hash: String,
-    pub status: String,
-}
-
-/// Where the job's time went, in seconds of one thread (the profile of the job).
-#[derive(serde::Serialize, Clone, Debug, Default)]
-pub struct JobCost {
-    pub direct_s: f64,
-    /// Consolidation and cycles of the series' chains.
-    pub cycling_s: f64,
-    /// The monotonic shear of every post-cycling copy.
-    pub monotonic_after_cycling_s: f64,
-    pub wall_s: f64,
-}
-
-/// A cyclic run's row of the report.
-#[derive(serde::Serialize, Clone, Debug)]
-pub struct CyclicRow {
-    pub angle_deg: f64,
-    pub normal_stress_mpa: f64,
-    pub amplitude: f64,
-    pub cycles: u32,
-    pub peak_mpa: f64,
-    pub residual_mpa: f64,
-    pub cracks_tensile: u64,
-    pub cracks_shear: u64,
-    /// Cracks made during the cycles alone.
-    pub cycling_cracks: u64,
-    pub state_hash: String,
-    pub status: String,
-    /// Seconds of one thread this member took (not part of the results: varies by run).
-    #[serde(skip)]
-    pub cost: series::Cost,
-}
-
-/// `paper.json`.
-#[derive(serde::Serialize, Debug)]
-pub struct Report {
-    pub resolution: String,
-    pub particles: u32,
-    pub direct: Vec<DirectRow>,
-    /// Every packing's direct test, by case then seed.
-    pub direct_packings: Vec<PackingRow>,
-    pub cyclic: Vec<CyclicRow>,
-    pub elapsed_s: f64,
-    pub cost: JobCost,
+/// Curve CSV of one run of the job.
+pub(crate) struct RunFile {
+    pub name: String,
+    pub curve: Vec<u8>,
+    /// Crack map (`figures::cracks_svg`): all of a direct test's cracks, a cyclic run's at
+    /// the end of its cycles (as the paper's Figs. 11-13); empty: none written.
+    pub cracks_svg: String,
 }
 
 fn case_params(base: &RunParams, c: &Case) -> RunParams {
@@ -230,15 +100,6 @@ fn status(error: &Option<rockjoint_run::TestFailure>) -> String {
         None => "complete".into(),
         Some(e) => format!("failed: {e}"),
     }
-}
-
-/// Curve CSV of one run of the job.
-struct RunFile {
-    name: String,
-    curve: Vec<u8>,
-    /// Crack map (`figures::cracks_svg`): all of a direct test's cracks, a cyclic run's at
-    /// the end of its cycles (as the paper's Figs. 11-13); empty: none written.
-    cracks_svg: String,
 }
 
 /// The direct run of a case on its `packing`-th packing, then (unless `quick`) its cyclic
@@ -558,225 +419,12 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         elapsed_s: elapsed,
         cost,
     };
-    write(&out, &report, &files)?;
+    output::write(&out, &report, &files)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print_tables(&report);
+        output::print_tables(&report);
         println!("results in {}", out.path().display());
     }
     Ok(())
-}
-
-fn print_tables(r: &Report) {
-    println!(
-        "Direct shear ({} resolution, {} particles), simulated vs measured (Table 2 mean):",
-        r.resolution, r.particles
-    );
-    println!(
-        "{:>5} {:>6} {:>9} {:>9} {:>8} {:>17} {:>17}",
-        "i_w", "sigma", "peak", "measured", "error", "mode", "paper mode"
-    );
-    for d in &r.direct {
-        println!(
-            "{:>5} {:>6} {:>9.3} {:>9.3} {:>7.1}% {:>17} {:>17}{}{}",
-            d.angle_deg,
-            d.normal_stress_mpa,
-            d.peak_mpa,
-            d.measured_mpa,
-            d.error_pct,
-            d.failure_mode,
-            d.paper_mode,
-            if d.packings > 1 {
-                format!(
-                    "  mean of {} packings, sd {:.3}, {:.3}-{:.3}",
-                    d.packings, d.peak_sd_mpa, d.peak_min_mpa, d.peak_max_mpa
-                )
-            } else {
-                String::new()
-            },
-            if d.status == "complete" {
-                ""
-            } else {
-                "  (failed)"
-            }
-        );
-    }
-    if !r.cyclic.is_empty() {
-        println!("Pre-peak cyclic shear, A = {PAPER_AMPLITUDE}: strength after N cycles:");
-        println!(
-            "{:>5} {:>6} {:>5} {:>9} {:>9} {:>8} {:>8}",
-            "i_w", "sigma", "N", "peak", "residual", "tensile", "shear"
-        );
-        for c in &r.cyclic {
-            println!(
-                "{:>5} {:>6} {:>5} {:>9.3} {:>9.3} {:>8} {:>8}{}",
-                c.angle_deg,
-                c.normal_stress_mpa,
-                c.cycles,
-                c.peak_mpa,
-                c.residual_mpa,
-                c.cracks_tensile,
-                c.cracks_shear,
-                if c.status == "complete" {
-                    ""
-                } else {
-                    "  (failed)"
-                }
-            );
-        }
-    }
-    let c = &r.cost;
-    println!(
-        "{:.1} s ({:.0} s of one thread: direct tests {:.0}, cycling {:.0}, monotonic after cycling {:.0})",
-        r.elapsed_s,
-        c.direct_s + c.cycling_s + c.monotonic_after_cycling_s,
-        c.direct_s,
-        c.cycling_s,
-        c.monotonic_after_cycling_s
-    );
-}
-
-fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {
-    out.create()?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for d in &r.direct {
-        w.serialize(d)?;
-    }
-    out.write("direct.csv", &w.into_inner()?)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for d in &r.direct_packings {
-        w.serialize(d)?;
-    }
-    out.write("direct_packings.csv", &w.into_inner()?)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for c in &r.cyclic {
-        w.serialize(c)?;
-    }
-    out.write("cyclic.csv", &w.into_inner()?)?;
-    let mut json = serde_json::to_string_pretty(r)?;
-    json.push('\n');
-    out.write("paper.json", json.as_bytes())?;
-    std::fs::create_dir_all(out.path().join("runs"))?;
-    for f in files {
-        let runs = out.path().join("runs");
-        crate::io::output::write_atomic(&runs.join(format!("{}.csv", f.name)), &f.curve)?;
-        if !f.cracks_svg.is_empty() {
-            crate::io::output::write_atomic(
-                &runs.join(format!("{}-cracks.svg", f.name)),
-                f.cracks_svg.as_bytes(),
-            )?;
-        }
-    }
-    out.write("direct.svg", direct_svg(r)?.as_bytes())?;
-    if !r.cyclic.is_empty() {
-        out.write("cyclic.svg", cyclic_svg(r)?.as_bytes())?;
-    }
-    Ok(())
-}
-
-const COLORS: [RGBColor; 3] = [
-    RGBColor(200, 40, 40),
-    RGBColor(30, 90, 200),
-    RGBColor(40, 150, 60),
-];
-
-fn direct_svg(r: &Report) -> anyhow::Result<String> {
-    let sim: Vec<(f64, f64)> = r.direct.iter().map(|d| (d.angle_deg, d.peak_mpa)).collect();
-    let meas: Vec<(f64, f64)> = r
-        .direct
-        .iter()
-        .map(|d| (d.angle_deg, d.measured_mpa))
-        .collect();
-    plot::stacked(
-        "Direct peak shear strength: DEM vs Table 2 (15/1, 30/2, 45/4 deg/MPa)",
-        "primary asperity angle (deg)",
-        &[Panel {
-            y_label: "peak shear strength (MPa)",
-            series: vec![
-                Series {
-                    label: "DEM",
-                    points: &sim,
-                    color: COLORS[0],
-                },
-                Series {
-                    label: "measured (mean)",
-                    points: &meas,
-                    color: COLORS[1],
-                },
-            ],
-        }],
-    )
-}
-
-fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
-    let labels: Vec<String> = r
-        .direct
-        .iter()
-        .map(|d| format!("{} deg / {} MPa", d.angle_deg, d.normal_stress_mpa))
-        .collect();
-    let series = |f: &dyn Fn(&CyclicRow) -> f64| -> Vec<Vec<(f64, f64)>> {
-        r.direct
-            .iter()
-            .map(|d| {
-                r.cyclic
-                    .iter()
-                    .filter(|c| {
-                        c.angle_deg == d.angle_deg && c.normal_stress_mpa == d.normal_stress_mpa
-                    })
-                    .map(|c| (c.cycles as f64, f(c)))
-                    .collect()
-            })
-            .collect()
-    };
-    let peaks = series(&|c| c.peak_mpa);
-    let residuals = series(&|c| c.residual_mpa);
-    fn panel<'a>(y_label: &'a str, data: &'a [Vec<(f64, f64)>], labels: &'a [String]) -> Panel<'a> {
-        Panel {
-            y_label,
-            series: data
-                .iter()
-                .zip(labels)
-                .zip(COLORS)
-                .map(|((points, label), color)| Series {
-                    label: label.as_str(),
-                    points,
-                    color,
-                })
-                .collect(),
-        }
-    }
-    plot::stacked(
-        "Strength after N pre-peak cycles (A = 50 %)",
-        "cycles N",
-        &[
-            panel("peak after cycling (MPa)", &peaks, &labels),
-            panel("residual (MPa)", &residuals, &labels),
-        ],
-    )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bundled_table2_has_the_three_cases_with_their_means() {
-        let cases = table2_cases();
-        assert_eq!(cases.len(), 3);
-        let expect = [
-            (15.0, 1.0, 1.086, FailureMode::Climbing),
-            (30.0, 2.0, 3.968, FailureMode::ClimbingGnawing),
-            (45.0, 4.0, 5.160, FailureMode::Gnawing),
-        ];
-        for (c, (a, s, m, mode)) in cases.iter().zip(expect) {
-            assert_eq!((c.angle_deg, c.normal_stress_mpa, c.specimens), (a, s, 5));
-            assert!(
-                (c.measured_mpa - m).abs() < 1e-3,
-                "{} vs {m}",
-                c.measured_mpa
-            );
-            assert_eq!(c.paper_mode, mode);
-        }
-    }
 }
