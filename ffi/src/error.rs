@@ -77,7 +77,9 @@ pub(crate) fn status_of(e: &RunError) -> rj_status {
         RunError::Test(f) => core_status(&f.error),
         RunError::Checkpoint(c) => checkpoint_status(c),
         RunError::Pool(_) => rj_status::InvalidArgument,
-        RunError::Io { .. } | RunError::Encode(_) => rj_status::SimulationFailed,
+        RunError::Io { .. } | RunError::Encode(_) | RunError::Model(_) => {
+            rj_status::SimulationFailed
+        }
     }
 }
 

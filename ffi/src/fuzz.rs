@@ -5,6 +5,9 @@
 //!
 //! Random pointers cannot be dereferenced safely, so pointer arguments are drawn from
 //! NULL, misaligned (a valid buffer plus one byte) and valid.
+//!
+//! Long because every exported function has its own arm; one file keeps the arms beside
+//! the list of exports they must cover.
 
 use super::*;
 use proptest::prelude::*;

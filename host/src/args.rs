@@ -41,28 +41,10 @@ pub struct SpecimenArgs {
     pub effects: Option<Vec<String>>,
 }
 
-/// Switches on the named DEM micro-effects ([`rockjoint_core::micro_effects::CATALOGUE`]).
+/// Switches on the named DEM micro-effects (`--effects`).
 pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), InputError> {
-    use rockjoint_core::micro_effects::{by_name, CATALOGUE};
-    for name in names {
-        let n = name.trim();
-        let Some(effect) = by_name(n) else {
-            // The ones a name switches on (not those always on, chosen in the config).
-            let available: Vec<&str> = CATALOGUE
-                .iter()
-                .filter(|e| e.enable(&mut Default::default()).is_ok())
-                .map(|e| e.name())
-                .collect();
-            return Err(InputError(format!(
-                "--effects: unknown DEM effect `{n}` (available: {})",
-                available.join(", ")
-            )));
-        };
-        effect
-            .enable(&mut p.effects)
-            .map_err(|why| InputError(format!("--effects: {why}")))?;
-    }
-    Ok(())
+    rockjoint_run::config::apply_effects(p, names)
+        .map_err(|e| InputError(format!("--effects: {e}")))
 }
 
 /// Options shared by the commands that run one test into a directory.

@@ -4,6 +4,9 @@
 //! the five worst tests, and the trend of the residuals against every column (the model's
 //! conditions and any extra column), with a p-value. Plots in `--out DIR`: parity and
 //! residual against each covariate. Every compare appends a line to the ledger.
+//!
+//! One command over either kind of model (a ROM, the DEM): the scoring of each, the
+//! report they share (`Scored` -> `Report`), its text and its plots.
 
 use crate::io::ledger::{self, Entry};
 use crate::io::output::OutputDir;
@@ -74,7 +77,7 @@ pub struct DemOut {
     /// Micro-effects switched on, each with its parameters.
     pub effects: Vec<(String, String)>,
     /// The DEM's own outcome of every test, in table order.
-    pub simulations: Vec<crate::dem_model::Prediction>,
+    pub simulations: Vec<rockjoint_run::dem_model::Prediction>,
 }
 
 #[derive(Serialize)]
@@ -152,10 +155,9 @@ pub fn dem_scored(
 ) -> anyhow::Result<Scored> {
     let names = rockjoint_run::rom_model::effect_names(args.effects.as_deref());
     let model = args.dem.model(&names)?;
-    let bar = crate::progress::progress_bar(0, "simulations");
-    bar.set_message("compare --model dem");
-    let sims = crate::dem_model::predict_table(&model, table, &bar)?;
-    bar.finish_and_clear();
+    let bar = crate::progress::SimulationBar::new("compare --model dem");
+    let sims = model.predict_table(table, &bar)?;
+    bar.0.finish_and_clear();
     let residuals: Vec<f64> = table
         .rows
         .iter()
@@ -165,7 +167,12 @@ pub fn dem_scored(
     let effects: Vec<(String, String)> = model
         .effects
         .iter()
-        .map(|e| (e.clone(), crate::dem_model::effect_params(&model.base, e)))
+        .map(|e| {
+            (
+                e.clone(),
+                rockjoint_run::dem_model::effect_params(&model.base, e),
+            )
+        })
         .collect();
     let params = effects
         .iter()
@@ -175,7 +182,7 @@ pub fn dem_scored(
             model.resolution,
             model.base.specimen.seed,
             model.base.loading.max_disp_m * 1e3,
-            crate::dem_model::effect_params(&model.base, "strength_scatter")
+            rockjoint_run::dem_model::effect_params(&model.base, "strength_scatter")
         )))
         .collect::<Vec<_>>()
         .join("; ");

@@ -5,6 +5,9 @@
 //! `--out DIR` what `shear` writes (`curve.csv` with a `stage` column, `cracks.csv`,
 //! `curve.svg`, `summary.json` whose `peak_mpa`/`residual_mpa` are the post-cycling
 //! strengths, plus a `cyclic` section), and `cycles.csv`: one row per cycle.
+//!
+//! The file is as long as the command: a new run, a resumed one, periodic checkpoints and
+//! its own figure (stress by stage), each a short function over the run library.
 
 use crate::args::{self, refuse_with_resume, RunArgs, SpecimenArgs, LATEST_CHECKPOINT_FILE};
 use crate::figures::write_crack_plots;

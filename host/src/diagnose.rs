@@ -4,7 +4,7 @@
 //! parameters), or `--model dem`. The report (candidates ranked by AICc and 10-fold
 //! cross-validated RMSE, peak and residual strength judged apart against the noise floor,
 //! column terms, the verdict and its decision path) is the run library's
-//! ([`rockjoint_run::diagnosis`]) for a ROM and [`crate::dem_model::search`]'s for the
+//! ([`rockjoint_run::diagnosis`]) for a ROM and [`rockjoint_run::dem_model::search`]'s for the
 //! DEM; this module reads the options and prints it.
 
 use crate::model_choice::ModelArgs;
@@ -69,12 +69,21 @@ pub fn report_noise(
     report_full(&spec, start.as_ref(), &how, table, noise_pct)
 }
 
-/// Diagnoses `table` with the model `spec`, fitted from `start` (or its defaults); `how`
-/// says where the model came from, for the description.
+/// Diagnoses `table` with the DEM (`--model dem`, [`rockjoint_run::dem_model::search`]).
+pub fn dem_report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
+    let names = rockjoint_run::rom_model::effect_names(args.effects.as_deref());
+    let model = args.dem.model(&names)?;
+    let bar = crate::progress::SimulationBar::new("diagnose --model dem");
+    let r = rockjoint_run::dem_model::search::report(&model, table, &bar)?;
+    bar.0.finish_and_clear();
+    Ok(r)
+}
+
+/// `rockjoint diagnose`: the report of the model the arguments name, printed or as JSON.
 pub fn run(args: &DiagnoseArgs) -> anyhow::Result<()> {
     let table = args.model.table()?;
     let r = if args.model.is_dem() {
-        crate::dem_model::search::report(&args.model, &table)?
+        dem_report(&args.model, &table)?
     } else {
         args.model.refuse_dem_options()?;
         report_noise(&args.model, args.noise_pct, &table)?

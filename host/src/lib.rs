@@ -8,10 +8,10 @@
 //! - model vs measurement, one subcommand per file: [`effects`], [`compare`],
 //!   [`diagnose`], [`ledger`], [`fit`], [`predict`]; [`model_choice`] says which model they
 //!   score (calibrated, or a saved ROM) and computes the residual trends; [`dem_model`]
-//!   runs the DEM as the model;
+//!   holds the options of the DEM as the model;
 //! - shared: [`args`] (the specimen's and a run's options), [`specimen`] (building one,
 //!   warnings shown), [`saver`] (checkpoints into the output directory), [`progress`],
-//!   [`figures`] (a run's SVG figures), [`series`], [`io`] (output directories, plots,
+//!   [`figures`] (a run's SVG figures), [`io`] (output directories, plots,
 //!   plans, the ledger file).
 
 pub mod args;
@@ -29,7 +29,6 @@ pub mod paper;
 pub mod predict;
 pub mod progress;
 pub mod saver;
-pub mod series;
 pub mod shear;
 pub mod specimen;
 pub mod sweep;

@@ -14,3 +14,27 @@ pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
     );
     bar
 }
+
+/// A bar counting a DEM model's simulations (its warnings printed above it).
+pub struct SimulationBar(pub indicatif::ProgressBar);
+
+impl SimulationBar {
+    /// A bar titled `message` (hidden when stderr is not a terminal).
+    pub fn new(message: &'static str) -> Self {
+        let bar = progress_bar(0, "simulations");
+        bar.set_message(message);
+        SimulationBar(bar)
+    }
+}
+
+impl rockjoint_run::dem_model::Progress for SimulationBar {
+    fn planned(&self, n: u64) {
+        self.0.inc_length(n);
+    }
+    fn finished(&self) {
+        self.0.inc(1);
+    }
+    fn warning(&self, message: &str) {
+        self.0.suspend(|| eprintln!("warning: {message}"));
+    }
+}

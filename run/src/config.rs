@@ -51,6 +51,31 @@ pub fn parse_as<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String>
     })
 }
 
+/// Switches on the named DEM micro-effects
+/// ([`rockjoint_core::micro_effects::CATALOGUE`]).
+pub fn apply_effects(p: &mut RunParams, names: &[String]) -> Result<(), InputError> {
+    use rockjoint_core::micro_effects::{by_name, CATALOGUE};
+    for name in names {
+        let n = name.trim();
+        let Some(effect) = by_name(n) else {
+            // The ones a name switches on (not those always on, chosen in the config).
+            let available: Vec<&str> = CATALOGUE
+                .iter()
+                .filter(|e| e.enable(&mut Default::default()).is_ok())
+                .map(|e| e.name())
+                .collect();
+            return Err(InputError(format!(
+                "unknown DEM effect `{n}` (available: {})",
+                available.join(", ")
+            )));
+        };
+        effect
+            .enable(&mut p.effects)
+            .map_err(|why| InputError(why.to_string()))?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -138,5 +163,20 @@ mod tests {
         }
         assert_eq!(m.joint_plane_window, 2.5);
         assert_eq!(m.joint_friction, d.material.joint_friction);
+    }
+
+    #[test]
+    fn effects_are_switched_on_by_name_and_unknown_names_list_the_known() {
+        let mut p = RunParams::default();
+        apply_effects(&mut p, &[" bond_fatigue".into(), "joint_dilation".into()]).unwrap();
+        assert!(p.effects.bond_fatigue.enabled && p.effects.joint_dilation.enabled);
+        let err = apply_effects(&mut p, &["moisture".into()]).unwrap_err().0;
+        assert!(err.contains("`moisture`"), "{err}");
+        assert!(err.contains("bond_fatigue, joint_dilation"), "{err}");
+        // A catalogue entry chosen in the config, not switched on by name.
+        let err = apply_effects(&mut p, &["strength_scatter".into()])
+            .unwrap_err()
+            .0;
+        assert!(!err.contains("unknown"), "{err}");
     }
 }

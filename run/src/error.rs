@@ -122,6 +122,9 @@ pub enum RunError {
         path: PathBuf,
         error: std::io::Error,
     },
+    /// A model could not predict: a simulation it needed failed (which test, and why).
+    #[error("{0}")]
+    Model(String),
     /// A result could not be serialised (a CSV writer's or encoder's error).
     #[error("{0}")]
     Encode(String),

@@ -15,10 +15,14 @@
 //!   CSV files;
 //! - [`shear_test`]: a direct or cyclic test driven event by event;
 //! - [`checkpoint`]: a test and its world saved whole, to resume bit for bit;
-//! - [`measurements`], [`rom_file`]: strength tables and saved reduced-order models.
+//! - [`series`]: cyclic series on one specimen, grown as one chain of cycles;
+//! - [`measurements`], [`rom_file`]: strength tables and saved reduced-order models;
+//! - [`rom_model`], [`dem_model`]: the ROM and the DEM as models of a strength table;
+//!   [`diagnosis`]: which effect a model is missing.
 
 pub mod checkpoint;
 pub mod config;
+pub mod dem_model;
 pub mod diagnosis;
 pub mod error;
 pub mod exec;
@@ -28,6 +32,7 @@ pub mod packing_cache;
 pub mod results;
 pub mod rom_file;
 pub mod rom_model;
+pub mod series;
 pub mod shear_test;
 pub mod specimen;
 pub mod store;

@@ -9,9 +9,11 @@
 //! test binary, so it does not share the cores with other tests.
 
 use rockjoint_cli::compare::{dem_scored, report};
-use rockjoint_cli::dem_model::{predict, search, DemArgs, Test};
+use rockjoint_cli::dem_model::DemArgs;
+use rockjoint_cli::diagnose::dem_report;
 use rockjoint_cli::model_choice::ModelArgs;
 use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_run::dem_model::{predict, Quiet, Test};
 use rockjoint_run::measurements::Table;
 use std::path::{Path, PathBuf};
 
@@ -62,8 +64,7 @@ fn measurements() -> PathBuf {
         })
         .collect();
     let cache = rockjoint_tests::cache(TMP);
-    let bar = indicatif::ProgressBar::hidden();
-    let out = predict(&[p], &tests, 0, Some(&cache), &bar).expect("lab runs");
+    let out = predict(&[p], &tests, 0, Some(&cache), &Quiet).expect("lab runs");
     let mut csv = String::from(
         "test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa,residual_mpa\n",
     );
@@ -116,7 +117,7 @@ fn diagnose_finds_hidden_bond_fatigue_and_its_rate_halves_the_error() {
     );
 
     // 2. diagnose --model dem: bond fatigue first, significant, its rate near the hidden.
-    let d = search::report(&args(&lab, &base_config, None), &table).expect("diagnose");
+    let d = dem_report(&args(&lab, &base_config, None), &table).expect("diagnose");
     let first = &d.candidates[0];
     assert_eq!(first.effect, "bond_fatigue", "{}", d.verdict.explanation);
     assert_eq!(

@@ -39,6 +39,9 @@
 //! the frame to `max_disp` without reaching `A tau_peak` (the specimen is weaker than the
 //! peak it was given), or unloading that travels `max_disp` back without reaching the
 //! lower bound.
+//!
+//! One state machine (consolidation, loading, unloading, monotonic shear) in one file:
+//! its states and transitions read together.
 
 use super::direct::{CurvePoint, DirectShear, Event as DirectEvent, RowMean};
 use crate::error::Error;

@@ -18,6 +18,9 @@
 //! listed starting values (one effect at a time, the others at the given start) and
 //! keeps the best. Every step is a fixed sequence of `f64` operations: same data, same
 //! bits.
+//!
+//! One algorithm, kept whole: the scoped residuals, the accumulated normal equations,
+//! the damped step with its projection, and the restarts.
 
 use super::model::{predict, Prediction, BASELINE, MAX_PARAMS, RESIDUAL_FRACTION};
 use super::{ModelSpec, Observation, Params, Quantity, RomError};

@@ -30,11 +30,11 @@ use crate::dynamics::timestep;
 use crate::error::{Error, Site};
 use crate::geometry::JointProfile;
 use crate::params::{MaterialParams, RunParams, ValidParams};
-use crate::particle::{Role, Side};
+use crate::particle::{Particle, Role, Side};
 use crate::rng::Rng;
-use crate::store::Store;
+use crate::store::{Slices, Store};
 use crate::units::{convert, Quantity, INV_INERTIA_SHIFT, INV_MASS_SHIFT};
-use crate::world::{Constants, World};
+use crate::world::{Constants, World, WorldState};
 
 /// What the assembly built.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -195,106 +195,23 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &ValidParams) -> Result<Assem
         });
     }
     let profile = JointProfile::new(&p.specimen)?;
-    let (mut r_min, mut r_max) = (i64::MAX, 0i64);
-    {
-        let sl = world.store.slices();
-        for q in &sl.particles[..n] {
-            r_min = r_min.min(q.radius);
-            r_max = r_max.max(q.radius);
-        }
-    }
-    let sp = &p.specimen;
-    let width = len(sp.width_m, "specimen.width_m")?;
-    let height = len(sp.height_m, "specimen.height_m")?;
-    let r_max_m = convert::length_m(r_max);
-    let geometry = FrameGeometry {
-        width,
-        height,
-        layer: 2 * r_max,
-        sides: sp.jointed,
-        side_clearance: profile.primary_height / 2
-            + profile.secondary_height
-            + len((2e-3f64).max(4.0 * r_max_m), "material.radius_max_m")?,
-        mean_y: profile.mean_y,
-    };
-
+    let (r_min, r_max) = radius_range(&world.store.slices().particles[..n]);
+    let geometry = frame_geometry(p, &profile, r_max)?;
     let dt = timestep::stable_timestep(p, convert::length_m(r_min));
-    let mut frame_mass = 0.0;
-    let row = 4 * r_max;
-    let (mut free, mut upper) = (0u32, 0u32);
-    {
-        let sl = world.store.slices();
-        let parts = &mut sl.particles[..n];
-        for q in parts.iter_mut() {
-            // An unjointed specimen is one block: no side is "upper", so no contact is a
-            // smooth joint and every close pair is bonded.
-            q.side = if sp.jointed && profile.is_upper(q.pos) {
-                Side::Upper
-            } else {
-                Side::Lower
-            };
-            q.role = role_of(q, &geometry);
-            q.vel = [0, 0];
-            q.spin = 0;
-            q.angle = 0;
-            q.origin = q.pos;
-            let r = convert::length_m(q.radius);
-            let (im, ii) = timestep::coefficients(p, r, dt);
-            let bad = Error::Overflow {
-                quantity: Quantity::Coefficient,
-                step: 0,
-                index: 0,
-                at: Site::Assembly,
-            };
-            q.inv_mass = convert::scaled(im, INV_MASS_SHIFT).ok_or(bad)?;
-            q.inv_inertia = convert::scaled(ii, INV_INERTIA_SHIFT).ok_or(bad)?;
-            match q.role {
-                Role::Free => free += 1,
-                Role::UpperFrame => {
-                    upper += 1;
-                    frame_mass += p.material.density_kg_m3
-                        * p.loading.density_scale
-                        * core::f64::consts::PI
-                        * r
-                        * r
-                        * sp.thickness_m;
-                }
-                Role::LowerFrame | Role::Escaped => {}
-            }
-        }
-        // Positions are distinct after relaxation, so the key is a total order.
-        parts.sort_unstable_by_key(|q| (q.role as u8, q.pos[1] / row, q.pos[0], q.pos[1]));
-    }
+    let roles = assign_roles(
+        &mut world.store.slices().particles[..n],
+        p,
+        &profile,
+        &geometry,
+        dt,
+        4 * r_max,
+    )?;
 
     world.constants = run_constants(p, r_max, r_min)?;
     // Sides, frames and the damping reference follow the profile either way; the smooth
     // joint (and so every contact across the profile being a joint) only when there is one.
-    world.profile = sp.has_smooth_joint().then_some(profile);
-    let st = &mut world.state;
-    // The specimen's clock starts at assembly, whether its packing was generated or cached.
-    st.step = 0;
-    st.rebuilds = 0;
-    st.cracks = Default::default();
-    st.pending_cracks = 0;
-    st.escaped = 0;
-    st.free = free;
-    st.upper_frame = upper;
-    st.contacts = 0;
-    st.needs_rebuild = true;
-    st.frame = FrameState {
-        normal_load: convert::force(p.loading.normal_stress_pa * sp.width_m * sp.thickness_m)
-            .ok_or(Error::InvalidParameter {
-                name: "loading.normal_stress_pa",
-                reason: "out of range",
-            })?,
-        normal_load_on: true,
-        inv_mass: if frame_mass > 0.0 {
-            convert::scaled(dt * dt / frame_mass, INV_MASS_SHIFT).unwrap_or(0)
-        } else {
-            0
-        },
-        ..FrameState::default()
-    };
+    world.profile = p.specimen.has_smooth_joint().then_some(profile);
+    reset_state(&mut world.state, p, &roles, dt)?;
 
     // Contacts, then bonds on the same-side pairs close enough.
     {
@@ -306,11 +223,151 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &ValidParams) -> Result<Assem
             world.profile.as_ref(),
         )?;
     }
+    let nc = world.state.contacts as usize;
+    let (bonds, joints) = install_bonds(world.store.slices(), nc, p)?;
+    Ok(AssemblyReport {
+        particles: n as u32,
+        free: roles.free,
+        upper_frame: roles.upper,
+        lower_frame: n as u32 - roles.free - roles.upper,
+        bonds,
+        joint_contacts: joints,
+        timestep_s: dt,
+        density_scale: p.loading.density_scale,
+        min_radius_m: convert::length_m(r_min),
+        max_radius_m: convert::length_m(r_max),
+    })
+}
+
+/// The smallest and largest radius of a packing.
+fn radius_range(particles: &[Particle]) -> (i64, i64) {
+    particles.iter().fold((i64::MAX, 0i64), |(lo, hi), q| {
+        (lo.min(q.radius), hi.max(q.radius))
+    })
+}
+
+/// The shear box's frames around a specimen of particles up to `r_max`.
+fn frame_geometry(
+    p: &RunParams,
+    profile: &JointProfile,
+    r_max: i64,
+) -> Result<FrameGeometry, Error> {
+    let sp = &p.specimen;
+    let r_max_m = convert::length_m(r_max);
+    Ok(FrameGeometry {
+        width: len(sp.width_m, "specimen.width_m")?,
+        height: len(sp.height_m, "specimen.height_m")?,
+        layer: 2 * r_max,
+        sides: sp.jointed,
+        side_clearance: profile.primary_height / 2
+            + profile.secondary_height
+            + len((2e-3f64).max(4.0 * r_max_m), "material.radius_max_m")?,
+        mean_y: profile.mean_y,
+    })
+}
+
+/// How the particles were shared out: free ones, the upper frame's, and its mass in kg.
+struct Roles {
+    free: u32,
+    upper: u32,
+    frame_mass_kg: f64,
+}
+
+/// Gives every particle its side of the joint, its role, its inverse mass and inertia at
+/// timestep `dt`, and puts it at rest; then sorts them by role and rows `row` high.
+fn assign_roles(
+    parts: &mut [Particle],
+    p: &RunParams,
+    profile: &JointProfile,
+    geometry: &FrameGeometry,
+    dt: f64,
+    row: i64,
+) -> Result<Roles, Error> {
+    let sp = &p.specimen;
+    let mut roles = Roles {
+        free: 0,
+        upper: 0,
+        frame_mass_kg: 0.0,
+    };
+    for q in parts.iter_mut() {
+        // An unjointed specimen is one block: no side is "upper", so no contact is a
+        // smooth joint and every close pair is bonded.
+        q.side = if sp.jointed && profile.is_upper(q.pos) {
+            Side::Upper
+        } else {
+            Side::Lower
+        };
+        q.role = role_of(q, geometry);
+        q.vel = [0, 0];
+        q.spin = 0;
+        q.angle = 0;
+        q.origin = q.pos;
+        let r = convert::length_m(q.radius);
+        let (im, ii) = timestep::coefficients(p, r, dt);
+        let bad = Error::Overflow {
+            quantity: Quantity::Coefficient,
+            step: 0,
+            index: 0,
+            at: Site::Assembly,
+        };
+        q.inv_mass = convert::scaled(im, INV_MASS_SHIFT).ok_or(bad)?;
+        q.inv_inertia = convert::scaled(ii, INV_INERTIA_SHIFT).ok_or(bad)?;
+        match q.role {
+            Role::Free => roles.free += 1,
+            Role::UpperFrame => {
+                roles.upper += 1;
+                roles.frame_mass_kg += p.material.density_kg_m3
+                    * p.loading.density_scale
+                    * core::f64::consts::PI
+                    * r
+                    * r
+                    * sp.thickness_m;
+            }
+            Role::LowerFrame | Role::Escaped => {}
+        }
+    }
+    // Positions are distinct after relaxation, so the key is a total order.
+    parts.sort_unstable_by_key(|q| (q.role as u8, q.pos[1] / row, q.pos[0], q.pos[1]));
+    Ok(roles)
+}
+
+/// The specimen's clock, tallies and frame at assembly, whether its packing was generated
+/// or cached.
+fn reset_state(st: &mut WorldState, p: &RunParams, roles: &Roles, dt: f64) -> Result<(), Error> {
+    let sp = &p.specimen;
+    st.step = 0;
+    st.rebuilds = 0;
+    st.cracks = Default::default();
+    st.pending_cracks = 0;
+    st.escaped = 0;
+    st.free = roles.free;
+    st.upper_frame = roles.upper;
+    st.contacts = 0;
+    st.needs_rebuild = true;
+    st.frame = FrameState {
+        normal_load: convert::force(p.loading.normal_stress_pa * sp.width_m * sp.thickness_m)
+            .ok_or(Error::InvalidParameter {
+                name: "loading.normal_stress_pa",
+                reason: "out of range",
+            })?,
+        normal_load_on: true,
+        inv_mass: if roles.frame_mass_kg > 0.0 {
+            convert::scaled(dt * dt / roles.frame_mass_kg, INV_MASS_SHIFT).unwrap_or(0)
+        } else {
+            0
+        },
+        ..FrameState::default()
+    };
+    Ok(())
+}
+
+/// Bonds every same-side contact whose gap is within `bond_gap_ratio` of the smaller
+/// radius (strengths drawn from the specimen's seed); returns (bonds, joint contacts).
+fn install_bonds(sl: Slices<'_>, nc: usize, p: &RunParams) -> Result<(u32, u32), Error> {
+    let sp = &p.specimen;
     let mut rng = Rng::new(sp.seed).fork(0xB0D5);
     let gap_ratio = p.material.bond_gap_ratio;
     let (mut bonds, mut joints) = (0u32, 0u32);
-    let nc = world.state.contacts as usize;
-    let sl = world.store.slices();
     for c in sl.contacts[..nc].iter_mut() {
         let (pa, pb) = (&sl.particles[c.a as usize], &sl.particles[c.b as usize]);
         if matches!(c.model, Model::Joint(_)) {
@@ -337,16 +394,5 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &ValidParams) -> Result<Assem
             bonds += 1;
         }
     }
-    Ok(AssemblyReport {
-        particles: n as u32,
-        free,
-        upper_frame: upper,
-        lower_frame: n as u32 - free - upper,
-        bonds,
-        joint_contacts: joints,
-        timestep_s: dt,
-        density_scale: p.loading.density_scale,
-        min_radius_m: convert::length_m(r_min),
-        max_radius_m: r_max_m,
-    })
+    Ok((bonds, joints))
 }

@@ -22,6 +22,9 @@
 //! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
 //! `runs/<name>.csv` (its curve) and `runs/<name>-cracks.svg` (its crack map; a cyclic
 //! run's at the end of its cycles) into `--out`.
+//!
+//! The job reads top to bottom in one file (cases, packings, chains of cycles, the
+//! tables); its report schema and its files are apart ([`report`], [`output`]).
 
 mod output;
 mod report;
@@ -30,7 +33,6 @@ pub use report::{table2_cases, Case, CyclicRow, DirectRow, JobCost, PackingRow, 
 
 use crate::args::SpecimenArgs;
 use crate::io::output::OutputDir;
-use crate::series;
 use crate::specimen::build_specimen;
 use crate::InputError;
 use clap::Args;
@@ -39,6 +41,7 @@ use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_core::protocol::failure_mode;
 use rockjoint_core::protocol::observe::mm;
+use rockjoint_run::series;
 use rockjoint_run::shear_test::CyclicResult;
 use std::path::PathBuf;
 use std::sync::Mutex;

@@ -1,8 +1,8 @@
 //! The report of the paper job (`paper.json`): Table 2's cases and the rows of the
 //! direct and cyclic tests against them.
 
-use crate::series;
 use rockjoint_core::protocol::failure_mode::FailureMode;
+use rockjoint_run::series;
 
 /// The bundled Table 2 (data/paper_table2.csv).
 const TABLE2: &str = include_str!("../../../data/paper_table2.csv");

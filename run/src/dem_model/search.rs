@@ -15,19 +15,22 @@
 //! `missing_effect` when the best candidate lowers AICc by more than 10 and lowers the
 //! cross-validated error, otherwise `unexplained_structure` when the current residuals
 //! follow a column, otherwise `no_missing_effect`.
+//!
+//! The search's phases (grid, refinement, each candidate's best, ranking, verdict) are
+//! one function each, in one file because they share `Setting` and `Searched`.
 
-use super::{predict, tests_of, DemModel, Outcome};
-use crate::model_choice::ModelArgs;
-use crate::progress::progress_bar;
-use crate::InputError;
+use super::{predict, tests_of, DemModel, Outcome, Progress};
+use crate::diagnosis::{
+    replicate_scatter, trend_outs, CandidateOut, FittedOut, ModelOut, Report, Tried, VerdictOut,
+};
+use crate::error::{InputError, RunError};
+use crate::measurements::Table;
+use crate::rom_model::{trends_of, CovariateTrend};
 use rockjoint_core::diagnose::criteria::{significant, SIGNIFICANT_DELTA_IC};
 use rockjoint_core::diagnose::select::{aicc_of, CV_FOLDS};
 use rockjoint_core::diagnose::verdict::strongest_trend;
 use rockjoint_core::micro_effects::{MicroEffect, Search, SearchValues, CATALOGUE};
 use rockjoint_core::params::RunParams;
-use rockjoint_run::diagnosis::{CandidateOut, FittedOut, ModelOut, Report, VerdictOut};
-use rockjoint_run::measurements::Table;
-use rockjoint_run::rom_model::{effect_names, trends_of};
 use std::sync::LazyLock;
 
 /// A candidate micro-effect ([`CATALOGUE`]) and the parameter its search fits.
@@ -46,8 +49,6 @@ pub static KNOBS: LazyLock<Vec<Knob>> = LazyLock::new(|| {
         .filter_map(|&effect| effect.search().map(|search| Knob { effect, search }))
         .collect()
 });
-
-pub use rockjoint_run::diagnosis::Tried;
 
 /// A parameter set of the search and what it is.
 #[derive(Clone, Debug)]
@@ -164,21 +165,31 @@ struct Searched {
     /// Index into `tried` of the best value (none when every run failed).
     best: Option<usize>,
     /// Per value tried: the squared errors per row, or none when a run failed.
-    errors: Vec<Option<Vec<(f64, usize)>>>,
+    errors: Vec<RowErrors>,
 }
 
-/// Diagnoses `table` with the DEM named by `args` (`--model dem`).
-pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
-    let names = effect_names(args.effects.as_deref());
-    let model: DemModel = args.dem.model(&names)?;
+/// Squared errors per row of every setting, or why the current DEM could not be scored.
+type RowErrors = Option<Vec<(f64, usize)>>;
+
+/// Diagnoses `table` with `model` (`--model dem`): the current DEM against every
+/// micro-effect it does not switch on, each searched.
+pub fn report(
+    model: &DemModel,
+    table: &Table,
+    progress: &dyn Progress,
+) -> Result<Report, RunError> {
     let tests = tests_of(table)?;
     let candidates: Vec<usize> = (0..KNOBS.len())
         .filter(|&k| !model.effects.iter().any(|e| e == KNOBS[k].effect.name()))
         .collect();
-    let bar = progress_bar(0, "simulations");
-    bar.set_message("diagnose --model dem");
     let run = |variants: &[RunParams]| {
-        predict(variants, &tests, model.threads, model.cache.as_ref(), &bar)
+        predict(
+            variants,
+            &tests,
+            model.threads,
+            model.cache.as_ref(),
+            progress,
+        )
     };
 
     // Stage 1: the current DEM and every candidate's grid, side by side.
@@ -187,11 +198,66 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
     variants.extend(settings.iter().map(|s| s.params));
     let mut outcomes = run(&variants)?;
     let current = outcomes.remove(0);
-    let current_errors = row_errors(table, &current).ok_or_else(|| {
+    let current_errors = current_errors(table, &current)?;
+
+    // Stage 2: the midpoints beside the best grid value of each log-spaced search.
+    let refine = refinements(&model.base, &candidates, &settings, &outcomes, table);
+    if !refine.is_empty() {
+        outcomes.extend(run(&refine.iter().map(|s| s.params).collect::<Vec<_>>())?);
+        settings.extend(refine);
+    }
+
+    let searched: Vec<Searched> = candidates
+        .iter()
+        .map(|&k| searched(k, &settings, &outcomes, table))
+        .collect();
+    let (rss0, n) = rss(&current_errors);
+    let rmse0 = (rss0 / n.max(1) as f64).sqrt();
+    let aicc0 = aicc_of(n, 0, rss0);
+    let cands = ranked(&searched, aicc0, rmse0);
+
+    let residuals: Vec<f64> = table
+        .rows
+        .iter()
+        .zip(&current)
+        .map(|(r, o)| r.observation.peak_mpa - o.as_ref().map_or(f64::NAN, |p| p.peak_mpa))
+        .collect();
+    // The DEM reads all four condition columns.
+    let trends = trends_of(&residuals, |_| true, table);
+    Ok(Report {
+        data_file: table.path.display().to_string(),
+        rows: table.rows.len(),
+        replicate_scatter_mpa: replicate_scatter(table),
+        model: ModelOut {
+            effects: model.effects.clone(),
+            rmse_mpa: rmse0,
+            cv_rmse_mpa: rmse0,
+            aicc: aicc0,
+            description: format!(
+                "{}, as configured (nothing fitted), on {} ({} rows)",
+                model.describe(),
+                table.path.display(),
+                table.rows.len()
+            ),
+        },
+        verdict: verdict(cands.first(), &trends, rmse0),
+        candidates: cands,
+        trends: trend_outs(&trends),
+        quantities: vec![],
+        column_terms: vec![],
+        columns_skipped: vec![],
+        decision: vec![],
+    })
+}
+
+/// The current DEM's squared errors per row; a failed run of it leaves nothing to
+/// diagnose, and the error names the test.
+fn current_errors(table: &Table, current: &[Outcome]) -> Result<Vec<(f64, usize)>, InputError> {
+    row_errors(table, current).ok_or_else(|| {
         let (row, why) = table
             .rows
             .iter()
-            .zip(&current)
+            .zip(current)
             .find_map(|(r, o)| o.as_ref().err().map(|e| (r, e.clone())))
             .map_or((None, String::new()), |(r, e)| (Some(r), e));
         InputError(format!(
@@ -200,28 +266,33 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
             row.map_or(0, |r| r.line),
             row.map_or("?", |r| r.test_id.as_str())
         ))
-    })?;
+    })
+}
 
-    // Stage 2: the midpoints beside the best grid value of each log-spaced search.
+/// Stage 2 of the search: for every log-spaced candidate, the geometric midpoints on
+/// either side of its best grid value (where the grid goes on).
+fn refinements(
+    base: &RunParams,
+    candidates: &[usize],
+    settings: &[Setting],
+    outcomes: &[Vec<Outcome>],
+    table: &Table,
+) -> Vec<Setting> {
     let mut refine = Vec::new();
-    for &k in &candidates {
+    for &k in candidates {
         let SearchValues::Log { lo, hi, points } = KNOBS[k].search.values else {
             continue;
         };
         let mine: Vec<usize> = (0..settings.len())
             .filter(|&i| settings[i].knob == k)
             .collect();
-        let scored: Vec<Option<f64>> = mine
+        let scored: Vec<f64> = mine
             .iter()
-            .map(|&i| row_errors(table, &outcomes[i]).map(|e| rss(&e).0))
+            .map(|&i| row_errors(table, &outcomes[i]).map_or(f64::INFINITY, |e| rss(&e).0))
             .collect();
         let Some(best) = (0..mine.len())
-            .filter(|&j| scored[j].is_some())
-            .min_by(|&a, &b| {
-                scored[a]
-                    .unwrap_or(f64::INFINITY)
-                    .total_cmp(&scored[b].unwrap_or(f64::INFINITY))
-            })
+            .filter(|&j| scored[j].is_finite())
+            .min_by(|&a, &b| scored[a].total_cmp(&scored[b]))
         else {
             continue;
         };
@@ -230,58 +301,52 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
         for (side, exists) in [(1.0 / step, best > 0), (step, best + 1 < mine.len())] {
             if exists {
                 let m = round3(v * side);
-                refine.push(setting(k, &model.base, m, format!("{m}")));
+                refine.push(setting(k, base, m, format!("{m}")));
             }
         }
     }
-    if !refine.is_empty() {
-        let more = run(&refine.iter().map(|s| s.params).collect::<Vec<_>>())?;
-        settings.extend(refine);
-        outcomes.extend(more);
-    }
-    bar.finish_and_clear();
+    refine
+}
 
-    let searched: Vec<Searched> = candidates
+/// Every value candidate `k` tried, in order of value, and the best.
+fn searched(k: usize, settings: &[Setting], outcomes: &[Vec<Outcome>], table: &Table) -> Searched {
+    let mut idx: Vec<usize> = (0..settings.len())
+        .filter(|&i| settings[i].knob == k)
+        .collect();
+    idx.sort_by(|&a, &b| settings[a].value.total_cmp(&settings[b].value));
+    let errors: Vec<RowErrors> = idx
         .iter()
-        .map(|&k| {
-            let mut idx: Vec<usize> = (0..settings.len())
-                .filter(|&i| settings[i].knob == k)
-                .collect();
-            idx.sort_by(|&a, &b| settings[a].value.total_cmp(&settings[b].value));
-            let errors: Vec<Option<Vec<(f64, usize)>>> = idx
-                .iter()
-                .map(|&i| row_errors(table, &outcomes[i]))
-                .collect();
-            let tried: Vec<Tried> = idx
-                .iter()
-                .zip(&errors)
-                .map(|(&i, e)| Tried {
-                    value: settings[i].value,
-                    label: settings[i].label.clone(),
-                    rmse_mpa: e.as_ref().map(|e| {
-                        let (s, n) = rss(e);
-                        (s / n.max(1) as f64).sqrt()
-                    }),
-                })
-                .collect();
-            let best = (0..tried.len())
-                .filter(|&j| errors[j].is_some())
-                .min_by(|&a, &b| {
-                    let r = |j: usize| errors[j].as_ref().map_or(f64::INFINITY, |e| rss(e).0);
-                    r(a).total_cmp(&r(b)).then(a.cmp(&b))
-                });
-            Searched {
-                knob: k,
-                tried,
-                best,
-                errors,
-            }
+        .map(|&i| row_errors(table, &outcomes[i]))
+        .collect();
+    let tried: Vec<Tried> = idx
+        .iter()
+        .zip(&errors)
+        .map(|(&i, e)| Tried {
+            value: settings[i].value,
+            label: settings[i].label.clone(),
+            rmse_mpa: e.as_ref().map(|e| {
+                let (s, n) = rss(e);
+                (s / n.max(1) as f64).sqrt()
+            }),
         })
         .collect();
+    let best = (0..tried.len())
+        .filter(|&j| errors[j].is_some())
+        .min_by(|&a, &b| {
+            let r = |j: usize| errors[j].as_ref().map_or(f64::INFINITY, |e| rss(e).0);
+            r(a).total_cmp(&r(b)).then(a.cmp(&b))
+        });
+    Searched {
+        knob: k,
+        tried,
+        best,
+        errors,
+    }
+}
 
-    let (rss0, n) = rss(&current_errors);
-    let rmse0 = (rss0 / n.max(1) as f64).sqrt();
-    let aicc0 = aicc_of(n, 0, rss0);
+/// The candidates scored against the current DEM (AICc `aicc0`, RMSE `rmse0`), best
+/// first by AICc, with their ranks by cross-validated error.
+fn ranked(searched: &[Searched], aicc0: f64, rmse0: f64) -> Vec<CandidateOut> {
     let mut cands: Vec<CandidateOut> = searched
         .iter()
         .filter_map(|s| {
@@ -321,87 +386,61 @@ pub fn report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
     for (rank, &i) in by_cv.iter().enumerate() {
         cands[i].cv_rank = rank + 1;
     }
+    cands
+}
 
-    let residuals: Vec<f64> = table
-        .rows
-        .iter()
-        .zip(&current)
-        .map(|(r, o)| r.observation.peak_mpa - o.as_ref().map_or(f64::NAN, |p| p.peak_mpa))
-        .collect();
-    // The DEM reads all four condition columns.
-    let trends = trends_of(&residuals, |_| true, table);
-    let core_trends: Vec<_> = trends.iter().map(|t| t.trend).collect();
-    let verdict = match cands.first().filter(|c| c.significant) {
-        Some(best) => {
-            let f = best.fitted.as_ref();
-            VerdictOut {
-                kind: "missing_effect".into(),
-                effect: Some(best.effect.clone()),
-                covariate: None,
-                explanation: format!(
-                    "missing DEM micro-effect `{}` ({} = {}): {}. Switching it on takes the RMSE from {rmse0:.3} to {:.3} MPa ({:+.0} %), cross-validated {rmse0:.3} -> {:.3} MPa, AICc {:+.1}.",
-                    best.effect,
-                    f.map_or("", |f| f.param.as_str()),
-                    f.map_or("", |f| f.label.as_str()),
-                    best.mechanism,
-                    best.rmse_mpa,
-                    100.0 * (best.rmse_mpa - rmse0) / rmse0,
-                    best.cv_rmse_mpa,
-                    best.delta_ic
-                ),
-                quantity: None,
-                rule: None,
-            }
-        }
-        None => match strongest_trend(&core_trends) {
-            Some(i) => {
-                let t = &trends[i];
-                VerdictOut {
-                    kind: "unexplained_structure".into(),
-                    effect: None,
-                    covariate: Some(t.name.clone()),
-                    explanation: format!(
-                        "unexplained structure: the DEM's residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}), and no micro-effect in the search explains it.",
-                        t.name, t.trend.slope, t.trend.p_value
-                    ),
-                    quantity: None,
-                    rule: None,
-                }
-            }
-            None => VerdictOut {
-                kind: "no_missing_effect".into(),
-                effect: None,
-                covariate: None,
-                explanation: format!(
-                    "no missing micro-effect: none lowers AICc by more than {SIGNIFICANT_DELTA_IC} with a lower cross-validated error, and the residuals follow no column; RMSE {rmse0:.3} MPa."
-                ),
-                quantity: None,
-                rule: None,
-            },
-        },
-    };
-    Ok(Report {
-        data_file: table.path.display().to_string(),
-        rows: table.rows.len(),
-        replicate_scatter_mpa: rockjoint_run::diagnosis::replicate_scatter(table),
-        model: ModelOut {
-            effects: model.effects.clone(),
-            rmse_mpa: rmse0,
-            cv_rmse_mpa: rmse0,
-            aicc: aicc0,
-            description: format!(
-                "{}, as configured (nothing fitted), on {} ({} rows)",
-                model.describe(),
-                table.path.display(),
-                table.rows.len()
+/// The verdict: the best candidate when significant, else the column the residuals
+/// follow, else none missing.
+fn verdict(best: Option<&CandidateOut>, trends: &[CovariateTrend], rmse0: f64) -> VerdictOut {
+    let out =
+        |kind: &str, effect: Option<String>, covariate: Option<String>, explanation| VerdictOut {
+            kind: kind.into(),
+            effect,
+            covariate,
+            explanation,
+            quantity: None,
+            rule: None,
+        };
+    if let Some(best) = best.filter(|c| c.significant) {
+        let f = best.fitted.as_ref();
+        return out(
+            "missing_effect",
+            Some(best.effect.clone()),
+            None,
+            format!(
+                "missing DEM micro-effect `{}` ({} = {}): {}. Switching it on takes the RMSE from {rmse0:.3} to {:.3} MPa ({:+.0} %), cross-validated {rmse0:.3} -> {:.3} MPa, AICc {:+.1}.",
+                best.effect,
+                f.map_or("", |f| f.param.as_str()),
+                f.map_or("", |f| f.label.as_str()),
+                best.mechanism,
+                best.rmse_mpa,
+                100.0 * (best.rmse_mpa - rmse0) / rmse0,
+                best.cv_rmse_mpa,
+                best.delta_ic
             ),
-        },
-        candidates: cands,
-        verdict,
-        trends: rockjoint_run::diagnosis::trend_outs(&trends),
-        quantities: vec![],
-        column_terms: vec![],
-        columns_skipped: vec![],
-        decision: vec![],
-    })
+        );
+    }
+    let core_trends: Vec<_> = trends.iter().map(|t| t.trend).collect();
+    match strongest_trend(&core_trends) {
+        Some(i) => {
+            let t = &trends[i];
+            out(
+                "unexplained_structure",
+                None,
+                Some(t.name.clone()),
+                format!(
+                    "unexplained structure: the DEM's residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}), and no micro-effect in the search explains it.",
+                    t.name, t.trend.slope, t.trend.p_value
+                ),
+            )
+        }
+        None => out(
+            "no_missing_effect",
+            None,
+            None,
+            format!(
+                "no missing micro-effect: none lowers AICc by more than {SIGNIFICANT_DELTA_IC} with a lower cross-validated error, and the residuals follow no column; RMSE {rmse0:.3} MPa."
+            ),
+        ),
+    }
 }

@@ -7,11 +7,12 @@
 //! and the copies run in parallel with the chain. Used by `paper` and by `compare` /
 //! `diagnose --model dem`, in FIFO scopes (work spawned first is taken first).
 
+use crate::error::RunError;
+use crate::shear_test::{CyclicResult, CyclicRun, Stop};
+use crate::specimen::Specimen;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::CyclicSpec;
-use rockjoint_run::shear_test::{CyclicResult, CyclicRun, Stop};
-use rockjoint_run::specimen::Specimen;
 use std::time::Instant;
 
 /// What a member of a series cost, in seconds of one thread.
@@ -36,7 +37,7 @@ pub fn grow_chain<'s, F>(
     counts: &[u32],
     scope: &rayon::ScopeFifo<'s>,
     on_result: F,
-) -> anyhow::Result<()>
+) -> Result<(), RunError>
 where
     F: Fn(usize, u32, &CyclicResult, Cost) + Send + Sync + 's,
 {

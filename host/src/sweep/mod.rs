@@ -14,8 +14,11 @@
 //! is `K - 1` modulo `N`; `rockjoint sweep merge --out DIR SHARD...` joins the shards into
 //! the table the unsharded sweep writes (byte for byte).
 
+mod directory;
+mod merge;
+
 use crate::args::parse_resolution;
-use crate::io::output::{write_atomic, OutputDir};
+use crate::io::output::write_atomic;
 use crate::io::plan::{Condition, Plan};
 use crate::specimen::{build_specimen, warm_packings};
 use crate::InputError;
@@ -26,8 +29,11 @@ use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_run::exec::Rayon;
 use rockjoint_run::packing_cache::PackingCache;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Mutex;
+
+use directory::{open_dir, read_json, write_json};
+pub use directory::{table_csv, RunRecord, SweepInfo};
 
 #[derive(Args, Debug)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -68,30 +74,6 @@ pub enum SweepCommand {
         #[arg(required = true)]
         shards: Vec<PathBuf>,
     },
-}
-
-/// `sweep.json`.
-#[derive(serde::Serialize, serde::Deserialize, Debug, Clone, PartialEq)]
-pub struct SweepInfo {
-    pub plan_hash: String,
-    pub conditions: usize,
-    /// `[K, N]`, or none for the whole plan.
-    pub shard: Option<[usize; 2]>,
-}
-
-/// One finished run.
-#[derive(serde::Serialize, serde::Deserialize, Debug, Clone, PartialEq)]
-pub struct RunRecord {
-    pub condition: Condition,
-    pub peak_mpa: f64,
-    pub residual_mpa: f64,
-    pub cracks_tensile: u64,
-    pub cracks_shear: u64,
-    /// The direct peak the cyclic bounds came from (cyclic runs).
-    pub direct_peak_mpa: Option<f64>,
-    pub state_hash: String,
-    /// `complete` or `failed: <why>`.
-    pub status: String,
 }
 
 /// What identifies a specimen's direct test.
@@ -137,59 +119,10 @@ fn params(base: &RunParams, c: &Condition) -> Result<RunParams, InputError> {
     Ok(p)
 }
 
-fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Option<T> {
-    std::fs::read(path)
-        .ok()
-        .and_then(|b| serde_json::from_slice(&b).ok())
-}
-
-fn write_json<T: serde::Serialize>(path: &Path, v: &T) -> anyhow::Result<()> {
-    write_atomic(path, serde_json::to_string_pretty(v)?.as_bytes())
-}
-
-/// Checks (or claims) a sweep directory for `info`.
-fn open_dir(out: &Path, info: &SweepInfo, plan_text: &str, force: bool) -> anyhow::Result<()> {
-    let marker = out.join("sweep.json");
-    if out.exists() {
-        match read_json::<SweepInfo>(&marker) {
-            Some(existing) if existing == *info && !force => return Ok(()), // resume
-            Some(existing) if !force => {
-                return Err(InputError(format!(
-                    "--out {}: holds a sweep of {} (plan {}, shard {:?}), not of this plan \
-                     ({}, shard {:?}); use a new directory, or --force to start over",
-                    out.display(),
-                    existing.conditions,
-                    existing.plan_hash,
-                    existing.shard,
-                    info.plan_hash,
-                    info.shard
-                ))
-                .into())
-            }
-            _ => {
-                OutputDir::check(out, force)?;
-            }
-        }
-        if force {
-            for sub in ["results", "directs"] {
-                let d = out.join(sub);
-                if d.exists() {
-                    std::fs::remove_dir_all(&d)?;
-                }
-            }
-        }
-    }
-    std::fs::create_dir_all(out.join("results"))?;
-    std::fs::create_dir_all(out.join("directs"))?;
-    write_atomic(&out.join("plan.toml"), plan_text.as_bytes())?;
-    write_json(&marker, info)?;
-    Ok(())
-}
-
 /// The `sweep` subcommand.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     if let Some(SweepCommand::Merge { out, force, shards }) = &args.command {
-        return merge(out, *force, shards);
+        return merge::merge(out, *force, shards);
     }
     let plan_path = args
         .plan
@@ -400,110 +333,4 @@ fn condition_run(
             Some(e) => format!("failed: {e}"),
         },
     })
-}
-
-/// `table.csv`: the measurement format, completed runs only, in plan order.
-pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    // The measurement format's columns, then what a run adds.
-    let extra = [
-        "residual_mpa",
-        "cracks_tensile",
-        "cracks_shear",
-        "specimen",
-        "effects",
-    ];
-    w.write_record(rockjoint_run::measurements::REQUIRED.iter().chain(&extra))?;
-    let mut sorted: Vec<&RunRecord> = records.iter().filter(|r| r.status == "complete").collect();
-    sorted.sort_by(|a, b| a.condition.test_id.cmp(&b.condition.test_id));
-    for r in sorted {
-        let c = &r.condition;
-        w.write_record([
-            c.test_id.clone(),
-            format!("{}", c.angle_deg),
-            format!("{}", c.normal_stress_mpa),
-            format!("{}", c.amplitude),
-            c.cycles.to_string(),
-            format!("{:.6}", r.peak_mpa),
-            format!("{:.6}", r.residual_mpa),
-            r.cracks_tensile.to_string(),
-            r.cracks_shear.to_string(),
-            format!("{} seed {}", c.resolution, c.seed),
-            c.effects.join("+"),
-        ])?;
-    }
-    Ok(w.into_inner()?)
-}
-
-/// `sweep merge`: joins shard directories of one plan.
-fn merge(out: &Path, force: bool, shards: &[PathBuf]) -> anyhow::Result<()> {
-    let mut plan: Option<(SweepInfo, String)> = None;
-    let mut seen = Vec::new();
-    let mut records: BTreeMap<String, RunRecord> = BTreeMap::new();
-    for dir in shards {
-        let info: SweepInfo = read_json(&dir.join("sweep.json")).ok_or_else(|| {
-            InputError(format!(
-                "{}: not a sweep directory (no sweep.json)",
-                dir.display()
-            ))
-        })?;
-        let text = std::fs::read_to_string(dir.join("plan.toml"))
-            .map_err(|e| InputError(format!("{}: plan.toml: {e}", dir.display())))?;
-        match &plan {
-            None => plan = Some((info.clone(), text)),
-            Some((first, _)) if first.plan_hash != info.plan_hash => {
-                return Err(InputError(format!(
-                    "{}: a shard of plan {}, the others are of plan {}",
-                    dir.display(),
-                    info.plan_hash,
-                    first.plan_hash
-                ))
-                .into())
-            }
-            _ => {}
-        }
-        seen.push(info.shard);
-        let entries = std::fs::read_dir(dir.join("results"))
-            .map_err(|e| InputError(format!("{}: results: {e}", dir.display())))?;
-        for e in entries.flatten() {
-            if let Some(r) = read_json::<RunRecord>(&e.path()) {
-                records.insert(r.condition.test_id.clone(), r);
-            }
-        }
-    }
-    let (info, text) = plan.ok_or_else(|| InputError("no shard directories given".into()))?;
-    // The shards must be 1..N of one N, each once (or one unsharded sweep).
-    let n = info.shard.map_or(1, |s| s[1]);
-    let mut ks: Vec<usize> = seen.iter().map(|s| s.map_or(1, |s| s[0])).collect();
-    ks.sort_unstable();
-    if seen.iter().any(|s| s.map_or(1, |s| s[1]) != n) || ks != (1..=n).collect::<Vec<_>>() {
-        return Err(InputError(format!(
-            "shards {seen:?} are not the slices 1/{n} .. {n}/{n} of one plan, each once"
-        ))
-        .into());
-    }
-    if records.len() != info.conditions {
-        return Err(InputError(format!(
-            "the shards hold {} of the plan's {} runs: finish them first",
-            records.len(),
-            info.conditions
-        ))
-        .into());
-    }
-    let merged = SweepInfo {
-        shard: None,
-        ..info
-    };
-    open_dir(out, &merged, &text, force)?;
-    for r in records.values() {
-        write_json(
-            &out.join("results")
-                .join(format!("{}.json", r.condition.test_id)),
-            r,
-        )?;
-    }
-    let all: Vec<RunRecord> = records.into_values().collect();
-    write_atomic(&out.join("table.csv"), &table_csv(&all)?)?;
-    println!("{} runs in {}", all.len(), out.join("table.csv").display());
-    Ok(())
 }
