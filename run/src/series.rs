@@ -28,8 +28,9 @@ pub struct Cost {
 /// Grows the chain of `counts` (ascending, each > 0) on `specimen`, pristine (not yet
 /// consolidated), with the bounds of `cyclic` (its `cycles` field is replaced). For every
 /// count, `on_result(index, count, result, cost)` receives the post-cycling run, from a
-/// worker of `scope`, in no particular order. If the chain fails, every count it did not
-/// reach gets the failed result.
+/// worker of `scope`, in no particular order; `on_cycle()` is called, on the caller's
+/// thread, at the end of every cycle of the chain (for progress). If the chain fails,
+/// every count it did not reach gets the failed result.
 pub fn grow_chain<'s, F>(
     specimen: Specimen,
     p: &RunParams,
@@ -37,6 +38,7 @@ pub fn grow_chain<'s, F>(
     counts: &[u32],
     scope: &rayon::ScopeFifo<'s>,
     on_result: F,
+    on_cycle: &dyn Fn(),
 ) -> Result<(), RunError>
 where
     F: Fn(usize, u32, &CyclicResult, Cost) + Send + Sync + 's,
@@ -57,7 +59,13 @@ where
         if k > 0 {
             run.protocol.extend_cycles(n, &chain.world)?;
         }
-        let stop = run.drive(&mut chain.world, &Serial, true, |_, _| {});
+        let mut seen = run.cycles.len() as u32;
+        let stop = run.drive(&mut chain.world, &Serial, true, |done, _| {
+            while seen < done {
+                seen += 1;
+                on_cycle();
+            }
+        });
         let cycling_s = started.elapsed().as_secs_f64();
         if stop != Stop::CyclingDone {
             let mut world = chain.world.clone();

@@ -125,7 +125,7 @@ fn run_case<'s>(
     let started = Instant::now();
     let r = rockjoint_run::shear_test::direct::run_direct(&mut spec, p, &Serial, |_| {})?;
     let cost_s = started.elapsed().as_secs_f64();
-    done.inc(1);
+    done.inc(direct_units(p));
     let max_dil = r
         .curve
         .iter()
@@ -165,6 +165,7 @@ fn run_case<'s>(
         cost_s,
         max_dilation_m: max_dil,
     };
+    done.println(direct_line(&direct, p.specimen.seed));
     let title = format!(
         "direct shear, {} deg / {} MPa: cracks",
         c.angle_deg, c.normal_stress_mpa
@@ -185,6 +186,7 @@ fn run_case<'s>(
         cycles: cycles[0],
         lower_bound: LowerBound::Zero,
     };
+    let bar = done.clone();
     let (case, params, done) = (c.clone(), *p, done.clone());
     let on_result = move |k: usize, n: u32, result: &CyclicResult, cost: series::Cost| {
         let mut row = cyclic_row(&case, n, result);
@@ -213,13 +215,47 @@ fn run_case<'s>(
             curve,
             cracks_svg,
         };
+        done.println(format!(
+            "cyclic {} deg / {} MPa, N = {n}: peak after cycling {:.3} MPa, residual {:.3} MPa{}",
+            case.angle_deg,
+            case.normal_stress_mpa,
+            row.peak_mpa,
+            row.residual_mpa,
+            if row.status == "complete" { "" } else { " (failed)" }
+        ));
         if let Ok(mut s) = sink.lock() {
             s.push((k, row, file));
         }
-        done.inc(1);
+        done.inc(direct_units(&params));
     };
-    series::grow_chain(pristine, p, &spec_c, cycles, scope, on_result)?;
+    series::grow_chain(pristine, p, &spec_c, cycles, scope, on_result, &|| bar.inc(1))?;
     Ok((direct, file, particles))
+}
+
+/// Progress in work units: a cycle is one, a direct test (and a post-cycling run, which
+/// shears as far) this many per mm of shear displacement. Measured on the paper job at
+/// coarse resolution (docs/performance.md, 2026-12-15): 0.416 s of one thread a cycle,
+/// 24.3 s a direct test to 10 mm; so the bar's estimate of the time left holds while the
+/// long chains of cycles run.
+const UNITS_PER_MM: f64 = 5.8;
+
+/// The work units of a direct test (or post-cycling run) to `max_disp_m`.
+fn direct_units(p: &RunParams) -> u64 {
+    ((p.loading.max_disp_m * 1e3 * UNITS_PER_MM).round() as u64).max(1)
+}
+
+/// A finished direct test, as a line above the progress bar (shown in a terminal only).
+fn direct_line(d: &DirectRow, seed: u64) -> String {
+    format!(
+        "direct {} deg / {} MPa, seed {seed}: peak {:.3} MPa, measured {:.3} ({:+.1} %), {}{}",
+        d.angle_deg,
+        d.normal_stress_mpa,
+        d.peak_mpa,
+        d.measured_mpa,
+        d.error_pct,
+        d.failure_mode,
+        if d.status == "complete" { "" } else { " (failed)" }
+    )
 }
 
 /// Most packings `--packings` takes.
@@ -332,8 +368,15 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         .map_err(|e| anyhow::anyhow!("thread pool: {e}"))?;
     let started = Instant::now();
     let packings = args.packings;
-    let total = cases.len() * (packings as usize + if args.quick { 0 } else { cycles.len() });
-    let bar = crate::progress::progress_bar(total as u64, "runs");
+    // In work units (UNITS_PER_MM): every direct test, and per case its longest chain of
+    // cycles and a post-cycling run per count.
+    let d = direct_units(&base);
+    let series = match args.quick {
+        true => 0,
+        false => cycles.len() as u64 * d + u64::from(cycles[cycles.len() - 1]),
+    };
+    let total = cases.len() as u64 * (u64::from(packings) * d + series);
+    let bar = crate::progress::progress_bar(total, "units of work");
     bar.set_message("paper job");
     let cache = sa.cache();
     let sink = Mutex::new(Vec::new());

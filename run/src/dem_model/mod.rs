@@ -426,7 +426,7 @@ fn run_specimen<'s>(
         };
         let (chain, p) = (pristine.clone(), *p);
         scope.spawn_fifo(move |s| {
-            if let Err(e) = crate::series::grow_chain(chain, &p, &cyclic, counts, s, on_result) {
+            if let Err(e) = crate::series::grow_chain(chain, &p, &cyclic, counts, s, on_result, &|| {}) {
                 sink.fail(e);
             }
         });
