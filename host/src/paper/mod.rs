@@ -24,7 +24,7 @@
 //! run's at the end of its cycles) into `--out`.
 //!
 //! The job reads top to bottom in one file (cases, packings, chains of cycles, the
-//! tables); its report schema and its files are apart ([`report`], [`output`]).
+//! tables); its report schema and its files are apart (`report.rs`, `output.rs`).
 
 mod output;
 mod report;
@@ -215,20 +215,14 @@ fn run_case<'s>(
             curve,
             cracks_svg,
         };
-        done.println(format!(
-            "cyclic {} deg / {} MPa, N = {n}: peak after cycling {:.3} MPa, residual {:.3} MPa{}",
-            case.angle_deg,
-            case.normal_stress_mpa,
-            row.peak_mpa,
-            row.residual_mpa,
-            if row.status == "complete" { "" } else { " (failed)" }
-        ));
+        done.println(cyclic_line(&row));
         if let Ok(mut s) = sink.lock() {
             s.push((k, row, file));
         }
         done.inc(direct_units(&params));
     };
-    series::grow_chain(pristine, p, &spec_c, cycles, scope, on_result, &|| bar.inc(1))?;
+    let on_cycle = || bar.inc(1);
+    series::grow_chain(pristine, p, &spec_c, cycles, scope, on_result, &on_cycle)?;
     Ok((direct, file, particles))
 }
 
@@ -254,7 +248,28 @@ fn direct_line(d: &DirectRow, seed: u64) -> String {
         d.measured_mpa,
         d.error_pct,
         d.failure_mode,
-        if d.status == "complete" { "" } else { " (failed)" }
+        if d.status == "complete" {
+            ""
+        } else {
+            " (failed)"
+        }
+    )
+}
+
+/// A finished post-cycling run, as a line above the progress bar.
+fn cyclic_line(r: &CyclicRow) -> String {
+    format!(
+        "cyclic {} deg / {} MPa, N = {}: peak after cycling {:.3} MPa, residual {:.3} MPa{}",
+        r.angle_deg,
+        r.normal_stress_mpa,
+        r.cycles,
+        r.peak_mpa,
+        r.residual_mpa,
+        if r.status == "complete" {
+            ""
+        } else {
+            " (failed)"
+        }
     )
 }
 

@@ -426,7 +426,10 @@ fn run_specimen<'s>(
         };
         let (chain, p) = (pristine.clone(), *p);
         scope.spawn_fifo(move |s| {
-            if let Err(e) = crate::series::grow_chain(chain, &p, &cyclic, counts, s, on_result, &|| {}) {
+            let no_progress = || {};
+            let r =
+                crate::series::grow_chain(chain, &p, &cyclic, counts, s, on_result, &no_progress);
+            if let Err(e) = r {
                 sink.fail(e);
             }
         });
