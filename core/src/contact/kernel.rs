@@ -97,8 +97,11 @@ pub fn contact_step(
     let (dist, recip) = distance_and_reciprocal(dist2, c.reciprocal_distance);
     c.reciprocal_distance = recip;
     let normal = if recip != 0 {
-        // n = d / |d| = d * (2^92/|d|) / 2^62, in unit scale (2^30).
-        let r = recip as i128;
+        // n = d / |d| = d * (2^92/|d|) / 2^62, in unit scale (2^30). A non-zero reciprocal
+        // is about 2^62 at most (distances of 2^30 units and more), so it is a positive
+        // i64 and each product one widening 64 x 64 multiply: the same value as in i128.
+        debug_assert!(recip < 1 << 63);
+        let r = recip as i64 as i128;
         [
             ((d[0] as i128 * r) >> (RECIP_SHIFT - UNIT_SHIFT)) as i64,
             ((d[1] as i128 * r) >> (RECIP_SHIFT - UNIT_SHIFT)) as i64,
