@@ -11,6 +11,9 @@
 //! floor of its measurements first, and the columns the model does not read compete with
 //! the catalogue as column terms ([`columns`]); the verdict names the quantity it is about,
 //! and `decision` says in plain words which rule decided, with its numbers.
+//!
+//! This file is the procedure, top to bottom (fit the current model, then every candidate,
+//! judge each quantity, decide, say why); the JSON schema is [`report`].
 
 pub mod columns;
 pub mod quantity;
