@@ -238,6 +238,15 @@ fn direct_units(p: &RunParams) -> u64 {
     ((p.loading.max_disp_m * 1e3 * UNITS_PER_MM).round() as u64).max(1)
 }
 
+/// `  (failed)` after a row or line of a run that did not complete, else nothing.
+pub(super) fn failed_mark(status: &str) -> &'static str {
+    if status == "complete" {
+        ""
+    } else {
+        "  (failed)"
+    }
+}
+
 /// A finished direct test, as a line above the progress bar (shown in a terminal only).
 fn direct_line(d: &DirectRow, seed: u64) -> String {
     format!(
@@ -248,11 +257,7 @@ fn direct_line(d: &DirectRow, seed: u64) -> String {
         d.measured_mpa,
         d.error_pct,
         d.failure_mode,
-        if d.status == "complete" {
-            ""
-        } else {
-            " (failed)"
-        }
+        failed_mark(&d.status)
     )
 }
 
@@ -265,11 +270,7 @@ fn cyclic_line(r: &CyclicRow) -> String {
         r.cycles,
         r.peak_mpa,
         r.residual_mpa,
-        if r.status == "complete" {
-            ""
-        } else {
-            " (failed)"
-        }
+        failed_mark(&r.status)
     )
 }
 

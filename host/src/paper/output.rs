@@ -1,6 +1,7 @@
 //! What the paper job writes and prints: the tables on stdout, `direct.csv`,
 //! `cyclic.csv`, `paper.json`, the SVG figures, and every run's curve and crack map.
 
+use super::failed_mark;
 use super::report::{CyclicRow, Report};
 use super::{RunFile, PAPER_AMPLITUDE};
 use crate::io::output::OutputDir;
@@ -34,11 +35,7 @@ pub(super) fn print_tables(r: &Report) {
             } else {
                 String::new()
             },
-            if d.status == "complete" {
-                ""
-            } else {
-                "  (failed)"
-            }
+            failed_mark(&d.status)
         );
     }
     if !r.cyclic.is_empty() {
@@ -57,11 +54,7 @@ pub(super) fn print_tables(r: &Report) {
                 c.residual_mpa,
                 c.cracks_tensile,
                 c.cracks_shear,
-                if c.status == "complete" {
-                    ""
-                } else {
-                    "  (failed)"
-                }
+                failed_mark(&c.status)
             );
         }
     }
