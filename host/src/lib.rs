@@ -5,6 +5,7 @@
 //!   shear under CNL);
 //! - [`paper`]: the paper's test programme (Table 2 cases, cyclic series) vs its data;
 //! - [`sweep`]: many runs from a plan into one strength table (resumable, shardable);
+//! - [`calibrate`]: micro-parameters fitted to laboratory targets over many packings;
 //! - model vs measurement, one subcommand per file: [`effects`], [`compare`],
 //!   [`diagnose`], [`ledger`], [`fit`], [`predict`]; [`model_choice`] says which model they
 //!   score (calibrated, or a saved ROM) and computes the residual trends; [`dem_model`]
@@ -15,6 +16,7 @@
 //!   plans, the ledger file).
 
 pub mod args;
+pub mod calibrate;
 pub mod compare;
 pub mod cyclic;
 pub mod dem_model;

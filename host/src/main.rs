@@ -24,6 +24,8 @@ enum Command {
     Paper(rockjoint_cli::paper::PaperArgs),
     /// Many runs from a plan (TOML) into one strength table; `sweep merge` joins shards.
     Sweep(rockjoint_cli::sweep::SweepArgs),
+    /// Fit micro-parameters to laboratory targets (TOML) over many packings, and validate.
+    Calibrate(rockjoint_cli::calibrate::CalibrateArgs),
     /// The catalogue of ROM effects, each explained.
     Effects,
     /// Model vs measurement: where does the model fail?
@@ -45,6 +47,7 @@ fn main() {
         Command::Cyclic(args) => rockjoint_cli::cyclic::run(args),
         Command::Paper(args) => rockjoint_cli::paper::run(args),
         Command::Sweep(args) => rockjoint_cli::sweep::run(args),
+        Command::Calibrate(args) => rockjoint_cli::calibrate::run(args),
         Command::Effects => rockjoint_cli::effects::run(),
         Command::Compare(args) => rockjoint_cli::compare::run(args),
         Command::Diagnose(args) => rockjoint_cli::diagnose::run(args),

@@ -18,9 +18,13 @@
 //! - [`series`]: cyclic series on one specimen, grown as one chain of cycles;
 //! - [`measurements`], [`rom_file`]: strength tables and saved reduced-order models;
 //! - [`rom_model`], [`dem_model`]: the ROM and the DEM as models of a strength table;
-//!   [`diagnosis`]: which effect a model is missing.
+//!   [`diagnosis`]: which effect a model is missing;
+//! - [`compression_test`]: the intact block's UCS and modulus;
+//! - [`calibration`]: micro-parameters fitted to laboratory values over many packings.
 
+pub mod calibration;
 pub mod checkpoint;
+pub mod compression_test;
 pub mod config;
 pub mod dem_model;
 pub mod diagnosis;

@@ -377,6 +377,106 @@ pub fn rose(title: &str, counts: &[[u64; 2]]) -> anyhow::Result<String> {
     Ok(svg)
 }
 
+/// One set of [`ratio_bars`]: per category, `(ratio, its error bar's half-height)`, or
+/// none.
+pub struct RatioSet<'a> {
+    pub label: &'a str,
+    pub values: &'a [Option<(f64, f64)>],
+    pub color: RGBColor,
+}
+
+/// Ratios near 1 with error bars over categories (`labels`), one marker series per set,
+/// side by side in each category; `None` leaves a set's marker out. A line marks 1.
+pub fn ratio_bars(title: &str, labels: &[String], sets: &[RatioSet<'_>]) -> anyhow::Result<String> {
+    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("{e}");
+    let mut svg = String::new();
+    {
+        let height = 380 + 18 * labels.len() as u32;
+        let whole = SVGBackend::with_string(&mut svg, (820, height)).into_drawing_area();
+        whole.fill(&WHITE).map_err(|e| err(&e))?;
+        let (root, legend) = whole.split_vertically(370);
+        let all = sets
+            .iter()
+            .flat_map(|s| s.values.iter().flatten())
+            .flat_map(|&(m, sd)| [m - sd, m + sd])
+            .chain([1.0]);
+        let (y0, y1) = range(all);
+        let n = labels.len().max(1) as f64;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(-0.5..n - 0.5, y0..y1)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(labels.len().max(1))
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+                    format!("{}", i as usize + 1)
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc("target (numbered as listed below)")
+            .y_desc("ratio")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(LineSeries::new(
+                [(-0.5, 1.0), (n - 0.5, 1.0)],
+                BLACK.mix(0.5).stroke_width(1),
+            ))
+            .map_err(|e| err(&e))?;
+        let k = sets.len().max(1) as f64;
+        for (j, set) in sets.iter().enumerate() {
+            let (name, values, color) = (set.label, set.values, set.color);
+            let dx = (j as f64 - (k - 1.0) / 2.0) * 0.15;
+            let pts: Vec<(f64, f64, f64)> = values
+                .iter()
+                .enumerate()
+                .filter_map(|(i, v)| v.map(|(m, sd)| (i as f64 + dx, m, sd)))
+                .filter(|p| p.1.is_finite() && p.2.is_finite())
+                .collect();
+            chart
+                .draw_series(pts.iter().map(|&(x, m, sd)| {
+                    ErrorBar::new_vertical(x, m - sd, m, m + sd, color.stroke_width(2), 8)
+                }))
+                .map_err(|e| err(&e))?
+                .label(name)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&(x, m, _)| Circle::new((x, m), 4, color.filled())),
+                )
+                .map_err(|e| err(&e))?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (i, l) in labels.iter().enumerate() {
+            legend
+                .draw(&Text::new(
+                    format!("{}: {l}", i + 1),
+                    (80, 18 * i as i32),
+                    ("sans-serif", 13),
+                ))
+                .map_err(|e| err(&e))?;
+        }
+        whole.present().map_err(|e| err(&e))?;
+    }
+    Ok(svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

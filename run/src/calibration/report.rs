@@ -1,0 +1,211 @@
+//! A calibration's report and its files: `calibration.json` (everything), `targets.csv`
+//! (each target against the calibrated mean, standard deviation and range, on the fitting
+//! and on the validation packings), `trace.csv` (every evaluation of the search) and
+//! `calibrated.toml` (the calibrated parameters, usable with `--config`).
+//!
+//! None of these holds a time or a path: the same targets give the same bytes, fresh or
+//! resumed.
+
+use super::objective::Stats;
+use super::parameters::field_value;
+use super::targets::Target;
+use crate::error::RunError;
+use rockjoint_core::params::RunParams;
+
+/// One evaluation of the search.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TraceRow {
+    /// 1, 2, ... over all stages.
+    pub evaluation: usize,
+    pub stage: String,
+    /// Every free parameter's value at this point (the targets file's order).
+    pub values: Vec<f64>,
+    pub objective: f64,
+    /// The stage's best objective up to this evaluation.
+    pub best_objective: f64,
+    pub simulations: usize,
+    /// Of them, read from the cache (shown while running; not part of the result, which
+    /// is the same fresh or resumed).
+    #[serde(skip)]
+    pub cached: usize,
+    pub note: String,
+}
+
+/// One stage of the search.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StageOut {
+    pub name: String,
+    pub parameters: Vec<String>,
+    pub targets: Vec<String>,
+    pub evaluations: usize,
+    pub best_objective: f64,
+    /// Why the search ended (argmin's termination reason).
+    pub termination: String,
+}
+
+/// A free parameter, where it started and where it ended.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ParameterOut {
+    pub name: String,
+    pub min: f64,
+    pub max: f64,
+    pub start: f64,
+    pub value: f64,
+    pub stage: String,
+}
+
+/// A target against the calibrated set.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TargetOut {
+    pub label: String,
+    pub target: Target,
+    /// On the fitting packings (runs cut past their peak where allowed).
+    pub fit: Stats,
+    /// On the validation packings (whole runs); none without validation packings.
+    pub validation: Option<Stats>,
+}
+
+/// Everything a calibration found.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Report {
+    pub fit_seeds: Vec<u64>,
+    pub validation_seeds: Vec<u64>,
+    /// The objective `J` of all targets on the fitting packings (`objective` module).
+    pub fit_objective: f64,
+    pub validation_objective: Option<f64>,
+    pub parameters: Vec<ParameterOut>,
+    pub stages: Vec<StageOut>,
+    pub targets: Vec<TargetOut>,
+    pub trace: Vec<TraceRow>,
+    /// The calibrated parameter set (base plus the fitted values).
+    pub calibrated: RunParams,
+}
+
+fn encode(e: impl std::fmt::Display) -> RunError {
+    RunError::Encode(e.to_string())
+}
+
+/// `trace.csv`: evaluation, stage, each free parameter (`names`), objective, best,
+/// simulations.
+pub fn trace_csv(names: &[String], rows: &[TraceRow]) -> Result<Vec<u8>, RunError> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    let mut head = vec!["evaluation".to_string(), "stage".into()];
+    head.extend(names.iter().cloned());
+    head.extend(["objective", "best_objective", "simulations", "note"].map(String::from));
+    w.write_record(&head)?;
+    for row in rows {
+        let mut rec = vec![row.evaluation.to_string(), row.stage.clone()];
+        rec.extend(row.values.iter().map(|v| format!("{v:e}")));
+        rec.extend([
+            format!("{:e}", row.objective),
+            format!("{:e}", row.best_objective),
+            row.simulations.to_string(),
+            row.note.clone(),
+        ]);
+        w.write_record(&rec)?;
+    }
+    w.into_inner().map_err(encode)
+}
+
+/// `targets.csv`: per target, the laboratory value and the statistics over the fitting
+/// and the validation packings.
+pub fn targets_csv(r: &Report) -> Result<Vec<u8>, RunError> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    w.write_record([
+        "target",
+        "set",
+        "value",
+        "weight",
+        "packings",
+        "missing",
+        "mean",
+        "sd",
+        "cov",
+        "min",
+        "max",
+        "error_pct",
+        "locking",
+        "mode",
+        "expected_mode",
+    ])?;
+    let f = |v: f64| format!("{v:.6}");
+    for t in &r.targets {
+        let sets = [("fit", Some(&t.fit)), ("validation", t.validation.as_ref())];
+        for (name, s) in sets {
+            let Some(s) = s else { continue };
+            w.write_record([
+                t.label.clone(),
+                name.into(),
+                f(t.target.value),
+                f(t.target.weight),
+                s.packings.to_string(),
+                s.missing.to_string(),
+                f(s.mean),
+                f(s.sd),
+                f(s.cov),
+                f(s.min),
+                f(s.max),
+                format!("{:.2}", s.error_pct),
+                s.locking.to_string(),
+                s.mode.clone().unwrap_or_default(),
+                t.target.mode.clone().unwrap_or_default(),
+            ])?;
+        }
+    }
+    w.into_inner().map_err(encode)
+}
+
+/// `calibrated.toml`: the base configuration's own text (`base_config`, when one was
+/// given) with the free parameters and their `scale_with` fields set to the calibrated
+/// values, as a file `--config` reads.
+pub fn calibrated_toml(
+    base_config: Option<&str>,
+    r: &Report,
+    scaled: &[Vec<String>],
+    header: &str,
+) -> Result<String, RunError> {
+    let mut table: toml::Table = match base_config {
+        Some(text) => text.parse().map_err(encode)?,
+        None => toml::Table::new(),
+    };
+    let mut names: Vec<&str> = Vec::new();
+    for (p, others) in r.parameters.iter().zip(scaled) {
+        names.push(&p.name);
+        names.extend(others.iter().map(String::as_str));
+    }
+    for name in names {
+        let v = field_value(&r.calibrated, name).map_err(RunError::Encode)?;
+        let parts: Vec<&str> = name.split('.').collect();
+        let (leaf, path) = parts.split_last().ok_or_else(|| encode("empty name"))?;
+        let mut node = &mut table;
+        for part in path {
+            node = node
+                .entry(part.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                .as_table_mut()
+                .ok_or_else(|| encode(format!("`{part}` is not a table in the base config")))?;
+        }
+        node.insert(leaf.to_string(), toml::Value::Float(v));
+    }
+    let body = toml::to_string(&table).map_err(encode)?;
+    // The file must give back exactly the calibrated set.
+    let mut check = crate::config::parse(&body).map_err(RunError::Encode)?;
+    if base_config.is_none() {
+        // Fields the base took from the command line (resolution) are not in the file.
+        check.specimen.radius_factor = r.calibrated.specimen.radius_factor;
+    }
+    for p in &r.parameters {
+        let (a, b) = (
+            field_value(&check, &p.name).map_err(RunError::Encode)?,
+            field_value(&r.calibrated, &p.name).map_err(RunError::Encode)?,
+        );
+        if a.to_bits() != b.to_bits() {
+            return Err(encode(format!(
+                "{}: {a} in the file, {b} calibrated",
+                p.name
+            )));
+        }
+    }
+    let comments: String = header.lines().map(|l| format!("# {l}\n")).collect();
+    Ok(format!("{comments}{body}"))
+}
