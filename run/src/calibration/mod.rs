@@ -244,7 +244,10 @@ impl Runner<'_> {
     /// The outcomes of `sims`, in their order; the second value counts those read from
     /// the cache.
     fn outcomes(&self, sims: &[Simulation]) -> Result<(Vec<Outcome>, usize), RunError> {
-        let cached: Vec<Option<Outcome>> = sims.iter().map(|s| s.cached(self.dir)).collect();
+        let cached: Vec<Option<Outcome>> = sims
+            .iter()
+            .map(|s| s.cached(self.dir))
+            .collect::<Result<_, _>>()?;
         let hits = cached.iter().filter(|c| c.is_some()).count();
         self.progress.planned((sims.len() - hits) as u64);
         let out: Vec<Result<Outcome, RunError>> = self.pool.install(|| {

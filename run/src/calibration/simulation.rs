@@ -20,8 +20,11 @@
 //! sheared through. A run any of whose targets is a residual runs to full length.
 //!
 //! **The cache**: every finished simulation is written to `sim-<key>.json` in the cache
-//! directory, atomically, where `key` hashes everything the result depends on (the code
-//! version, the test, the full parameter set, the stopping rule). A calibration that is
+//! directory, atomically, where `key` hashes everything the result depends on: the test,
+//! the full parameter set, the stopping rule, the version of this module's records, and
+//! the physics itself, fingerprinted by the state hash of the core's reference run
+//! ([`rockjoint_core::reference`], a fraction of a second), so that a build whose
+//! stepping differs by one bit never reads another build's results. A calibration that is
 //! interrupted and started again re-runs the same deterministic search, finds every
 //! finished simulation there and so reaches the same result; a file that does not read
 //! or whose inputs differ from its key's is re-run. What the search uses is always the
@@ -35,13 +38,18 @@ use crate::files::write_atomic;
 use crate::packing_cache::PackingCache;
 use crate::shear_test::direct::DirectRun;
 use crate::specimen::build_specimen;
+use crate::store::VecStore;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::direct::Event;
 use rockjoint_core::protocol::failure_mode;
 use rockjoint_core::protocol::observe::{mm, stress_pa};
+use rockjoint_core::reference;
+use rockjoint_core::specimen::assembly::grid_cells;
+use rockjoint_core::specimen::packing;
 use rockjoint_core::state_hash::StateHasher;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 use std::time::Instant;
 
 /// Bump when what a simulation computes or records changes: old cache files then miss.
@@ -114,11 +122,24 @@ struct CacheFile {
     outcome: Outcome,
 }
 
+/// The state hash of the core's reference run: what this build's physics computes.
+pub fn physics_fingerprint() -> Result<u64, RunError> {
+    static FINGERPRINT: OnceLock<Result<u64, rockjoint_core::error::Error>> = OnceLock::new();
+    let r = FINGERPRINT.get_or_init(|| {
+        let p = reference::params();
+        let n = packing::particle_count(&p);
+        reference::run(VecStore::new(n + 1, grid_cells(&p)), reference::STEPS)
+    });
+    Ok((*r)?)
+}
+
 impl Simulation {
-    /// The hash naming its cache file.
-    pub fn key(&self) -> u64 {
+    /// The hash naming its cache file (module docs), under this build's
+    /// [`physics_fingerprint`].
+    pub fn key(&self, fingerprint: u64) -> u64 {
         let mut h = StateHasher::default();
         h.u64(CACHE_VERSION);
+        h.u64(fingerprint);
         h.bytes(env!("CARGO_PKG_VERSION").as_bytes());
         // serde_json cannot fail on these plain structs of numbers and strings.
         let json = serde_json::to_vec(self).unwrap_or_default();
@@ -126,15 +147,20 @@ impl Simulation {
         h.finish()
     }
 
-    fn path(&self, dir: &Path) -> PathBuf {
-        dir.join(format!("sim-{:016x}.json", self.key()))
+    fn path(&self, dir: &Path) -> Result<PathBuf, RunError> {
+        let key = self.key(physics_fingerprint()?);
+        Ok(dir.join(format!("sim-{key:016x}.json")))
     }
 
     /// The cached outcome, if a valid file for exactly this simulation is there.
-    pub fn cached(&self, dir: &Path) -> Option<Outcome> {
-        let bytes = std::fs::read(self.path(dir)).ok()?;
-        let file: CacheFile = serde_json::from_slice(&bytes).ok()?;
-        (file.version == CACHE_VERSION && file.simulation == *self).then_some(file.outcome)
+    pub fn cached(&self, dir: &Path) -> Result<Option<Outcome>, RunError> {
+        let Ok(bytes) = std::fs::read(self.path(dir)?) else {
+            return Ok(None);
+        };
+        let file: Option<CacheFile> = serde_json::from_slice(&bytes).ok();
+        Ok(file
+            .filter(|f| f.version == CACHE_VERSION && f.simulation == *self)
+            .map(|f| f.outcome))
     }
 
     /// Runs the simulation on one thread, writes its cache file and returns the outcome as
@@ -153,7 +179,7 @@ impl Simulation {
         };
         let bytes =
             serde_json::to_vec_pretty(&file).map_err(|e| RunError::Encode(e.to_string()))?;
-        let path = self.path(dir);
+        let path = self.path(dir)?;
         write_atomic(&path, &bytes).map_err(|error| RunError::Io {
             path: path.clone(),
             error,
@@ -260,4 +286,74 @@ pub fn mode_of(max_dilation_mm: f64, p: &RunParams) -> &'static str {
         p.specimen.wavelength_m,
     )
     .name()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sim() -> Simulation {
+        Simulation {
+            test: TestKind::JointShear,
+            full_length: false,
+            params: RunParams::default(),
+            peak_stop: PeakStop::default(),
+            platen_velocity_m_s: 0.05,
+            max_strain: 0.02,
+        }
+    }
+
+    #[test]
+    fn the_key_follows_the_inputs_and_the_physics() {
+        let a = sim();
+        let mut b = sim();
+        b.params.material.joint_friction = 0.3;
+        assert_ne!(a.key(1), b.key(1), "another parameter set");
+        assert_ne!(a.key(1), a.key(2), "another build's physics");
+        assert_eq!(a.key(1), sim().key(1));
+        let mut c = sim();
+        c.full_length = true;
+        assert_ne!(a.key(1), c.key(1), "another stopping rule");
+    }
+
+    #[test]
+    fn a_damaged_or_foreign_cache_file_is_not_read() {
+        let dir = std::env::temp_dir().join(format!("rj-sim-cache-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let s = sim();
+        let path = s.path(&dir).unwrap();
+        std::fs::write(&path, b"{ not json").unwrap();
+        assert_eq!(s.cached(&dir).unwrap(), None, "garbage");
+        let outcome = Outcome {
+            peak_mpa: Some(1.0),
+            residual_mpa: None,
+            ucs_mpa: None,
+            youngs_modulus_gpa: None,
+            max_dilation_mm: None,
+            peak_at_mm: None,
+            ended_at: 1.0,
+            cracks_tensile: 0,
+            cracks_shear: 0,
+            state_hash: String::new(),
+            status: "complete".into(),
+            cost_s: 0.0,
+        };
+        let mut other = sim();
+        other.params.specimen.seed = 9;
+        let foreign = CacheFile {
+            version: CACHE_VERSION,
+            simulation: other,
+            outcome: outcome.clone(),
+        };
+        std::fs::write(&path, serde_json::to_vec(&foreign).unwrap()).unwrap();
+        assert_eq!(s.cached(&dir).unwrap(), None, "another simulation's file");
+        let own = CacheFile {
+            version: CACHE_VERSION,
+            simulation: s.clone(),
+            outcome: outcome.clone(),
+        };
+        std::fs::write(&path, serde_json::to_vec(&own).unwrap()).unwrap();
+        assert_eq!(s.cached(&dir).unwrap(), Some(outcome));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
