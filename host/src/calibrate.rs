@@ -179,7 +179,7 @@ impl Progress for Shown {
     }
     fn validating(&self) {
         self.bar
-            .println("validation on the other packings, whole runs");
+            .println("validation on the other packings, joints sheared the whole way");
         self.bar.set_message("validation");
     }
 }

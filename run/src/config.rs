@@ -125,14 +125,17 @@ mod tests {
     }
 
     #[test]
-    fn the_bundled_paper_parameters_restore_table_4() {
+    fn the_bundled_paper_parameters_restore_tables_3_and_4() {
         let p = parse(include_str!("../../data/paper-parameters.toml")).unwrap();
+        assert_eq!(p.material, rockjoint_core::params::MaterialParams::paper());
         assert_eq!(p.material.joint_friction, 0.3, "Table 4");
-        assert_eq!(p.material.joint_plane_window, 0.0);
-        let mut calibrated = RunParams::default();
-        calibrated.material.joint_friction = 0.3;
-        calibrated.material.joint_plane_window = 0.0;
-        assert_eq!(p, calibrated, "nothing else differs from the defaults");
+        assert_eq!(p.material.bond_tensile_strength_pa, 22.5e6, "Table 3");
+        let d = RunParams::default();
+        assert_eq!(
+            (p.specimen, p.loading, p.effects),
+            (d.specimen, d.loading, d.effects),
+            "nothing but the material differs from the defaults"
+        );
     }
 
     #[test]

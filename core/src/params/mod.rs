@@ -82,8 +82,12 @@ pub struct MaterialParams {
     pub damping: f64,
 }
 
-impl Default for MaterialParams {
-    fn default() -> Self {
+impl MaterialParams {
+    /// The paper's micro-parameters as its Tables 3 and 4 give them (the smooth joint's
+    /// plane from the profile segment nearest to the contact, as in PFC2D), with the two
+    /// choices the tables leave open at PFC's values (moment contribution 1, installation
+    /// gap 5 %, local damping 0.7). `data/paper-parameters.toml` sets exactly these.
+    pub fn paper() -> Self {
         MaterialParams {
             particle_modulus_pa: 13.5e9,
             particle_stiffness_ratio: 2.6,
@@ -103,12 +107,23 @@ impl Default for MaterialParams {
             bond_gap_ratio: 0.05,
             joint_normal_stiffness_pa_m: 100e9,
             joint_shear_stiffness_pa_m: 100e9,
+            joint_friction: 0.3,
+            joint_plane_window: 0.0,
+            joint_contact_moment: false,
+            damping: 0.7,
+        }
+    }
+}
+
+impl Default for MaterialParams {
+    /// The paper's set with the calibrated parameters of the module docs.
+    fn default() -> Self {
+        MaterialParams {
             // Calibrated (module docs); Table 4: 0.3.
             joint_friction: 0.27,
             // Calibrated (module docs); the paper's model: 0.
             joint_plane_window: 2.0,
-            joint_contact_moment: false,
-            damping: 0.7,
+            ..MaterialParams::paper()
         }
     }
 }

@@ -27,8 +27,8 @@
 //!    interrupted calibration started again replays the search from the cache and carries
 //!    on from where it stopped, to the same result.
 //! 4. **Validation**: the calibrated set runs every target on `validation_packings` other
-//!    packings, to full length; the report ([`report`]) sets fit and validation side by
-//!    side, target by target.
+//!    packings (joints to full length, for their modes); the report ([`report`]) sets fit
+//!    and validation side by side, target by target.
 
 pub mod objective;
 pub mod parameters;
@@ -186,7 +186,7 @@ pub fn calibrate(setup: &Setup, progress: &dyn Progress) -> Result<Report, RunEr
         });
     }
 
-    // The calibrated set on the fitting packings (as fitted) and on new ones (whole runs).
+    // The calibrated set on the fitting packings (as fitted) and on new ones (joints to full length).
     let calibrated = apply(&setup.base, &t.parameters, &values).map_err(crate::InputError)?;
     let all: Vec<&Target> = t.targets.iter().collect();
     let fit = runner.stats(&calibrated, &all, &fit_seeds, &t.search, false)?;

@@ -50,8 +50,8 @@ pub fn test_params(base: &RunParams, t: &Target, seed: u64) -> RunParams {
 }
 
 /// The simulations `targets` need on `seeds`: one per condition and packing, run to full
-/// length when a residual is among its targets or when `full_length` (validation: its
-/// failure modes need the whole test's dilation). In a fixed order (targets, then seeds);
+/// length when a residual is among its targets, or for a joint when `full_length`
+/// (validation: its failure mode needs the whole test's dilation). In a fixed order (targets, then seeds);
 /// targets sharing a condition share the entry.
 pub fn simulations(
     base: &RunParams,
@@ -62,7 +62,9 @@ pub fn simulations(
 ) -> Vec<Simulation> {
     let mut out: Vec<Simulation> = Vec::new();
     for t in targets {
-        let full = full_length
+        // The whole run is wanted for a joint's mode (`full_length`), a residual, or a
+        // target that may not stop past its peak.
+        let full = (full_length && t.test == TestKind::JointShear)
             || targets.iter().any(|o| {
                 same_condition(o, t) && (o.quantity == Quantity::ResidualMpa || !o.stop_past_peak)
             });
@@ -282,6 +284,10 @@ mod tests {
         let sims = simulations(&RunParams::default(), &[&peak], &[1], &s, false);
         assert!(!sims[0].full_length);
         let sims = simulations(&RunParams::default(), &[&peak], &[1], &s, true);
-        assert!(sims[0].full_length, "validation runs are whole");
+        assert!(sims[0].full_length, "validation runs of a joint are whole");
+        let mut intact = target(9.0, 1.0);
+        intact.test = TestKind::IntactShear;
+        let sims = simulations(&RunParams::default(), &[&intact], &[1], &s, true);
+        assert!(!sims[0].full_length, "intact shear has no mode to wait for");
     }
 }
