@@ -33,13 +33,12 @@
 pub mod objective;
 pub mod parameters;
 pub mod report;
+pub mod search;
 pub mod simulation;
 pub mod targets;
 
 use crate::error::RunError;
 use crate::packing_cache::PackingCache;
-use argmin::core::{CostFunction, Executor, State};
-use argmin::solver::neldermead::NelderMead;
 use objective::{objective, simulations, stats, Stats};
 use parameters::{apply, values_at};
 use parameters::{FreeParameter, Stage};
@@ -150,13 +149,10 @@ pub fn calibrate(setup: &Setup, progress: &dyn Progress) -> Result<Report, RunEr
             values: values.clone(),
             runner: &runner,
             trace: Mutex::new(std::mem::take(&mut trace)),
-            failure: Mutex::new(None),
         };
         let (best, termination) = if plan.free.is_empty() {
             // Nothing to fit: one evaluation, for the trace.
-            problem
-                .evaluate(&[])
-                .map_err(|e| problem.take_failure().unwrap_or(e))?;
+            problem.evaluate(&[])?;
             (vec![], "no free parameter".to_string())
         } else {
             problem.search()?
@@ -317,7 +313,7 @@ fn stats_of(
         .collect()
 }
 
-/// A stage's objective as argmin sees it.
+/// A stage's objective: its simulations at a point, traced.
 struct StageProblem<'a> {
     setup: &'a Setup<'a>,
     plan: &'a StagePlan<'a>,
@@ -326,9 +322,6 @@ struct StageProblem<'a> {
     values: Vec<f64>,
     runner: &'a Runner<'a>,
     trace: Mutex<Vec<TraceRow>>,
-    /// The run library's error that stopped the search (argmin's error type cannot carry
-    /// it).
-    failure: Mutex<Option<RunError>>,
 }
 
 impl StageProblem<'_> {
@@ -338,10 +331,6 @@ impl StageProblem<'_> {
             .iter()
             .map(|&i| self.setup.targets.parameters[i].clone())
             .collect()
-    }
-
-    fn take_failure(&self) -> Option<RunError> {
-        self.failure.lock().ok().and_then(|mut f| f.take())
     }
 
     /// The objective at the stage's unbounded point `u`, traced.
@@ -397,8 +386,8 @@ impl StageProblem<'_> {
         Ok(j)
     }
 
-    /// Nelder-Mead from the start values; the best point's parameter values and why the
-    /// search ended.
+    /// Nelder-Mead ([`search::minimise`]) from the start values; the best point's
+    /// parameter values and why the search ended.
     fn search(&self) -> Result<(Vec<f64>, String), RunError> {
         let s = &self.setup.targets.search;
         let free = self.free();
@@ -408,47 +397,13 @@ impl StageProblem<'_> {
             .zip(&self.plan.free)
             .map(|(p, &i)| p.unit_of(self.values[i]))
             .collect();
-        // The start and one vertex per dimension, stepped towards the range's far side.
-        let mut simplex = vec![x0.clone()];
-        for k in 0..x0.len() {
-            let mut v = x0.clone();
-            v[k] += if x0[k] + s.initial_step <= 1.0 {
-                s.initial_step
-            } else {
-                -s.initial_step
-            };
-            simplex.push(v);
-        }
-        let solver = NelderMead::new(simplex)
-            .with_sd_tolerance(s.tolerance)
-            .map_err(|e| RunError::Model(format!("Nelder-Mead: {e}")))?;
-        let result = Executor::new(self, solver)
-            .configure(|st| st.max_iters(s.max_iterations))
-            .run();
-        if let Some(e) = self.take_failure() {
-            return Err(e);
-        }
-        let result = result.map_err(|e| RunError::Model(format!("Nelder-Mead: {e}")))?;
-        let state = result.state();
-        let best_u = state.get_best_param().cloned().unwrap_or(x0);
-        let why = state
-            .get_termination_reason()
-            .map_or("unknown".to_string(), |r| r.to_string());
-        Ok((values_at(&free, &best_u), why))
-    }
-}
-
-impl CostFunction for &StageProblem<'_> {
-    type Param = Vec<f64>;
-    type Output = f64;
-
-    fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        self.evaluate(u).map_err(|e| {
-            let msg = e.to_string();
-            if let Ok(mut f) = self.failure.lock() {
-                f.get_or_insert(e);
-            }
-            argmin::core::Error::msg(msg)
-        })
+        let settings = search::SearchSettings {
+            initial_step: s.initial_step,
+            tolerance: s.tolerance,
+            max_iterations: s.max_iterations,
+        };
+        let found =
+            search::minimise(&x0, settings, &|u| self.evaluate(u))?.map_err(RunError::Model)?;
+        Ok((values_at(&free, &found.point), found.reason))
     }
 }
