@@ -202,6 +202,13 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     if a.threads == Some(0) {
         return Err(InputError("--threads: must be at least 1".into()).into());
     }
+    if t.search.packings < 3 {
+        eprintln!(
+            "warning: fitting the mean of {} packing(s): fewer than 3 fit one packing's quirks \
+             more than the material (search.packings, --packings)",
+            t.search.packings
+        );
+    }
     let inputs = Inputs {
         targets_toml,
         base,
