@@ -183,6 +183,11 @@ fn an_interrupted_calibration_resumes_to_the_same_result() {
     let toml_text = std::fs::read_to_string(whole.join("calibrated.toml")).unwrap();
     let p = rockjoint_run::config::parse(&toml_text).unwrap();
     assert_eq!(p.specimen.width_m, 0.06, "the base config's own keys stay");
+    assert_eq!(
+        p.specimen.radius_factor,
+        rockjoint_core::params::Resolution::Coarse.radius_factor(),
+        "the resolution calibrated at"
+    );
     for (i, name) in [
         "material.bond_tensile_strength_pa",
         "material.joint_friction",

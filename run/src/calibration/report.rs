@@ -157,7 +157,8 @@ pub fn targets_csv(r: &Report) -> Result<Vec<u8>, RunError> {
 
 /// `calibrated.toml`: the base configuration's own text (`base_config`, when one was
 /// given) with the free parameters and their `scale_with` fields set to the calibrated
-/// values, as a file `--config` reads.
+/// values, and the resolution (`specimen.radius_factor`) they were calibrated at, as a
+/// file `--config` reads.
 pub fn calibrated_toml(
     base_config: Option<&str>,
     r: &Report,
@@ -168,7 +169,8 @@ pub fn calibrated_toml(
         Some(text) => text.parse().map_err(encode)?,
         None => toml::Table::new(),
     };
-    let mut names: Vec<&str> = Vec::new();
+    // The resolution the parameters were calibrated at: they hold at it, not at another.
+    let mut names: Vec<&str> = vec!["specimen.radius_factor"];
     for (p, others) in r.parameters.iter().zip(scaled) {
         names.push(&p.name);
         names.extend(others.iter().map(String::as_str));
@@ -189,11 +191,7 @@ pub fn calibrated_toml(
     }
     let body = toml::to_string(&table).map_err(encode)?;
     // The file must give back exactly the calibrated set.
-    let mut check = crate::config::parse(&body).map_err(RunError::Encode)?;
-    if base_config.is_none() {
-        // Fields the base took from the command line (resolution) are not in the file.
-        check.specimen.radius_factor = r.calibrated.specimen.radius_factor;
-    }
+    let check = crate::config::parse(&body).map_err(RunError::Encode)?;
     for p in &r.parameters {
         let (a, b) = (
             field_value(&check, &p.name).map_err(RunError::Encode)?,
