@@ -134,6 +134,8 @@ struct Shown {
     trace: Mutex<Vec<TraceRow>>,
     trace_path: PathBuf,
     names: Vec<String>,
+    /// The targets' labels, the trace's last columns.
+    target_labels: Vec<String>,
 }
 
 impl Progress for Shown {
@@ -148,25 +150,28 @@ impl Progress for Shown {
             .zip(&row.values)
             .map(|(n, v)| format!("{}={v:.4e}", n.rsplit('.').next().unwrap_or(n)))
             .collect();
-        self.bar.println(format!(
-            "eval {:>3} [{}] {}  J = {:.4e} (best {:.4e}), {} simulations, {} cached{}",
-            row.evaluation,
-            row.stage,
-            values.join(" "),
-            row.objective,
-            row.best_objective,
-            row.simulations,
-            row.cached,
-            if row.note.is_empty() {
-                String::new()
-            } else {
-                format!("  ({})", row.note)
-            }
-        ));
+        crate::progress::line(
+            &self.bar,
+            &format!(
+                "eval {:>3} [{}] {}  J = {:.4e} (best {:.4e}), {} simulations, {} cached{}",
+                row.evaluation,
+                row.stage,
+                values.join(" "),
+                row.objective,
+                row.best_objective,
+                row.simulations,
+                row.cached,
+                if row.note.is_empty() {
+                    String::new()
+                } else {
+                    format!("  ({})", row.note)
+                }
+            ),
+        );
         if let Ok(mut t) = self.trace.lock() {
             t.push(row.clone());
             // The trace as it grows, for a long calibration: same columns as at the end.
-            if let Ok(bytes) = trace_csv(&self.names, &t) {
+            if let Ok(bytes) = trace_csv(&self.names, &self.target_labels, &t) {
                 let _ = write_atomic(&self.trace_path, &bytes);
             }
         }
@@ -178,8 +183,10 @@ impl Progress for Shown {
         self.bar.inc(1);
     }
     fn validating(&self) {
-        self.bar
-            .println("validation on the other packings, joints sheared the whole way");
+        crate::progress::line(
+            &self.bar,
+            "validation on the other packings, joints sheared the whole way",
+        );
         self.bar.set_message("validation");
     }
 }
@@ -249,6 +256,7 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
         trace: Mutex::new(Vec::new()),
         trace_path: a.out.join("trace.csv"),
         names: t.parameters.iter().map(|p| p.name.clone()).collect(),
+        target_labels: t.targets.iter().map(|x| x.label()).collect(),
     };
     shown.bar.set_message("calibrating");
     let setup = Setup {
@@ -283,7 +291,10 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     out.write("calibrated.toml", toml_text.as_bytes())?;
     out.write("calibration.json", &serde_json::to_vec_pretty(&report)?)?;
     out.write("targets.csv", &targets_csv(&report)?)?;
-    out.write("trace.csv", &trace_csv(&shown.names, &report.trace)?)?;
+    out.write(
+        "trace.csv",
+        &trace_csv(&shown.names, &shown.target_labels, &report.trace)?,
+    )?;
     out.write("targets.svg", targets_svg(&report)?.as_bytes())?;
     out.write("trace.svg", trace_svg(&report)?.as_bytes())?;
     print_report(&report);

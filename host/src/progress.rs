@@ -15,6 +15,12 @@ pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
     bar
 }
 
+/// Prints `line` on stderr above `bar`; unlike `ProgressBar::println`, also when the bar is
+/// hidden, so a run logged to a file keeps its per-step lines.
+pub fn line(bar: &indicatif::ProgressBar, line: &str) {
+    bar.suspend(|| eprintln!("{line}"));
+}
+
 /// A bar counting a DEM model's simulations (its warnings printed above it).
 pub struct SimulationBar(pub indicatif::ProgressBar);
 

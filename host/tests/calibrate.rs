@@ -171,6 +171,29 @@ fn an_interrupted_calibration_resumes_to_the_same_result() {
         .map(|r| r["objective"].as_f64().unwrap())
         .fold(f64::INFINITY, f64::min);
     assert_eq!(best, in_trace);
+    // Each evaluation's means: a joint evaluation measures the joint target (the second)
+    // and not the uniaxial one; the last joint evaluation at the calibrated point gives
+    // the fit statistics' mean.
+    let joint_rows: Vec<_> = trace.iter().filter(|r| r["stage"] == "joint").collect();
+    for r in &joint_rows {
+        assert!(r["means"][0].is_null(), "{r}");
+        assert!(r["means"][1].as_f64().unwrap() > 0.0, "{r}");
+    }
+    let fit_mean = report["targets"][1]["fit"]["mean"].as_f64().unwrap();
+    let at_best = joint_rows
+        .iter()
+        .find(|r| r["objective"].as_f64() == Some(best))
+        .unwrap();
+    assert_eq!(at_best["means"][1].as_f64(), Some(fit_mean));
+    let trace_csv = std::fs::read_to_string(whole.join("trace.csv")).unwrap();
+    assert!(
+        trace_csv
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(",mean: uniaxial ucs_mpa,mean: joint_shear 30 deg / 2 MPa peak_mpa"),
+        "{trace_csv}"
+    );
     let csv = std::fs::read_to_string(whole.join("targets.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
     for svg in ["targets.svg", "trace.svg"] {

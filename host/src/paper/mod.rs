@@ -165,7 +165,7 @@ fn run_case<'s>(
         cost_s,
         max_dilation_m: max_dil,
     };
-    done.println(direct_line(&direct, p.specimen.seed));
+    crate::progress::line(&done, &direct_line(&direct, p.specimen.seed));
     let title = format!(
         "direct shear, {} deg / {} MPa: cracks",
         c.angle_deg, c.normal_stress_mpa
@@ -215,7 +215,7 @@ fn run_case<'s>(
             curve,
             cracks_svg,
         };
-        done.println(cyclic_line(&row));
+        crate::progress::line(&done, &cyclic_line(&row));
         if let Ok(mut s) = sink.lock() {
             s.push((k, row, file));
         }

@@ -341,6 +341,7 @@ impl StageProblem<'_> {
             values[self.plan.free[k]] = v;
         }
         let p = apply(&self.setup.base, &t.parameters, &values).map_err(crate::InputError)?;
+        let mut means = vec![None; t.targets.len()];
         let (j, note, hits, total) = match p.validate() {
             // A point inside the bounds the model still refuses (a combination): far away.
             Err(e) => (objective::FAILED_OBJECTIVE, format!("refused: {e}"), 0, 0),
@@ -356,6 +357,12 @@ impl StageProblem<'_> {
                     &sims,
                     &outcomes,
                 );
+                for (target, stat) in self.plan.targets.iter().zip(&st) {
+                    let k = t.targets.iter().position(|x| core::ptr::eq(x, *target));
+                    if let (Some(k), true) = (k, stat.missing == 0 && stat.mean.is_finite()) {
+                        means[k] = Some(stat.mean);
+                    }
+                }
                 let failed = outcomes.iter().filter(|o| o.failed()).count();
                 let note = if failed > 0 {
                     format!("{failed} simulations failed")
@@ -378,6 +385,7 @@ impl StageProblem<'_> {
             objective: j,
             best_objective: best,
             simulations: total,
+            means,
             cached: hits,
             note,
         };

@@ -24,6 +24,10 @@ pub struct TraceRow {
     /// The stage's best objective up to this evaluation.
     pub best_objective: f64,
     pub simulations: usize,
+    /// Each target's mean over the packings at this point, in the targets file's order
+    /// (`None` where the stage does not simulate it or a packing failed): the trace is
+    /// also the table of what each point gives, to read a trade-off from.
+    pub means: Vec<Option<f64>>,
     /// Of them, read from the cache (shown while running; not part of the result, which
     /// is the same fresh or resumed).
     #[serde(skip)]
@@ -86,12 +90,18 @@ fn encode(e: impl std::fmt::Display) -> RunError {
 }
 
 /// `trace.csv`: evaluation, stage, each free parameter (`names`), objective, best,
-/// simulations.
-pub fn trace_csv(names: &[String], rows: &[TraceRow]) -> Result<Vec<u8>, RunError> {
+/// simulations, note, then each target's mean (`targets`: their labels), empty where the
+/// evaluation did not measure it.
+pub fn trace_csv(
+    names: &[String],
+    targets: &[String],
+    rows: &[TraceRow],
+) -> Result<Vec<u8>, RunError> {
     let mut w = csv::Writer::from_writer(vec![]);
     let mut head = vec!["evaluation".to_string(), "stage".into()];
     head.extend(names.iter().cloned());
     head.extend(["objective", "best_objective", "simulations", "note"].map(String::from));
+    head.extend(targets.iter().map(|l| format!("mean: {l}")));
     w.write_record(&head)?;
     for row in rows {
         let mut rec = vec![row.evaluation.to_string(), row.stage.clone()];
@@ -102,6 +112,10 @@ pub fn trace_csv(names: &[String], rows: &[TraceRow]) -> Result<Vec<u8>, RunErro
             row.simulations.to_string(),
             row.note.clone(),
         ]);
+        rec.extend((0..targets.len()).map(|k| match row.means.get(k) {
+            Some(Some(m)) => format!("{m:e}"),
+            _ => String::new(),
+        }));
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(encode)
