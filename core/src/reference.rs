@@ -9,7 +9,7 @@
 
 use crate::error::Error;
 use crate::exec::Serial;
-use crate::params::{Resolution, RunParams};
+use crate::params::{MaterialParams, Resolution, RunParams};
 use crate::specimen::{assembly, packing};
 use crate::store::Store;
 use crate::world::World;
@@ -17,9 +17,22 @@ use crate::world::World;
 /// Steps after assembly.
 pub const STEPS: u64 = 2000;
 
-/// The reference parameters (defaults of [`RunParams`] but for the size and resolution).
+/// The reference run's smooth joint: the plane averaged over two contact radii and
+/// mu_j = 0.27 (the one-packing hand calibration that preceded `rockjoint calibrate`).
+const REFERENCE_JOINT_FRICTION: f64 = 0.27;
+const REFERENCE_JOINT_PLANE_WINDOW: f64 = 2.0;
+
+/// The reference parameters: the defaults of [`RunParams`] but for the size, the
+/// resolution and the material, which is pinned (Tables 3 and 4 with the smooth joint
+/// above) so that the hash witnesses the physics code, not the default values: a
+/// recalibrated default leaves it (and the calibration caches keyed by it) unchanged.
 pub fn params() -> RunParams {
     let mut p = RunParams::default();
+    p.material = MaterialParams {
+        joint_friction: REFERENCE_JOINT_FRICTION,
+        joint_plane_window: REFERENCE_JOINT_PLANE_WINDOW,
+        ..MaterialParams::paper()
+    };
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.width_m = 0.060;
     p.specimen.height_m = 0.050;

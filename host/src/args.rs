@@ -29,16 +29,36 @@ pub struct SpecimenArgs {
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    #[command(flatten)]
+    pub packing_cache: PackingCacheArgs,
+    /// DEM micro-effects to switch on, comma separated: bond_fatigue, joint_dilation
+    /// (parameters in the config's [effects.NAME]).
+    #[arg(long, value_delimiter = ',')]
+    pub effects: Option<Vec<String>>,
+}
+
+/// Where generated packings are kept (`rockjoint_run::packing_cache`).
+#[derive(Args, Debug, Clone, Default)]
+pub struct PackingCacheArgs {
     /// Where generated packings are cached (default: ~/.cache/rockjoint).
     #[arg(long = "cache-dir")]
     pub cache_dir: Option<PathBuf>,
     /// Do not read or write the packing cache.
     #[arg(long = "no-cache")]
     pub no_cache: bool,
-    /// DEM micro-effects to switch on, comma separated: bond_fatigue, joint_dilation
-    /// (parameters in the config's [effects.NAME]).
-    #[arg(long, value_delimiter = ',')]
-    pub effects: Option<Vec<String>>,
+}
+
+impl PackingCacheArgs {
+    /// The cache these options name; none with `--no-cache`.
+    pub fn open(&self) -> Option<PackingCache> {
+        (!self.no_cache).then(|| {
+            PackingCache::new(
+                self.cache_dir
+                    .clone()
+                    .unwrap_or_else(PackingCache::default_dir),
+            )
+        })
+    }
 }
 
 /// Switches on the named DEM micro-effects (`--effects`).
@@ -169,15 +189,7 @@ impl SpecimenArgs {
     }
 
     pub fn cache(&self) -> Option<PackingCache> {
-        if self.no_cache {
-            None
-        } else {
-            Some(PackingCache::new(
-                self.cache_dir
-                    .clone()
-                    .unwrap_or_else(PackingCache::default_dir),
-            ))
-        }
+        self.packing_cache.open()
     }
 }
 

@@ -20,7 +20,6 @@ use rockjoint_run::calibration::report::{
     calibrated_toml, targets_csv, trace_csv, Report, TraceRow,
 };
 use rockjoint_run::calibration::{self, targets, Progress, Setup};
-use rockjoint_run::packing_cache::PackingCache;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -49,12 +48,8 @@ pub struct CalibrateArgs {
     /// Simulations side by side (default: all cores). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Where generated packings are cached (default: ~/.cache/rockjoint).
-    #[arg(long = "cache-dir")]
-    pub cache_dir: Option<PathBuf>,
-    /// Do not read or write the packing cache.
-    #[arg(long = "no-cache")]
-    pub no_cache: bool,
+    #[command(flatten)]
+    pub packing_cache: crate::args::PackingCacheArgs,
     /// Use an --out that holds another calibration (its report is replaced).
     #[arg(long)]
     pub force: bool,
@@ -244,13 +239,7 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
             String::new()
         }
     );
-    let packings = (!a.no_cache).then(|| {
-        PackingCache::new(
-            a.cache_dir
-                .clone()
-                .unwrap_or_else(PackingCache::default_dir),
-        )
-    });
+    let packings = a.packing_cache.open();
     let shown = Shown {
         bar: crate::progress::progress_bar(0, "simulations"),
         trace: Mutex::new(Vec::new()),

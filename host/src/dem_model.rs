@@ -65,8 +65,10 @@ impl DemArgs {
             seed: self.seed,
             config: self.config.clone(),
             threads: self.threads,
-            cache_dir: self.cache_dir.clone(),
-            no_cache: false,
+            packing_cache: crate::args::PackingCacheArgs {
+                cache_dir: self.cache_dir.clone(),
+                no_cache: false,
+            },
             effects: None,
         };
         let (mut base, resolution) = sa.params()?;
