@@ -22,16 +22,25 @@ pub const STEPS: u64 = 2000;
 const REFERENCE_JOINT_FRICTION: f64 = 0.27;
 const REFERENCE_JOINT_PLANE_WINDOW: f64 = 2.0;
 
-/// The reference parameters: the defaults of [`RunParams`] but for the size, the
-/// resolution and the material, which is pinned (Tables 3 and 4 with the smooth joint
-/// above) so that the hash witnesses the physics code, not the default values: a
-/// recalibrated default leaves it (and the calibration caches keyed by it) unchanged.
-pub fn params() -> RunParams {
-    let mut p = RunParams::default();
-    p.material = MaterialParams {
+/// The reference material: Tables 3 and 4 with the smooth joint above
+/// (`data/targets/paper-start.toml` sets the same). Pinned, not the defaults, so that
+/// what is measured with it keeps its meaning when the defaults are recalibrated.
+pub fn material() -> MaterialParams {
+    MaterialParams {
         joint_friction: REFERENCE_JOINT_FRICTION,
         joint_plane_window: REFERENCE_JOINT_PLANE_WINDOW,
         ..MaterialParams::paper()
+    }
+}
+
+/// The reference parameters: the defaults of [`RunParams`] but for the size, the
+/// resolution and the material ([`material`]), so that the hash witnesses the physics
+/// code, not the default values: a recalibrated default leaves it (and the calibration
+/// caches keyed by it) unchanged.
+pub fn params() -> RunParams {
+    let mut p = RunParams {
+        material: material(),
+        ..RunParams::default()
     };
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.width_m = 0.060;

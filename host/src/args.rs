@@ -23,7 +23,8 @@ pub struct SpecimenArgs {
     /// Seed of the packing and of the bond-strength scatter.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// TOML file with any parameter of docs/design.md (defaults: paper Tables 3-4).
+    /// TOML file with any parameter of docs/design.md (defaults: the calibrated set,
+    /// docs/calibration.md; the paper's Tables 3-4: data/paper-parameters.toml).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Worker threads (default: all cores). Results do not depend on it.

@@ -321,8 +321,9 @@ fn a_direct_run_resumed_from_a_periodic_checkpoint_gives_the_uninterrupted_bytes
     ];
     let whole = run_into("ck-direct-whole", &case);
     let steps = summary_of(&whole)["steps"].as_u64().unwrap();
-    // One checkpoint, at about 60 % of the run: the resumed run has 40 % left to do.
-    let every = (steps * 3 / 5).to_string();
+    // One checkpoint, at 80 % of the run's steps (consolidation takes about half of
+    // them): the resumed run has part of its curve left to do.
+    let every = (steps * 4 / 5).to_string();
     let mut with_ck = case.to_vec();
     with_ck.extend(["--checkpoint-every", &every]);
     let saved = run_into("ck-direct-saved", &with_ck);

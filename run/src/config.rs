@@ -139,33 +139,63 @@ mod tests {
     }
 
     #[test]
+    fn the_bundled_coarse_calibration_is_the_default_material() {
+        // `rockjoint calibrate`'s own output: the defaults must be the validated set.
+        let p = parse(include_str!("../../data/calibrated-coarse.toml")).unwrap();
+        assert_eq!(
+            p.material,
+            rockjoint_core::params::MaterialParams::default()
+        );
+        assert_eq!(
+            p.specimen.radius_factor,
+            rockjoint_core::params::Resolution::Coarse.radius_factor()
+        );
+    }
+
+    #[test]
+    fn the_bundled_calibration_start_is_the_hand_calibrated_paper_set() {
+        let p = parse(include_str!("../../data/targets/paper-start.toml")).unwrap();
+        assert_eq!(p.material, rockjoint_core::reference::material());
+        assert_eq!(p.material.joint_friction, 0.27);
+        assert_eq!(p.material.joint_plane_window, 2.0);
+        assert_eq!(
+            (
+                p.material.bond_modulus_pa,
+                p.material.joint_normal_stiffness_pa_m
+            ),
+            (13.5e9, 100e9),
+            "Tables 3 and 4"
+        );
+    }
+
+    #[test]
     fn the_bundled_medium_quasistatic_set_scales_table_3_strengths() {
         let p = parse(include_str!("../../data/medium-quasistatic.toml")).unwrap();
         let d = RunParams::default();
+        let table3 = rockjoint_core::params::MaterialParams::paper();
         let m = &p.material;
         assert_eq!(
             p.loading.shear_velocity_m_s,
             d.loading.shear_velocity_m_s / 4.0
         );
-        for (ours, table3) in [
-            (
-                m.bond_tensile_strength_pa,
-                d.material.bond_tensile_strength_pa,
-            ),
+        for (ours, paper) in [
+            (m.bond_tensile_strength_pa, table3.bond_tensile_strength_pa),
             (
                 m.bond_tensile_strength_sd_pa,
-                d.material.bond_tensile_strength_sd_pa,
+                table3.bond_tensile_strength_sd_pa,
             ),
-            (m.bond_shear_strength_pa, d.material.bond_shear_strength_pa),
+            (m.bond_shear_strength_pa, table3.bond_shear_strength_pa),
             (
                 m.bond_shear_strength_sd_pa,
-                d.material.bond_shear_strength_sd_pa,
+                table3.bond_shear_strength_sd_pa,
             ),
         ] {
-            assert_eq!(ours, 0.625 * table3);
+            assert_eq!(ours, 0.625 * paper);
         }
         assert_eq!(m.joint_plane_window, 2.5);
-        assert_eq!(m.joint_friction, d.material.joint_friction);
+        assert_eq!(m.joint_friction, 0.27);
+        assert_eq!(m.bond_modulus_pa, table3.bond_modulus_pa);
+        assert_eq!(m.particle_modulus_pa, table3.particle_modulus_pa);
     }
 
     #[test]

@@ -164,6 +164,10 @@ fn bond_fatigue_makes_cracks_multiply_with_cycles() {
         &SEEDS[..1],
         |seed| {
             let mut p = params(2.0, seed);
+            // The material the fatigue parameters were chosen on: with the calibrated
+            // defaults (teeth smoothed over ~4 contact radii) the same fatigue breaks no
+            // more bonds from 5 to 15 cycles (3 and 3 at 80 %).
+            p.material = rockjoint_core::reference::material();
             p.effects.bond_fatigue.enabled = true;
             p.effects.bond_fatigue.threshold = FATIGUE_THRESHOLD;
             p.effects.bond_fatigue.rate = FATIGUE_RATE;

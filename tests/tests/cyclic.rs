@@ -2,7 +2,7 @@
 //! cycles are counted and recorded, the monotonic stage follows, an unreachable bound is
 //! an error, and the bits do not depend on the thread count.
 
-use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::params::{MaterialParams, Resolution, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_core::protocol::observe::{mm, stress_pa};
 use rockjoint_run::checkpoint::Checkpoint;
@@ -15,13 +15,14 @@ use rockjoint_tests::cache;
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 
-/// 15 deg / 1 MPa at coarse resolution, on the paper's smooth joint (point-sampled plane,
-/// mu_j = 0.3): the protocol's mechanics are tested on a specimen whose direct peak
+/// 15 deg / 1 MPa at coarse resolution, with the paper's set (Tables 3 and 4; the smooth
+/// joint's plane point-sampled, mu_j = 0.3): the protocol's mechanics are tested on a specimen whose direct peak
 /// (3.4-4 MPa) the bounds below are set from.
 fn params(max_disp_mm: f64) -> RunParams {
-    let mut p = RunParams::default();
-    p.material.joint_plane_window = 0.0;
-    p.material.joint_friction = 0.3;
+    let mut p = RunParams {
+        material: MaterialParams::paper(),
+        ..RunParams::default()
+    };
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.angle_deg = 15.0;
     p.loading.normal_stress_pa = 1.0e6;

@@ -22,6 +22,11 @@ const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 const HIDDEN_THRESHOLD: f64 = 0.1;
 const HIDDEN_RATE: f64 = 8.0;
 const MAX_DISP_MM: f64 = 0.6;
+/// The material of lab and model (`rockjoint_core::reference::material`, tested equal):
+/// the one the fatigue parameters were chosen on. With the calibrated defaults, whose
+/// joint smooths the teeth over ~4 contact radii, the same fatigue moves the peak after
+/// 8 cycles by 0.08 MPa only.
+const MATERIAL: &str = include_str!("../../data/targets/paper-start.toml");
 const CYCLES: [u32; 5] = [0, 2, 4, 6, 8];
 
 fn dir() -> PathBuf {
@@ -48,7 +53,10 @@ fn args(measurements: &Path, config: &Path, effects: Option<&str>) -> ModelArgs 
 
 /// The laboratory: the DEM with the hidden fatigue, written as a strength table.
 fn measurements() -> PathBuf {
-    let mut p = RunParams::default();
+    let mut p = RunParams {
+        material: rockjoint_core::reference::material(),
+        ..RunParams::default()
+    };
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.loading.max_disp_m = MAX_DISP_MM * 1e-3;
     p.effects.bond_fatigue.enabled = true;
@@ -81,7 +89,7 @@ fn measurements() -> PathBuf {
 }
 
 fn config(file: &str, rate: Option<&str>) -> PathBuf {
-    let mut text = format!("[effects.bond_fatigue]\nthreshold = {HIDDEN_THRESHOLD}\n");
+    let mut text = format!("{MATERIAL}\n[effects.bond_fatigue]\nthreshold = {HIDDEN_THRESHOLD}\n");
     if let Some(r) = rate {
         text.push_str(&format!("rate = {r}\n"));
     }

@@ -7,18 +7,24 @@
 //! or integer scales changed): update it in the same commit and say why.
 
 use rockjoint_core::exec::{Chunked, Executor, Serial};
-use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::params::{MaterialParams, Resolution, RunParams};
 use rockjoint_core::protocol::direct::{DirectShear, Event};
+use rockjoint_core::reference;
 use rockjoint_core::specimen::{assembly, packing};
 use rockjoint_core::store::Store;
 use rockjoint_core::world::World;
 use rockjoint_run::exec::Rayon;
 
-/// Golden state hash (see module docs). History: `cf618d0682d2cda4` until the calibrated
+/// Golden state hash (see module docs). History: `cf618d0682d2cda4` until the hand-calibrated
 /// smooth joint became the default (2026-12-15: joint planes averaged over two contact
-/// radii, mu_j = 0.27; the paper's set, `data/paper-parameters.toml`, still gives the
-/// old hash).
-const GOLDEN: u64 = 0xa6f2_2a71_ec38_8821;
+/// radii, mu_j = 0.27); `a6f22a71ec388821` until the defaults became the set
+/// `rockjoint calibrate` fitted over packings (2026-12-17: moduli, bond strengths, joint
+/// friction and window; docs/calibration.md). Each former set keeps its hash (tests below).
+const GOLDEN: u64 = 0x0467_8fdd_6db5_b855;
+/// The paper's set (`data/paper-parameters.toml`).
+const PAPER_SET: u64 = 0xcf61_8d06_82d2_cda4;
+/// The hand-calibrated set (`rockjoint_core::reference::material`).
+const HAND_CALIBRATED_SET: u64 = 0xa6f2_2a71_ec38_8821;
 
 fn params() -> RunParams {
     let mut p = RunParams::default();
@@ -81,15 +87,24 @@ fn same_bits_for_every_executor_and_the_golden_hash() {
     assert_eq!(serial.0, GOLDEN, "golden hash changed: {:016x}", serial.0);
 }
 
-/// The paper's parameter set (the bundled `data/paper-parameters.toml`) keeps the bits it
-/// had before the calibrated defaults.
+/// The former defaults keep the bits they had: the paper's set (the bundled
+/// `data/paper-parameters.toml`) and the hand-calibrated one. A recalibration changes
+/// values, not the physics.
 #[test]
-fn the_paper_parameter_set_keeps_its_golden_hash() {
-    let mut p = params();
-    p.material.joint_friction = 0.3;
-    p.material.joint_plane_window = 0.0;
-    let (hash, ..) = run_with(&p, &Rayon::new(2).expect("pool"));
-    assert_eq!(hash, 0xcf61_8d06_82d2_cda4, "paper-set hash: {hash:016x}");
+fn the_former_parameter_sets_keep_their_golden_hashes() {
+    for (material, golden, name) in [
+        (MaterialParams::paper(), PAPER_SET, "paper"),
+        (
+            reference::material(),
+            HAND_CALIBRATED_SET,
+            "hand-calibrated",
+        ),
+    ] {
+        let mut p = params();
+        p.material = material;
+        let (hash, ..) = run_with(&p, &Rayon::new(2).expect("pool"));
+        assert_eq!(hash, golden, "{name} set hash: {hash:016x}");
+    }
 }
 
 /// Positions, velocities, rotations and roles of every particle, the frame and the crack

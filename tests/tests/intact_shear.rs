@@ -5,7 +5,7 @@
 
 use rockjoint_core::contact::{BreakKind, Model};
 use rockjoint_core::cracks::CrackEvent;
-use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::params::{MaterialParams, Resolution, RunParams};
 use rockjoint_core::store::Store;
 use rockjoint_run::exec::Rayon;
 use rockjoint_run::shear_test::direct::run_direct;
@@ -14,9 +14,15 @@ use rockjoint_tests::cache;
 
 const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 
-/// Flat profile, coarse, 1 mm of shear (the intact peak comes at about 0.5 mm).
+/// Flat profile, coarse, 1 mm of shear (the intact peak comes at about 0.5 mm), the
+/// paper's set (Tables 3 and 4): with it both bond criteria break bonds here (with the
+/// calibrated defaults, weaker in tension, every break at 1 and 4 MPa is tensile; the
+/// calibration measures their envelope, docs/calibration.md).
 fn params(intact: bool, normal_stress_mpa: f64) -> RunParams {
-    let mut p = RunParams::default();
+    let mut p = RunParams {
+        material: MaterialParams::paper(),
+        ..RunParams::default()
+    };
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.angle_deg = 0.0;
     p.specimen.intact = intact;
@@ -107,7 +113,7 @@ fn the_intact_rock_is_far_stronger_than_its_joint_and_gains_strength_with_normal
         (0, 0, 0),
         "no smooth joint"
     );
-    // A planar joint slides at its friction (0.27 x 1 MPa); the intact material must be
+    // A planar joint slides at its friction (0.3 x 1 MPa); the intact material must be
     // broken through: bond strengths of 22.5 and 36.5 MPa give several MPa even unconfined.
     assert!(intact_1.peak_mpa > 5.0 * joint.peak_mpa);
     let total = |o: &Outcome| o.cracks[0] + o.cracks[1];

@@ -1,4 +1,4 @@
-//! Physical parameters in SI units, with the paper's values as defaults.
+//! Physical parameters in SI units; the defaults are the paper's values but where calibrated (below).
 //!
 //! These are set-up inputs (floats are allowed here: they are converted once to the
 //! integer units of [`crate::units`] by [`crate::specimen::assembly`] and never touched by
@@ -6,14 +6,24 @@
 //! Table 3 (particles and parallel bonds), Table 4 (smooth joint), section 2 and 4.3
 //! (specimen and loading).
 //!
-//! Calibrated away from the paper (docs/calibration.md), two smooth-joint parameters:
+//! Calibrated away from the paper by `rockjoint calibrate --targets data/targets/paper.toml`
+//! (coarse resolution, the mean over packings 1-3, validated on packings 4-13;
+//! docs/calibration.md, "The calibrated defaults"), the moduli and bond strengths to the
+//! sandstone (section 2: UCS 60.34 MPa, E 13.63 GPa, c 6.25 MPa, phi 41.29 deg) and two
+//! smooth-joint parameters to Table 2:
 //!
-//! | parameter | paper | default | why |
+//! | parameter | paper | default | fitted to |
 //! |---|---|---|---|
-//! | `material.joint_plane_window` | 0 (the joint plane of a contact is the profile segment nearest to it) | 2 contact radii | a contact cannot resolve profile features smaller than itself: at coarse resolution a disc (radius 1.4-2 mm) is as wide as a secondary tooth (base 4.1-5.7 mm), and the point-sampled tooth faces (45 deg on the slope) lock the joint: 15 deg / 1 MPa peaked at 3.95 MPa against 1.09 measured (+263 %) |
-//! | `material.joint_friction` | 0.3 (Table 4) | 0.27 | with the window alone the three Table 2 cases are +8 %, -5 %, +17 %; 0.27 brings them to +2 %, -10 %, +3 % |
+//! | `material.particle_modulus_pa`, `material.bond_modulus_pa` | 13.5 GPa | 6.34 GPa | E |
+//! | `material.bond_tensile_strength_pa` (sd) | 22.5 (5) MPa | 17.4 (3.9) MPa | UCS, intact shear at 4 MPa |
+//! | `material.bond_shear_strength_pa` (sd) | 36.5 (5) MPa | 35.4 (4.8) MPa | UCS, intact shear at 4 MPa |
+//! | `material.joint_plane_window` | 0 (the joint plane of a contact is the profile segment nearest to it) | 3.89 contact radii | Table 2 |
+//! | `material.joint_friction` | 0.3 (Table 4) | 0.248 | Table 2 |
 //!
-//! (coarse resolution, seed 1, 10 mm; `rockjoint paper --quick`). The paper's set stays
+//! The window: a contact cannot resolve profile features smaller than itself; at coarse
+//! resolution a disc (radius 1.4-2 mm) is as wide as a secondary tooth (base 4.1-5.7 mm),
+//! and point-sampled tooth faces (45 deg on the slope) lock the joint (15 deg / 1 MPa
+//! peaked at 3.95 MPa against 1.09 measured with the paper's set). The paper's set stays
 //! available: `--config data/paper-parameters.toml`.
 
 use crate::error::Error;
@@ -64,14 +74,14 @@ pub struct MaterialParams {
     pub joint_normal_stiffness_pa_m: f64,
     /// Smooth-joint shear stiffness `k_sj` (Table 4: 100 GPa/m).
     pub joint_shear_stiffness_pa_m: f64,
-    /// Smooth-joint friction coefficient `mu_j` (Table 4: 0.3; calibrated default 0.27,
-    /// see the module docs).
+    /// Smooth-joint friction coefficient `mu_j` (Table 4: 0.3; calibrated default: see
+    /// the module docs).
     pub joint_friction: f64,
     /// Half-width of the stretch of profile a smooth joint takes its plane from, in
     /// multiples of the contact radius `R = lambda min(R_A, R_B)`: the plane is the mean
     /// of the profile over the contact's own width (see `contact::smooth_joint`).
     /// 0 = the segment nearest to the contact (a point sample of the profile, the paper's
-    /// model); calibrated default 2 (see the module docs).
+    /// model); calibrated default: see the module docs.
     pub joint_plane_window: f64,
     /// The smooth joint's force acts at the contact point, as in PFC, and so turns the
     /// discs on the joint surface (`contact::smooth_joint::contact_point_moments`).
@@ -116,17 +126,40 @@ impl MaterialParams {
 }
 
 impl Default for MaterialParams {
-    /// The paper's set with the calibrated parameters of the module docs.
+    /// The paper's set with the parameters `rockjoint calibrate` fitted at coarse
+    /// resolution (module docs; `data/calibrated-coarse.toml` holds the same values).
     fn default() -> Self {
         MaterialParams {
-            // Calibrated (module docs); Table 4: 0.3.
-            joint_friction: 0.27,
-            // Calibrated (module docs); the paper's model: 0.
-            joint_plane_window: 2.0,
+            particle_modulus_pa: CALIBRATED_PARTICLE_MODULUS_PA,
+            bond_modulus_pa: CALIBRATED_BOND_MODULUS_PA,
+            bond_tensile_strength_pa: CALIBRATED_BOND_TENSILE_STRENGTH_PA,
+            bond_tensile_strength_sd_pa: CALIBRATED_BOND_TENSILE_STRENGTH_SD_PA,
+            bond_shear_strength_pa: CALIBRATED_BOND_SHEAR_STRENGTH_PA,
+            bond_shear_strength_sd_pa: CALIBRATED_BOND_SHEAR_STRENGTH_SD_PA,
+            joint_friction: CALIBRATED_JOINT_FRICTION,
+            joint_plane_window: CALIBRATED_JOINT_PLANE_WINDOW,
             ..MaterialParams::paper()
         }
     }
 }
+
+// The calibrated values as `rockjoint calibrate --targets data/targets/paper.toml` wrote
+// them (docs/calibration.md, "The calibrated defaults"): every digit kept, so the
+// defaults are the set that was validated.
+/// Bond modulus (Table 3: 13.5 GPa), and the contact modulus scaled with it (Table 3:
+/// 13.5 GPa; the scaling's last bit differs).
+const CALIBRATED_BOND_MODULUS_PA: f64 = 6.340890784767542e9;
+const CALIBRATED_PARTICLE_MODULUS_PA: f64 = 6.340890784767543e9;
+/// Bond tensile strength (Table 3: 22.5 MPa), its scatter at Table 3's CoV.
+const CALIBRATED_BOND_TENSILE_STRENGTH_PA: f64 = 1.7381239967945054e7;
+const CALIBRATED_BOND_TENSILE_STRENGTH_SD_PA: f64 = 3.862497770654456e6;
+/// Bond shear strength (Table 3: 36.5 MPa), its scatter at Table 3's CoV.
+const CALIBRATED_BOND_SHEAR_STRENGTH_PA: f64 = 3.5355370810947254e7;
+const CALIBRATED_BOND_SHEAR_STRENGTH_SD_PA: f64 = 4.843201480951679e6;
+/// Smooth-joint friction (Table 4: 0.3).
+const CALIBRATED_JOINT_FRICTION: f64 = 0.24806396484375;
+/// Joint-plane window in contact radii (the paper's model: 0).
+const CALIBRATED_JOINT_PLANE_WINDOW: f64 = 3.8876953125;
 
 /// The specimen: size, packing and joint geometry (paper sections 2 and 4.3).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -165,7 +165,7 @@ fn run_case<'s>(
         cost_s,
         max_dilation_m: max_dil,
     };
-    crate::progress::line(&done, &direct_line(&direct, p.specimen.seed));
+    crate::progress::line(done, &direct_line(&direct, p.specimen.seed));
     let title = format!(
         "direct shear, {} deg / {} MPa: cracks",
         c.angle_deg, c.normal_stress_mpa

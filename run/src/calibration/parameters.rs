@@ -178,8 +178,15 @@ mod tests {
 
     #[test]
     fn fields_are_read_and_set_by_their_config_names() {
-        let mut p = RunParams::default();
-        assert_eq!(field_value(&p, "material.joint_friction"), Ok(0.27));
+        let mut p = RunParams {
+            material: rockjoint_core::params::MaterialParams::paper(),
+            ..RunParams::default()
+        };
+        assert_eq!(
+            field_value(&p, "material.joint_friction"),
+            Ok(0.3),
+            "Table 4"
+        );
         set_field(&mut p, "loading.shear_velocity_m_s", 0.05).unwrap();
         assert_eq!(p.loading.shear_velocity_m_s, 0.05);
         set_field(&mut p, "effects.bond_fatigue.rate", 0.1).unwrap();

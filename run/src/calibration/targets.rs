@@ -630,7 +630,11 @@ mode = "climbing-gnawing"
 
     #[test]
     fn a_good_file_reads_with_stages_and_starts_from_the_base() {
-        let t = parse(GOOD, &RunParams::default()).unwrap();
+        let base = RunParams {
+            material: rockjoint_core::params::MaterialParams::paper(),
+            ..RunParams::default()
+        };
+        let t = parse(GOOD, &base).unwrap();
         assert_eq!(t.search.packings, 2);
         assert_eq!(t.search.validation_packings, 10, "default");
         assert_eq!(t.parameters[0].stage, Stage::Intact);
