@@ -391,7 +391,8 @@ pub fn ratio_bars(title: &str, labels: &[String], sets: &[RatioSet<'_>]) -> anyh
     let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("{e}");
     let mut svg = String::new();
     {
-        let height = 380 + 18 * labels.len() as u32;
+        // Below the chart: the sets' key (not over the markers), then the categories.
+        let height = 380 + 22 + 18 * labels.len() as u32;
         let whole = SVGBackend::with_string(&mut svg, (820, height)).into_drawing_area();
         whole.fill(&WHITE).map_err(|e| err(&e))?;
         let (root, legend) = whole.split_vertically(370);
@@ -446,9 +447,14 @@ pub fn ratio_bars(title: &str, labels: &[String], sets: &[RatioSet<'_>]) -> anyh
                 .draw_series(pts.iter().map(|&(x, m, sd)| {
                     ErrorBar::new_vertical(x, m - sd, m, m + sd, color.stroke_width(2), 8)
                 }))
-                .map_err(|e| err(&e))?
-                .label(name)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+                .map_err(|e| err(&e))?;
+            let key_x = 86 + 220 * j as i32;
+            legend
+                .draw(&Circle::new((key_x, 7), 4, color.filled()))
+                .map_err(|e| err(&e))?;
+            legend
+                .draw(&Text::new(name, (key_x + 10, 0), ("sans-serif", 13)))
+                .map_err(|e| err(&e))?;
             chart
                 .draw_series(
                     pts.iter()
@@ -456,18 +462,11 @@ pub fn ratio_bars(title: &str, labels: &[String], sets: &[RatioSet<'_>]) -> anyh
                 )
                 .map_err(|e| err(&e))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| err(&e))?;
         for (i, l) in labels.iter().enumerate() {
             legend
                 .draw(&Text::new(
                     format!("{}: {l}", i + 1),
-                    (80, 18 * i as i32),
+                    (80, 22 + 18 * i as i32),
                     ("sans-serif", 13),
                 ))
                 .map_err(|e| err(&e))?;
