@@ -405,10 +405,11 @@ impl StageProblem<'_> {
             .zip(&self.plan.free)
             .map(|(p, &i)| p.unit_of(self.values[i]))
             .collect();
+        let (max_iterations, tolerance) = s.for_stage(self.plan.name);
         let settings = search::SearchSettings {
             initial_step: s.initial_step,
-            tolerance: s.tolerance,
-            max_iterations: s.max_iterations,
+            tolerance,
+            max_iterations,
         };
         let found =
             search::minimise(&x0, settings, &|u| self.evaluate(u))?.map_err(RunError::Model)?;

@@ -7,6 +7,9 @@
 //! validation_packings = 10   # further packings the result is checked on, never fitted
 //! max_iterations = 30        # Nelder-Mead iterations per stage
 //!
+//! [search.joint]             # a stage's own limit and tolerance (intact or joint)
+//! tolerance = 1.0e-3
+//!
 //! [[parameter]]
 //! name = "material.bond_tensile_strength_pa"
 //! min = 10.0e6
@@ -127,6 +130,35 @@ pub struct SearchSettings {
     pub platen_velocity_m_s: f64,
     /// Axial strain at which a uniaxial test stops if it has not failed.
     pub uniaxial_max_strain: f64,
+    /// `[search.intact]`: the intact stage's own iteration limit and tolerance.
+    pub intact: StageSearch,
+    /// `[search.joint]`: the joint stage's (its objective is the noisier one).
+    pub joint: StageSearch,
+}
+
+/// A stage's own search settings, each overriding `[search]`'s when given: the stages
+/// differ in how many parameters they move and in how noisy their objective is.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, serde::Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StageSearch {
+    pub max_iterations: Option<u64>,
+    pub tolerance: Option<f64>,
+}
+
+impl SearchSettings {
+    /// `(max_iterations, tolerance)` of the stage `name` ("intact", "joint", or "all"
+    /// when unstaged, which takes `[search]`'s).
+    pub fn for_stage(&self, name: &str) -> (u64, f64) {
+        let own = match name {
+            "intact" => &self.intact,
+            "joint" => &self.joint,
+            _ => return (self.max_iterations, self.tolerance),
+        };
+        (
+            own.max_iterations.unwrap_or(self.max_iterations),
+            own.tolerance.unwrap_or(self.tolerance),
+        )
+    }
 }
 
 impl Default for SearchSettings {
@@ -142,6 +174,8 @@ impl Default for SearchSettings {
             // Quasi-static for the coarse block: tests/tests/uniaxial.rs.
             platen_velocity_m_s: 0.05,
             uniaxial_max_strain: 0.02,
+            intact: StageSearch::default(),
+            joint: StageSearch::default(),
         }
     }
 }
@@ -286,6 +320,26 @@ pub fn parse(text: &str, base: &RunParams) -> Result<Targets, String> {
             positive(s.uniaxial_max_strain) && s.uniaxial_max_strain < 0.5,
             "search.uniaxial_max_strain",
             "must be in (0, 0.5)",
+        ),
+        (
+            s.intact.max_iterations.is_none_or(|n| n >= 1),
+            "search.intact.max_iterations",
+            "must be at least 1",
+        ),
+        (
+            s.intact.tolerance.is_none_or(positive),
+            "search.intact.tolerance",
+            "must be positive",
+        ),
+        (
+            s.joint.max_iterations.is_none_or(|n| n >= 1),
+            "search.joint.max_iterations",
+            "must be at least 1",
+        ),
+        (
+            s.joint.tolerance.is_none_or(positive),
+            "search.joint.tolerance",
+            "must be positive",
         ),
     ] {
         if !ok {
@@ -656,6 +710,28 @@ mode = "climbing-gnawing"
             g.targets[1].stop_past_peak,
             "a gnawing joint may stop past its peak"
         );
+    }
+
+    #[test]
+    fn a_stage_takes_its_own_iterations_and_tolerance() {
+        let text = GOOD.replace(
+            "packings = 2\n",
+            "packings = 2\nmax_iterations = 20\n\n[search.joint]\ntolerance = 1e-3\nmax_iterations = 8\n",
+        );
+        let t = parse(&text, &RunParams::default()).unwrap();
+        assert_eq!(t.search.for_stage("joint"), (8, 1e-3));
+        assert_eq!(
+            t.search.for_stage("intact"),
+            (20, SearchSettings::default().tolerance),
+            "[search]'s, where the stage sets none"
+        );
+        assert_eq!(t.search.for_stage("all"), t.search.for_stage("intact"));
+        let e = err(&text.replace("tolerance = 1e-3", "tolerance = -1e-3"));
+        assert!(e.contains("field `search.joint.tolerance`"), "{e}");
+        let e = err(&text.replace("max_iterations = 8", "max_iterations = 0"));
+        assert!(e.contains("field `search.joint.max_iterations`"), "{e}");
+        let e = err(&text.replace("[search.joint]", "[search.jiont]"));
+        assert!(e.contains("jiont"), "{e}");
     }
 
     #[test]
