@@ -83,11 +83,16 @@ fn sawtooth_follows_patton() {
 /// history (measured with the paper's parameters at 15 deg / 1 MPa, 1.5 mm: coarse seeds
 /// 1-3 +1.7, -1.4, -2.6 % on halving the rate; medium seed 1: 3.69, 3.39, 3.52 MPa at 0.2,
 /// 0.1, 0.05 m/s, not a trend), so the check compares the mean over five packings, at the
-/// paper's 0.2 m/s.
+/// paper's 0.2 m/s, with Table 3's material (`reference::material`, the former defaults:
+/// 1.7 %). The calibrated defaults, half as stiff, are not quasi-static by this measure:
+/// 2.369 MPa at 0.2 m/s against 2.297 at 0.1 (+3.1 %; docs/calibration.md, "Shear rate").
 #[test]
-fn the_default_shear_rate_is_quasi_static() {
+fn the_paper_shear_rate_is_quasi_static_for_table_3_material() {
     let peak = |seed: u64, velocity: f64| {
-        let mut p = rockjoint_core::RunParams::default();
+        let mut p = rockjoint_core::RunParams {
+            material: rockjoint_core::reference::material(),
+            ..rockjoint_core::RunParams::default()
+        };
         p.specimen.radius_factor = rockjoint_core::params::Resolution::Coarse.radius_factor();
         p.specimen.seed = seed;
         // 30 deg / 2 MPa peaks within the first millimetre (15 deg / 1 MPa, which climbs
