@@ -4,7 +4,7 @@
 
 use crate::InputError;
 use clap::Args;
-use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_core::params::{Resolution, Reversal, RunParams};
 use rockjoint_run::packing_cache::PackingCache;
 use std::path::PathBuf;
 
@@ -60,6 +60,93 @@ impl PackingCacheArgs {
             )
         })
     }
+}
+
+/// How a cyclic test reverses (`--reversal`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ReversalArg {
+    /// The velocity swings over ramp_steps / 4 steps and the frame slows near a bound.
+    Smooth,
+    /// The paper's (section 4.4): +v to -v from one step to the next.
+    Instant,
+}
+
+/// Which direct peak the cyclic amplitude A is a fraction of (`--amplitude-of`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum AmplitudeOf {
+    /// The simulated specimen's own direct peak (a direct run of the same packing first).
+    Specimen,
+    /// The lab's mean peak of the case (the bundled Table 2), as the paper's text has it.
+    Lab,
+}
+
+impl AmplitudeOf {
+    pub fn name(self) -> &'static str {
+        match self {
+            AmplitudeOf::Specimen => "specimen",
+            AmplitudeOf::Lab => "lab",
+        }
+    }
+}
+
+/// Options of the cyclic protocol shared by `cyclic` and `paper`.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CyclicProtocolArgs {
+    /// How the frame reverses at a bound: smooth (the default: no stress wave) or instant
+    /// (the paper's). Overrides the config's `loading.reversal`.
+    #[arg(long, value_enum)]
+    pub reversal: Option<ReversalArg>,
+    /// The direct peak A refers to: specimen (its own direct run, the default) or lab (the
+    /// measured mean of its case in Table 2).
+    #[arg(long = "amplitude-of", value_enum)]
+    pub amplitude_of: Option<AmplitudeOf>,
+}
+
+impl CyclicProtocolArgs {
+    /// Sets `loading.reversal` from `--reversal` (the config's or the default otherwise).
+    pub fn apply(&self, p: &mut RunParams) {
+        if let Some(r) = self.reversal {
+            p.loading.reversal = match r {
+                ReversalArg::Smooth => Reversal::Smooth,
+                ReversalArg::Instant => Reversal::Instant,
+            };
+        }
+    }
+
+    /// `--amplitude-of`, specimen when not given.
+    pub fn amplitude_of(&self) -> AmplitudeOf {
+        self.amplitude_of.unwrap_or(AmplitudeOf::Specimen)
+    }
+
+    /// The options given (for [`refuse_with_resume`]).
+    pub fn given(&self) -> Vec<(bool, &'static str)> {
+        vec![
+            (self.reversal.is_some(), "--reversal"),
+            (self.amplitude_of.is_some(), "--amplitude-of"),
+        ]
+    }
+}
+
+/// The lab's mean direct peak (MPa) of the case at this angle and normal stress in the
+/// bundled Table 2; an error naming the cases it has otherwise.
+pub fn lab_peak_mpa(p: &RunParams) -> Result<f64, InputError> {
+    let (angle, sigma) = (p.specimen.angle_deg, p.loading.normal_stress_pa * 1e-6);
+    let cases = crate::table2::table2_cases();
+    cases
+        .iter()
+        .find(|c| (c.angle_deg - angle).abs() < 1e-9 && (c.normal_stress_mpa - sigma).abs() < 1e-9)
+        .map(|c| c.measured_mpa)
+        .ok_or_else(|| {
+            let have: Vec<String> = cases
+                .iter()
+                .map(|c| format!("{} deg / {} MPa", c.angle_deg, c.normal_stress_mpa))
+                .collect();
+            InputError(format!(
+                "--amplitude-of lab: Table 2 has no direct peak at {angle} deg / {sigma} MPa \
+                 (it has {}); give --peak-mpa or --amplitude-of specimen",
+                have.join(", ")
+            ))
+        })
 }
 
 /// Switches on the named DEM micro-effects (`--effects`).

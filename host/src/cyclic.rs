@@ -9,7 +9,10 @@
 //! The file is as long as the command: a new run, a resumed one, periodic checkpoints and
 //! its own figure (stress by stage), each a short function over the run library.
 
-use crate::args::{self, refuse_with_resume, RunArgs, SpecimenArgs, LATEST_CHECKPOINT_FILE};
+use crate::args::{
+    self, refuse_with_resume, AmplitudeOf, CyclicProtocolArgs, RunArgs, SpecimenArgs,
+    LATEST_CHECKPOINT_FILE,
+};
 use crate::figures::write_crack_plots;
 use crate::io::output::OutputDir;
 use crate::io::plot::{self, Panel, Series};
@@ -68,9 +71,15 @@ pub struct CyclicArgs {
     #[arg(long)]
     pub resume: Option<PathBuf>,
     /// Direct peak strength in MPa; without it a direct shear run of the same specimen
-    /// measures it first.
-    #[arg(long = "peak-mpa", allow_negative_numbers = true)]
+    /// measures it first (or Table 2's mean with --amplitude-of lab).
+    #[arg(
+        long = "peak-mpa",
+        allow_negative_numbers = true,
+        conflicts_with = "amplitude_of"
+    )]
     pub peak_mpa: Option<f64>,
+    #[command(flatten)]
+    pub protocol: CyclicProtocolArgs,
     #[command(flatten)]
     pub run: RunArgs,
 }
@@ -175,8 +184,14 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
     }
     let (mut p, resolution) = args.specimen.params()?;
     args::set_max_disp(&mut p, args.run.max_disp_mm)?;
+    args.protocol.apply(&mut p);
+    let lab_peak = match args.protocol.amplitude_of() {
+        AmplitudeOf::Lab => Some(args::lab_peak_mpa(&p)?),
+        AmplitudeOf::Specimen => None,
+    };
+    let given_peak = args.peak_mpa.or(lab_peak);
     // Check every option before any work: a placeholder peak when it is to be measured.
-    let mut spec = cyclic_spec(args, args.peak_mpa.unwrap_or(1.0))?;
+    let mut spec = cyclic_spec(args, given_peak.unwrap_or(1.0))?;
     let every = args.run.checkpoint_every()?;
     let out = OutputDir::check(&args.run.out, args.run.force)?;
     let exec = Rayon::new(args.specimen.threads.unwrap_or(0))?;
@@ -184,9 +199,10 @@ pub fn run(args: &CyclicArgs) -> anyhow::Result<()> {
     let cache = args.specimen.cache();
 
     let (specimen, result, peak_source) = exec.install(|| -> anyhow::Result<_> {
-        let peak_source = match args.peak_mpa {
-            Some(_) => "--peak-mpa",
-            None => {
+        let peak_source = match (args.peak_mpa, lab_peak) {
+            (Some(_), _) => "--peak-mpa",
+            (None, Some(_)) => "lab (Table 2 mean)",
+            (None, None) => {
                 let bar = progress_bar((p.loading.max_disp_m * 1e6) as u64, "um");
                 bar.set_message("direct peak");
                 let mut direct = build_specimen(&p, &exec, cache.as_ref())?;
@@ -290,6 +306,7 @@ fn resume(args: &CyclicArgs, path: &std::path::Path) -> anyhow::Result<()> {
         (args.run.max_disp_mm.is_some(), "--max-disp-mm"),
         (args.lower_bound.is_some(), "--lower-bound"),
     ]);
+    given.extend(args.protocol.given());
     refuse_with_resume(
         &given,
         "--cycles, --threads, --checkpoint-every, --out and --force",
@@ -366,6 +383,7 @@ fn write_results(
         cycles: spec.cycles,
         cycles_completed: result.cycles.len() as u32,
         lower_bound: spec.lower_bound.name().into(),
+        reversal: p.loading.reversal.name().into(),
         direct_peak_mpa: spec.direct_peak_pa * 1e-6,
         direct_peak_source: peak_source.into(),
         disp_before_cycling_mm: result.cycles.first().map(|c| mm(c.disp_max)),

@@ -10,7 +10,8 @@
 //!   [`diagnose`], [`ledger`], [`fit`], [`predict`]; [`model_choice`] says which model they
 //!   score (calibrated, or a saved ROM) and computes the residual trends; [`dem_model`]
 //!   holds the options of the DEM as the model;
-//! - shared: [`args`] (the specimen's and a run's options), [`specimen`] (building one,
+//! - shared: [`args`] (the specimen's and a run's options), [`table2`] (the bundled
+//!   measurements), [`specimen`] (building one,
 //!   warnings shown), [`saver`] (checkpoints into the output directory), [`progress`],
 //!   [`figures`] (a run's SVG figures), [`io`] (output directories, plots,
 //!   plans, the ledger file).
@@ -34,6 +35,7 @@ pub mod saver;
 pub mod shear;
 pub mod specimen;
 pub mod sweep;
+pub mod table2;
 
 /// Errors the user must fix (bad arguments, bad files): exit code 2.
 pub use rockjoint_run::InputError;

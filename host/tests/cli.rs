@@ -102,6 +102,38 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
         ),
         "--lower-bound",
     );
+    let five = ["--amplitude", "0.5", "--cycles", "5"];
+    fails_with(
+        &cyclic(o, &[&five[..], &["--reversal", "sudden"]].concat()),
+        "--reversal",
+    );
+    // Table 2 has 15/1, 30/2 and 45/4 only.
+    fails_with(
+        &cyclic(
+            o,
+            &[&five[..], &["--amplitude-of", "lab", "--angle", "20"]].concat(),
+        ),
+        "Table 2 has no direct peak at 20 deg",
+    );
+    fails_with(
+        &cyclic(
+            o,
+            &[&five[..], &["--amplitude-of", "lab", "--peak-mpa", "3"]].concat(),
+        ),
+        "--peak-mpa",
+    );
+    fails_with(
+        &[
+            "paper",
+            "--packings",
+            "2",
+            "--cyclic-packings",
+            "3",
+            "--out",
+            o,
+        ],
+        "--cyclic-packings",
+    );
     fails_with(
         &["shear", "--effects", "bond_fatigue,moonlight", "--out", o],
         "moonlight",
@@ -115,6 +147,10 @@ fn bad_arguments_exit_2_naming_the_argument_and_write_nothing() {
     let g = garbage.to_str().unwrap();
     fails_with(&cyclic(o, &["--resume", g]), "cli-garbage.rjck");
     fails_with(&cyclic(o, &["--resume", g, "--angle", "30"]), "--angle");
+    fails_with(
+        &cyclic(o, &["--resume", g, "--reversal", "instant"]),
+        "--reversal",
+    );
     fails_with(&cyclic(o, &["--resume", "/nonexistent/ck.rjck"]), "ck.rjck");
     assert!(!out.exists(), "nothing may be written on bad input");
 }
@@ -377,6 +413,16 @@ fn a_direct_run_resumed_from_a_periodic_checkpoint_gives_the_uninterrupted_bytes
 
 #[test]
 fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
+    resumed_mid_cycle("smooth");
+}
+
+/// The paper's reversal, a velocity jump at each bound, resumes as exactly.
+#[test]
+fn a_cyclic_run_with_the_instant_reversal_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
+    resumed_mid_cycle("instant");
+}
+
+fn resumed_mid_cycle(reversal: &str) {
     let case = [
         "cyclic",
         "--angle",
@@ -395,8 +441,11 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
         "0.2",
         "--threads",
         "2",
+        "--reversal",
+        reversal,
     ];
-    let whole = run_into("ck-cyclic-whole", &case);
+    let whole = run_into(&format!("ck-cyclic-whole-{reversal}"), &case);
+    assert_eq!(summary_of(&whole)["cyclic"]["reversal"], reversal);
     let cycles = std::fs::read_to_string(whole.join("cycles.csv")).unwrap();
     assert_eq!(cycles.lines().count(), 3, "two cycles: {cycles}");
     // The step column: a single checkpoint, half way through the second cycle.
@@ -408,7 +457,7 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
     let every = ((ends[0] + ends[1]) / 2).to_string();
     let mut with_ck = case.to_vec();
     with_ck.extend(["--checkpoint-every", &every]);
-    let saved = run_into("ck-cyclic-saved", &with_ck);
+    let saved = run_into(&format!("ck-cyclic-saved-{reversal}"), &with_ck);
     let files = ["curve.csv", "cracks.csv", "cycles.csv"];
     same_results(&whole, &saved, &files);
     for svg in ["cracks", "cracks-after-cycling"] {
@@ -430,7 +479,7 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
         ShearTest::Direct(_) => panic!("a cyclic run saved a direct test"),
     }
     let resumed = run_into(
-        "ck-cyclic-resumed",
+        &format!("ck-cyclic-resumed-{reversal}"),
         &["cyclic", "--resume", latest.to_str().unwrap()],
     );
     same_results(&whole, &resumed, &files);
@@ -438,7 +487,7 @@ fn a_cyclic_run_resumed_mid_cycle_gives_the_uninterrupted_bytes() {
         summary_of(&whole)["cyclic"]["state_hash_after_cycling"],
         summary_of(&resumed)["cyclic"]["state_hash_after_cycling"]
     );
-    let o = Path::new(TMP).join("ck-cyclic-bad");
+    let o = Path::new(TMP).join(format!("ck-cyclic-bad-{reversal}"));
     let o = o.to_str().unwrap();
     fails_with(
         &["shear", "--resume", latest.to_str().unwrap(), "--out", o],

@@ -198,6 +198,68 @@ fn packings_average_the_direct_cases_over_seeds() {
     assert!(err.contains("--packings"), "{err}");
 }
 
+/// The cyclic series on several packings, with the paper's reversal and the lab's peak as
+/// the amplitude's reference: a row per case, count and packing, the cracks at the end of
+/// cycling by kind and by region.
+#[test]
+fn cyclic_series_run_on_several_packings_with_the_chosen_protocol() {
+    let args = [
+        "--max-disp-mm",
+        "0.8",
+        "--cycles",
+        "1",
+        "--packings",
+        "2",
+        "--cyclic-packings",
+        "2",
+        "--reversal",
+        "instant",
+        "--amplitude-of",
+        "lab",
+        "--json",
+    ];
+    let (code, out, err) = paper("2", "paper-cyc-pk", &args);
+    assert_eq!(code, Some(0), "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(
+        (r["reversal"].as_str(), r["amplitude_of"].as_str()),
+        (Some("instant"), Some("lab"))
+    );
+    let cyclic = r["cyclic"].as_array().expect("cyclic");
+    assert_eq!(cyclic.len(), 6, "three cases x two packings");
+    let measured = [1.086, 3.968, 5.160];
+    for (k, c) in cyclic.iter().enumerate() {
+        assert_eq!(
+            c["seed"].as_u64(),
+            Some(1 + k as u64 % 2),
+            "case, then seed"
+        );
+        assert_eq!(c["status"], "complete", "{c}");
+        let reference = c["reference_peak_mpa"].as_f64().unwrap();
+        assert!(
+            (reference - measured[k / 2]).abs() < 1e-3,
+            "A of {reference} MPa"
+        );
+        let n = |key: &str| c[key].as_u64().unwrap_or_else(|| panic!("{key}"));
+        assert_eq!(
+            n("cycling_tensile") + n("cycling_shear"),
+            n("cycling_cracks")
+        );
+        assert!(n("cycling_subordinate") + n("cycling_primary") <= n("cycling_cracks"));
+        assert!(c["dilation_after_cycling_mm"].is_number());
+    }
+    assert_ne!(
+        cyclic[0]["state_hash"], cyclic[1]["state_hash"],
+        "two packings"
+    );
+    assert!(Path::new(TMP)
+        .join("paper-cyc-pk/runs/cyclic-15deg-1mpa-N1-seed2.csv")
+        .exists());
+    let (code, _, err) = paper("1", "paper-cyc-bad", &["--cyclic-packings", "2"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--cyclic-packings"), "{err}");
+}
+
 /// A config that tweaks a material parameter leaves the job at its coarse resolution; one
 /// that sets the radius factor is followed.
 #[test]

@@ -90,6 +90,13 @@ mod tests {
         assert!(err.contains("line 3"), "{err}");
         let p = parse("[effects.bond_fatigue]\nenabled = true\n").unwrap();
         assert!(p.effects.bond_fatigue.enabled);
+        let p = parse("[loading]\nreversal = \"instant\"\n").unwrap();
+        assert_eq!(
+            p.loading.reversal,
+            rockjoint_core::params::Reversal::Instant
+        );
+        let err = parse("[loading]\nramp_steps = 2000\nreversal = \"sudden\"\n").unwrap_err();
+        assert!(err.contains("line 3") && err.contains("instant"), "{err}");
         assert_eq!(
             p.effects.bond_fatigue.threshold, 0.5,
             "its defaults fill the rest"

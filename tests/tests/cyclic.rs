@@ -2,7 +2,7 @@
 //! cycles are counted and recorded, the monotonic stage follows, an unreachable bound is
 //! an error, and the bits do not depend on the thread count.
 
-use rockjoint_core::params::{MaterialParams, Resolution, RunParams};
+use rockjoint_core::params::{MaterialParams, Resolution, Reversal, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_core::protocol::observe::{mm, stress_pa};
 use rockjoint_run::checkpoint::Checkpoint;
@@ -113,6 +113,34 @@ fn same_bits_on_one_and_two_threads() {
     assert_eq!(one.run.state_hash, two.run.state_hash);
     assert_eq!(one.hash_after_cycling, two.hash_after_cycling);
     assert_eq!(one.cycles, two.cycles);
+}
+
+#[test]
+fn the_instant_reversal_turns_at_full_speed_and_keeps_the_bounds() {
+    let mut p = params(0.2);
+    let s = spec(3.4, 2, LowerBound::Zero);
+    let smooth = run(&p, &s, 2);
+    p.loading.reversal = Reversal::Instant;
+    let instant = run(&p, &s, 2);
+    assert!(instant.run.error.is_none(), "{:?}", instant.run.error);
+    assert_eq!(instant.cycles.len(), 2);
+    let (w, t) = (p.specimen.width_m, p.specimen.thickness_m);
+    for c in &instant.cycles {
+        // Full speed up to the bound: it turns at or past it (the trigger is the same
+        // smoothed force), the more so without the approach band.
+        let max = stress_pa(c.force_max, w, t) * 1e-6;
+        assert!(max >= 1.7, "cycle {}: upper extreme {max} MPa", c.cycle);
+    }
+    // No approach band and no swing: a cycle takes fewer steps (measured 2x fewer at
+    // 30 deg / 2 MPa); the same cycles otherwise.
+    let steps = |r: &rockjoint_run::shear_test::CyclicResult| r.cycles[1].step - r.cycles[0].step;
+    assert!(
+        (steps(&instant) as f64) < 0.85 * steps(&smooth) as f64,
+        "steps per cycle: instant {}, smooth {}",
+        steps(&instant),
+        steps(&smooth)
+    );
+    assert_ne!(instant.run.state_hash, smooth.run.state_hash);
 }
 
 #[test]

@@ -7,7 +7,8 @@
 //! or integer scales changed): update it in the same commit and say why.
 
 use rockjoint_core::exec::{Chunked, Executor, Serial};
-use rockjoint_core::params::{MaterialParams, Resolution, RunParams};
+use rockjoint_core::params::{MaterialParams, Resolution, Reversal, RunParams};
+use rockjoint_core::protocol::cyclic::{CyclicShear, CyclicSpec, Event as CyclicEvent, LowerBound};
 use rockjoint_core::protocol::direct::{DirectShear, Event};
 use rockjoint_core::reference;
 use rockjoint_core::specimen::{assembly, packing};
@@ -187,4 +188,57 @@ fn joint_contact_moment_turns_the_discs_on_the_joint() {
     );
     assert_ne!(on_hash, GOLDEN);
     assert_eq!(run(true, 2).0, on_hash, "two threads");
+}
+
+/// Golden hash of two pre-peak cycles with the paper's instant reversal
+/// ([`Reversal::Instant`]): its velocity jumps are as reproducible as the smooth swing.
+const INSTANT_REVERSAL: u64 = 0x6b47_1294_2908_d3c6;
+
+/// Two cycles of `params()` at A = 0.5 of 2 MPa, then monotonic shear to 0.3 mm.
+fn cycled<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64) {
+    let n = packing::particle_count(p);
+    let store = rockjoint_run::store::VecStore::new(n + 1, assembly::grid_cells(p));
+    let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
+    let valid = p.checked().expect("valid parameters");
+    packing::generate(&mut world, &valid, exec).expect("packing");
+    let report = assembly::assemble(&mut world, &valid).expect("assembly");
+    let spec = CyclicSpec {
+        amplitude: 0.5,
+        direct_peak_pa: 2.0e6,
+        cycles: 2,
+        lower_bound: LowerBound::Zero,
+    };
+    let mut proto = CyclicShear::new(p, &spec, report.timestep_s).expect("protocol");
+    let mut cycles = 0;
+    loop {
+        match proto.advance(&mut world, exec).expect("step") {
+            CyclicEvent::Finished => break,
+            CyclicEvent::Cycle(_) => cycles += 1,
+            _ => {}
+        }
+    }
+    (world.state_hash(), cycles)
+}
+
+#[test]
+fn the_instant_reversal_has_the_same_bits_on_every_executor() {
+    let mut p = params();
+    p.loading.max_disp_m = 0.3e-3;
+    let smooth = cycled(&p, &Serial);
+    p.loading.reversal = Reversal::Instant;
+    let serial = cycled(&p, &Serial);
+    println!("instant reversal: state hash {:016x}", serial.0);
+    assert_eq!(serial.1, 2, "both cycles ran");
+    assert_eq!(
+        serial,
+        cycled(&p, &Rayon::new(2).expect("pool")),
+        "two threads"
+    );
+    assert_eq!(serial, cycled(&p, &Chunked(97)), "chunks of 97");
+    assert_ne!(serial.0, smooth.0, "the reversal changed nothing");
+    assert_eq!(
+        serial.0, INSTANT_REVERSAL,
+        "golden hash changed: {:016x}",
+        serial.0
+    );
 }

@@ -249,6 +249,37 @@ pub struct LoadingParams {
     pub ramp_steps: u32,
     /// Upper bound on the consolidation steps before shearing starts.
     pub max_consolidation_steps: u32,
+    /// How the frame reverses at a bound of a cyclic test ([`crate::protocol::cyclic`]).
+    pub reversal: Reversal,
+}
+
+/// How the upper frame turns round at a bound of a cyclic test.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Reversal {
+    /// The velocity swings over `ramp_steps / 4` steps and the frame slows near a bound,
+    /// so that a reversal launches no stress wave (the project's protocol).
+    #[default]
+    Smooth,
+    /// The paper's (section 4.4): `+v` to `-v` from one step to the next, at full speed up
+    /// to the bound; every reversal sends a velocity jump of `2 v` into the specimen.
+    Instant,
+}
+
+impl Reversal {
+    pub fn name(self) -> &'static str {
+        match self {
+            Reversal::Smooth => "smooth",
+            Reversal::Instant => "instant",
+        }
+    }
+
+    /// The reversal of this name (`smooth`, `instant`).
+    pub fn from_name(name: &str) -> Option<Reversal> {
+        [Reversal::Smooth, Reversal::Instant]
+            .into_iter()
+            .find(|r| r.name() == name)
+    }
 }
 
 impl Default for LoadingParams {
@@ -262,6 +293,7 @@ impl Default for LoadingParams {
             timestep_safety: 0.8,
             ramp_steps: 2000,
             max_consolidation_steps: 40_000,
+            reversal: Reversal::Smooth,
         }
     }
 }

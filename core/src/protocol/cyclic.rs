@@ -5,11 +5,12 @@
 //! 2. **Cycling**: the upper frame moves forward at the shear velocity until the shear
 //!    stress reaches the upper bound `A tau_peak`, then backward at the same speed until
 //!    it falls to the lower bound (`0`, or `-A tau_peak` with [`LowerBound::Reverse`]);
-//!    `N` such cycles. The paper reverses +0.2 m/s to -0.2 m/s at once; here the velocity
-//!    swings over `ramp_steps / REVERSAL_RAMP_DIVISOR` steps (500 by default, about one
-//!    wave transit of the specimen), so a reversal does not launch a shock wave of twice
-//!    the shear velocity, while the frame overshoots a bound by only `v` times half the
-//!    swing (5.5 um at medium resolution).
+//!    `N` such cycles. The paper reverses +0.2 m/s to -0.2 m/s at once
+//!    ([`Reversal::Instant`]); by default ([`Reversal::Smooth`]) the velocity swings over
+//!    `ramp_steps / REVERSAL_RAMP_DIVISOR` steps (500 by default, about one wave transit
+//!    of the specimen), so a reversal does not launch a shock wave of twice the shear
+//!    velocity, while the frame overshoots a bound by only `v` times half the swing (5.5
+//!    um at medium resolution).
 //! 3. **Monotonic** shear forward until the frame is `max_disp` from where consolidation
 //!    left it; post-cycling peak and residual strength come from this stage.
 //!
@@ -35,6 +36,12 @@
 //! A cycle runs from one lower reversal to the next, so the swing past the lower bound
 //! that ended cycle `k` is in the extremes of cycle `k + 1`.
 //!
+//! With [`Reversal::Instant`] every change of the frame velocity in this protocol (the
+//! start of cycling, each reversal, the start of monotonic shear) is a jump from one step
+//! to the next, and the frame runs at full speed up to a bound (no approach band): the
+//! paper's machine. The trigger is the same moving average, so the frame overshoots a
+//! bound by what the average lags and the specimen carries on after the jump.
+//!
 //! A bound that is never reached is an error, not an endless loop: loading that carries
 //! the frame to `max_disp` without reaching `A tau_peak` (the specimen is weaker than the
 //! peak it was given), or unloading that travels `max_disp` back without reaching the
@@ -46,7 +53,7 @@
 use super::direct::{CurvePoint, DirectShear, Event as DirectEvent, RowMean};
 use crate::error::Error;
 use crate::exec::Executor;
-use crate::params::RunParams;
+use crate::params::{Reversal, RunParams};
 use crate::store::Store;
 use crate::units::{convert, isqrt_u128};
 use crate::world::World;
@@ -179,6 +186,8 @@ pub struct CyclicShear {
     shear_velocity: i64,
     /// Change of the frame velocity per step at a reversal.
     velocity_step: i64,
+    /// Whether the frame slows within the approach band of a bound.
+    approach: bool,
     upper_force: i64,
     lower_force: i64,
     max_disp: i64,
@@ -230,13 +239,21 @@ impl CyclicShear {
             name,
             reason: "out of the fixed-point range",
         };
+        let (velocity_step, approach) = match p.loading.reversal {
+            Reversal::Smooth => (
+                (2 * v / (p.loading.ramp_steps / REVERSAL_RAMP_DIVISOR).max(1) as i64).max(1),
+                true,
+            ),
+            // +v to -v in one step.
+            Reversal::Instant => ((2 * v).max(1), false),
+        };
         Ok(CyclicShear {
             stage: Stage::Consolidating,
             consolidation,
             cycles: spec.cycles,
             shear_velocity: v,
-            velocity_step: (2 * v / (p.loading.ramp_steps / REVERSAL_RAMP_DIVISOR).max(1) as i64)
-                .max(1),
+            velocity_step,
+            approach,
             upper_force,
             lower_force,
             max_disp: convert::length(p.loading.max_disp_m).ok_or(bad("loading.max_disp_m"))?,
@@ -386,7 +403,11 @@ impl CyclicShear {
             // clamped to band (< 2^63), so nothing leaves u128 / i128 for any velocity.
             let ratio = ((gap.clamp(0, band) as u128) << 32) / band as u128;
             let root = isqrt_u128(ratio) as i128;
-            let speed = ((v * root) >> 16).clamp(v / MIN_SPEED_DIVISOR as i128, v) as i64;
+            let speed = if self.approach {
+                ((v * root) >> 16).clamp(v / MIN_SPEED_DIVISOR as i128, v) as i64
+            } else {
+                self.shear_velocity
+            };
             let target = if loading { speed } else { -speed };
             let row = self.step(world, exec, target)?;
             let disp = world.state.frame.offset[0] - self.origin[0];

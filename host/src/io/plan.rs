@@ -5,6 +5,7 @@
 //! resolution = "coarse"   # coarse | medium | paper | a radius factor
 //! max_disp_mm = 10.0
 //! amplitude = 0.5         # cyclic amplitude (used where cycles > 0)
+//! reversal = "smooth"     # smooth | instant: how the cycles reverse (protocol::cyclic)
 //! seed = 1
 //! config = "params.toml"  # a run configuration (relative to the plan file)
 //!
@@ -14,6 +15,7 @@
 //! cycles = [0, 20, 50]    # 0 = a direct shear test
 //! amplitude = [0.3, 0.5]
 //! seed = [1, 2]
+//! reversal = ["smooth", "instant"]
 //!
 //! [[run]]                 # and/or single conditions
 //! angle_deg = 30.0
@@ -22,7 +24,8 @@
 //! ```
 //!
 //! Conditions are numbered in plan order: the grid first (last key varying fastest, in the
-//! order angle, normal stress, amplitude, cycles, seed, resolution), then the runs. Unknown
+//! order angle, normal stress, amplitude, cycles, seed, resolution, reversal), then the
+//! runs. A condition's `reversal` overrides the config's `loading.reversal`. Unknown
 //! keys are errors with line and column. `effects` (in `[defaults]` or a `[[run]]`) lists
 //! DEM micro-effects to switch on (`bond_fatigue`, `joint_dilation`; their parameters come
 //! from the `config` file's `[effects.NAME]`).
@@ -38,6 +41,7 @@ pub struct Defaults {
     pub max_disp_mm: Option<f64>,
     pub amplitude: Option<f64>,
     pub seed: Option<u64>,
+    pub reversal: Option<String>,
     pub config: Option<PathBuf>,
     pub effects: Option<Vec<String>>,
 }
@@ -51,6 +55,7 @@ pub struct Grid {
     pub cycles: Option<Vec<i64>>,
     pub seed: Option<Vec<u64>>,
     pub resolution: Option<Vec<String>>,
+    pub reversal: Option<Vec<String>>,
 }
 
 #[derive(serde::Deserialize, Debug, Default, Clone)]
@@ -62,6 +67,7 @@ pub struct RunEntry {
     pub cycles: Option<i64>,
     pub seed: Option<u64>,
     pub resolution: Option<String>,
+    pub reversal: Option<String>,
     pub effects: Option<Vec<String>>,
 }
 
@@ -91,6 +97,9 @@ pub struct Condition {
     /// DEM micro-effects switched on (sorted, no duplicates).
     #[serde(default)]
     pub effects: Vec<String>,
+    /// `smooth` or `instant`; none: the config's `loading.reversal`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reversal: Option<String>,
 }
 
 /// A checked plan.
@@ -143,21 +152,29 @@ impl Plan {
                 .clone()
                 .map(|v| v.into_iter().map(Some).collect())
                 .unwrap_or_else(|| vec![None]);
+            let reversals: Vec<Option<String>> = g
+                .reversal
+                .clone()
+                .map(|v| v.into_iter().map(Some).collect())
+                .unwrap_or_else(|| vec![None]);
             for &a in &angles {
                 for &s in &stresses {
                     for &amp in &amps {
                         for &n in &cycles {
                             for &seed in &seeds {
                                 for r in &resolutions {
-                                    raw.push(RunEntry {
-                                        angle_deg: a,
-                                        normal_stress_mpa: s,
-                                        amplitude: amp,
-                                        cycles: n,
-                                        seed,
-                                        resolution: r.clone(),
-                                        effects: None,
-                                    });
+                                    for rev in &reversals {
+                                        raw.push(RunEntry {
+                                            angle_deg: a,
+                                            normal_stress_mpa: s,
+                                            amplitude: amp,
+                                            cycles: n,
+                                            seed,
+                                            resolution: r.clone(),
+                                            reversal: rev.clone(),
+                                            effects: None,
+                                        });
+                                    }
                                 }
                             }
                         }
@@ -216,6 +233,15 @@ impl Plan {
                 .or(d.resolution.clone())
                 .unwrap_or_else(|| "coarse".into());
             parse_resolution(&resolution).map_err(|e| at("resolution", e.0))?;
+            let reversal = r.reversal.clone().or(d.reversal.clone());
+            if let Some(name) = &reversal {
+                if rockjoint_core::params::Reversal::from_name(name).is_none() {
+                    return Err(at(
+                        "reversal",
+                        format!("expected smooth or instant, got `{name}`"),
+                    ));
+                }
+            }
             let mut effects = r.effects.clone().or(d.effects.clone()).unwrap_or_default();
             effects.sort();
             effects.dedup();
@@ -239,6 +265,7 @@ impl Plan {
                 resolution,
                 max_disp_mm,
                 effects,
+                reversal,
             });
         }
         let config = d.config.as_ref().map(|c| {
@@ -293,6 +320,27 @@ mod tests {
         .unwrap();
         assert_eq!(p.conditions[0].effects, ["bond_fatigue", "joint_dilation"]);
         assert!(p.conditions[1].effects.is_empty(), "a run's own list wins");
+        // Reversal varies fastest in the grid; a run's own wins over the defaults'.
+        let p = parse(
+            "[defaults]\namplitude = 0.5\nreversal = \"instant\"\n[grid]\nangle_deg = [30.0]\nnormal_stress_mpa = [2.0]\ncycles = [20, 50]\nreversal = [\"smooth\", \"instant\"]\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\nreversal = \"smooth\"\n",
+        )
+        .unwrap();
+        let got: Vec<(u32, Option<&str>)> = p
+            .conditions
+            .iter()
+            .map(|c| (c.cycles, c.reversal.as_deref()))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (20, Some("smooth")),
+                (20, Some("instant")),
+                (50, Some("smooth")),
+                (50, Some("instant")),
+                (0, Some("instant")),
+                (0, Some("smooth")),
+            ]
+        );
     }
 
     #[test]
@@ -307,6 +355,7 @@ mod tests {
             ("[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\nresolution = \"ultra\"\n", "resolution"),
             ("[defaults]\neffects = [\"moonlight\"]\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "effects"),
             ("[defaults]\nseed = 1\n", "no conditions"),
+            ("[defaults]\nreversal = \"sudden\"\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "condition S0001: reversal"),
         ] {
             let e = parse(text).unwrap_err().0;
             assert!(e.contains(needle), "{text:?}: {e}");

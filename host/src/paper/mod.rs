@@ -31,11 +31,13 @@ mod report;
 
 pub use report::{table2_cases, Case, CyclicRow, DirectRow, JobCost, PackingRow, Report};
 
-use crate::args::SpecimenArgs;
+use crate::args::{AmplitudeOf, CyclicProtocolArgs, SpecimenArgs};
 use crate::io::output::OutputDir;
 use crate::specimen::build_specimen;
 use crate::InputError;
 use clap::Args;
+use rockjoint_core::contact::BreakKind;
+use rockjoint_core::cracks::{CrackEvent, Region};
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
@@ -68,9 +70,15 @@ pub struct PaperArgs {
     pub max_disp_mm: Option<f64>,
     /// Direct-test each case on this many packings (seeds S, S+1, ...; default 1) and
     /// compare their mean with Table 2's, itself a mean of five specimens. The cyclic
-    /// series run on the first.
+    /// series run on the first --cyclic-packings of them.
     #[arg(long, default_value_t = 1)]
     pub packings: u32,
+    /// Run the cyclic series on this many of the packings (the first ones; default 1).
+    #[arg(long = "cyclic-packings", default_value_t = 1)]
+    pub cyclic_packings: u32,
+    /// The cyclic protocol: --reversal smooth|instant, --amplitude-of specimen|lab.
+    #[command(flatten)]
+    pub protocol: CyclicProtocolArgs,
     /// Output directory (must be new or empty unless --force).
     #[arg(long, default_value = "runs/paper")]
     pub out: PathBuf,
@@ -105,15 +113,24 @@ fn status(error: &Option<rockjoint_run::TestFailure>) -> String {
     }
 }
 
-/// The direct run of a case on its `packing`-th packing, then (unless `quick`) its cyclic
-/// series.
+/// What a case's cyclic series is.
+#[derive(Clone, Copy)]
+struct SeriesPlan<'a> {
+    /// Cycle counts, ascending.
+    cycles: &'a [u32],
+    /// Whether this packing runs the series.
+    run: bool,
+    amplitude_of: AmplitudeOf,
+}
+
+/// The direct run of a case on its `packing`-th packing, then (where `series.run`) its
+/// cyclic series.
 #[allow(clippy::too_many_arguments)]
 fn run_case<'s>(
     c: &Case,
     packing: u32,
     p: &RunParams,
-    cycles: &[u32],
-    quick: bool,
+    series_plan: SeriesPlan,
     cache: Option<&rockjoint_run::packing_cache::PackingCache>,
     scope: &rayon::ScopeFifo<'s>,
     sink: &'s Mutex<Vec<(usize, CyclicRow, RunFile)>>,
@@ -176,20 +193,25 @@ fn run_case<'s>(
         cracks_svg: crate::figures::cracks_svg(&r.cracks, p, &title)?,
     };
     let particles = spec.assembly.particles;
-    if quick || r.error.is_some() || r.peak_mpa.is_nan() || r.peak_mpa <= 0.0 {
+    if !series_plan.run || r.error.is_some() || r.peak_mpa.is_nan() || r.peak_mpa <= 0.0 {
         return Ok((direct, file, particles));
     }
+    let cycles = series_plan.cycles;
     // The cyclic chain on a fresh copy of the same specimen.
+    let reference_mpa = match series_plan.amplitude_of {
+        AmplitudeOf::Specimen => r.peak_mpa,
+        AmplitudeOf::Lab => c.measured_mpa,
+    };
     let spec_c = CyclicSpec {
         amplitude: PAPER_AMPLITUDE,
-        direct_peak_pa: r.peak_mpa * 1e6,
+        direct_peak_pa: reference_mpa * 1e6,
         cycles: cycles[0],
         lower_bound: LowerBound::Zero,
     };
     let bar = done.clone();
     let (case, params, done) = (c.clone(), *p, done.clone());
     let on_result = move |k: usize, n: u32, result: &CyclicResult, cost: series::Cost| {
-        let mut row = cyclic_row(&case, n, result);
+        let mut row = cyclic_row(&case, n, result, &params, reference_mpa);
         row.cost = cost;
         let (curve, cracks_svg) = match &result.run.error {
             // A failed chain: one report for each count it did not reach, no curve.
@@ -208,10 +230,16 @@ fn run_case<'s>(
             }
         };
         let file = RunFile {
-            name: format!(
-                "cyclic-{}deg-{}mpa-N{n}",
-                case.angle_deg, case.normal_stress_mpa
-            ),
+            name: match packing {
+                0 => format!(
+                    "cyclic-{}deg-{}mpa-N{n}",
+                    case.angle_deg, case.normal_stress_mpa
+                ),
+                _ => format!(
+                    "cyclic-{}deg-{}mpa-N{n}-seed{}",
+                    case.angle_deg, case.normal_stress_mpa, params.specimen.seed
+                ),
+            },
             curve,
             cracks_svg,
         };
@@ -308,19 +336,36 @@ fn over_packings(rows: &[DirectRow], c: &Case, base: &RunParams) -> DirectRow {
     row
 }
 
-fn cyclic_row(c: &Case, n: u32, r: &CyclicResult) -> CyclicRow {
+fn cyclic_row(c: &Case, n: u32, r: &CyclicResult, p: &RunParams, reference_mpa: f64) -> CyclicRow {
     let last = r.run.curve.last();
     let after = r.cycles.last();
+    let cycling = r.cracks_after_cycling();
+    let count = |f: &dyn Fn(&CrackEvent) -> bool| cycling.iter().filter(|e| f(e)).count() as u64;
+    let monotonic_dilation = r
+        .run
+        .curve
+        .iter()
+        .skip_while(|c| c.step <= after.map_or(0, |a| a.step))
+        .map(|c| mm(c.normal_disp))
+        .fold(f64::NEG_INFINITY, f64::max);
     CyclicRow {
         angle_deg: c.angle_deg,
         normal_stress_mpa: c.normal_stress_mpa,
+        seed: p.specimen.seed,
         amplitude: PAPER_AMPLITUDE,
+        reference_peak_mpa: reference_mpa,
         cycles: n,
         peak_mpa: r.run.peak_mpa,
         residual_mpa: r.run.residual_mpa,
         cracks_tensile: last.map_or(0, |l| l.cracks_tensile),
         cracks_shear: last.map_or(0, |l| l.cracks_shear),
         cycling_cracks: after.map_or(0, |a| a.cracks_tensile + a.cracks_shear),
+        cycling_tensile: count(&|e| e.kind == BreakKind::Tensile),
+        cycling_shear: count(&|e| e.kind == BreakKind::Shear),
+        cycling_subordinate: count(&|e| e.region == Region::Subordinate),
+        cycling_primary: count(&|e| e.region == Region::Primary),
+        dilation_after_cycling_mm: after.map_or(0.0, |a| mm(a.normal_disp)),
+        max_dilation_mm: monotonic_dilation,
         state_hash: format!("{:016x}", r.run.state_hash),
         status: status(&r.run.error),
         cost: series::Cost::default(),
@@ -349,6 +394,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     }
     let (mut base, resolution) = sa.params()?;
     crate::args::set_max_disp(&mut base, args.max_disp_mm)?;
+    args.protocol.apply(&mut base);
     base.validate().map_err(|e| InputError(e.to_string()))?;
     let mut cycles: Vec<u32> = match &args.cycles {
         None => PAPER_CYCLES.to_vec(),
@@ -375,6 +421,13 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
+    if !(1..=args.packings).contains(&args.cyclic_packings) {
+        return Err(InputError(format!(
+            "--cyclic-packings: must be in 1..={} (--packings), got {}",
+            args.packings, args.cyclic_packings
+        ))
+        .into());
+    }
     let out = OutputDir::check(&args.out, args.force)?;
     let cases = table2_cases();
     let threads = sa.threads.unwrap_or(0);
@@ -391,7 +444,8 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         true => 0,
         false => cycles.len() as u64 * d + u64::from(cycles[cycles.len() - 1]),
     };
-    let total = cases.len() as u64 * (u64::from(packings) * d + series);
+    let total =
+        cases.len() as u64 * (u64::from(packings) * d + series * u64::from(args.cyclic_packings));
     let bar = crate::progress::progress_bar(total, "units of work");
     bar.set_message("paper job");
     let cache = sa.cache();
@@ -405,9 +459,13 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
                 let (sink, results, bar, cache, cycles) = (&sink, &results, &bar, &cache, &cycles);
                 let mut p = case_params(&base, c);
                 p.specimen.seed = base.specimen.seed.wrapping_add(k as u64);
-                let quick = args.quick || k > 0;
+                let plan = SeriesPlan {
+                    cycles,
+                    run: !args.quick && k < args.cyclic_packings,
+                    amplitude_of: args.protocol.amplitude_of(),
+                };
                 s.spawn_fifo(move |s| {
-                    let r = run_case(c, k, &p, cycles, quick, cache.as_ref(), s, sink, bar);
+                    let r = run_case(c, k, &p, plan, cache.as_ref(), s, sink, bar);
                     if let Ok(mut v) = results.lock() {
                         v.push(((i, k), r));
                     }
@@ -457,7 +515,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
             .position(|c| c.angle_deg == r.angle_deg && c.normal_stress_mpa == r.normal_stress_mpa)
             .unwrap_or(usize::MAX)
     };
-    cyclic_rows.sort_by_key(|(_, r, _)| (case_index(r), r.cycles));
+    cyclic_rows.sort_by_key(|(_, r, _)| (case_index(r), r.cycles, r.seed));
     let mut cyclic = Vec::new();
     for (_, row, file) in cyclic_rows {
         cyclic.push(row);
@@ -474,6 +532,8 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     };
     let report = Report {
         resolution,
+        reversal: base.loading.reversal.name().into(),
+        amplitude_of: args.protocol.amplitude_of().name().into(),
         particles,
         direct,
         direct_packings,

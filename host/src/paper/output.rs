@@ -39,21 +39,26 @@ pub(super) fn print_tables(r: &Report) {
         );
     }
     if !r.cyclic.is_empty() {
-        println!("Pre-peak cyclic shear, A = {PAPER_AMPLITUDE}: strength after N cycles:");
         println!(
-            "{:>5} {:>6} {:>5} {:>9} {:>9} {:>8} {:>8}",
-            "i_w", "sigma", "N", "peak", "residual", "tensile", "shear"
+            "Pre-peak cyclic shear, A = {PAPER_AMPLITUDE} of the {} peak, {} reversal: \
+             strength after N cycles, cracks at the end of cycling:",
+            r.amplitude_of, r.reversal
+        );
+        println!(
+            "{:>5} {:>6} {:>5} {:>5} {:>9} {:>9} {:>8} {:>8}",
+            "i_w", "sigma", "seed", "N", "peak", "residual", "tensile", "shear"
         );
         for c in &r.cyclic {
             println!(
-                "{:>5} {:>6} {:>5} {:>9.3} {:>9.3} {:>8} {:>8}{}",
+                "{:>5} {:>6} {:>5} {:>5} {:>9.3} {:>9.3} {:>8} {:>8}{}",
                 c.angle_deg,
                 c.normal_stress_mpa,
+                c.seed,
                 c.cycles,
                 c.peak_mpa,
                 c.residual_mpa,
-                c.cracks_tensile,
-                c.cracks_shear,
+                c.cycling_tensile,
+                c.cycling_shear,
                 failed_mark(&c.status)
             );
         }
@@ -147,16 +152,30 @@ fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
         .iter()
         .map(|d| format!("{} deg / {} MPa", d.angle_deg, d.normal_stress_mpa))
         .collect();
+    // The mean over the packings at each N.
     let series = |f: &dyn Fn(&CyclicRow) -> f64| -> Vec<Vec<(f64, f64)>> {
         r.direct
             .iter()
             .map(|d| {
-                r.cyclic
+                let rows: Vec<&CyclicRow> = r
+                    .cyclic
                     .iter()
                     .filter(|c| {
                         c.angle_deg == d.angle_deg && c.normal_stress_mpa == d.normal_stress_mpa
                     })
-                    .map(|c| (c.cycles as f64, f(c)))
+                    .collect();
+                let mut counts: Vec<u32> = rows.iter().map(|c| c.cycles).collect();
+                counts.dedup();
+                counts
+                    .iter()
+                    .map(|&n| {
+                        let at: Vec<f64> = rows
+                            .iter()
+                            .filter(|c| c.cycles == n)
+                            .map(|c| f(c))
+                            .collect();
+                        (n as f64, at.iter().sum::<f64>() / at.len() as f64)
+                    })
                     .collect()
             })
             .collect()

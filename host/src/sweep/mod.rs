@@ -114,6 +114,13 @@ fn params(base: &RunParams, c: &Condition) -> Result<RunParams, InputError> {
     p.specimen.radius_factor = parse_resolution(&c.resolution)?.0;
     p.loading.max_disp_m = c.max_disp_mm * 1e-3;
     crate::args::apply_effects(&mut p, &c.effects)?;
+    if let Some(r) = c
+        .reversal
+        .as_deref()
+        .and_then(rockjoint_core::params::Reversal::from_name)
+    {
+        p.loading.reversal = r;
+    }
     p.validate()
         .map_err(|e| InputError(format!("condition {}: {e}", c.test_id)))?;
     Ok(p)

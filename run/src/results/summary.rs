@@ -156,8 +156,11 @@ pub struct CyclicSummary {
     pub cycles: u32,
     pub cycles_completed: u32,
     pub lower_bound: String,
+    /// `smooth` or `instant` (`loading.reversal`).
+    #[serde(default)]
+    pub reversal: String,
     pub direct_peak_mpa: f64,
-    /// `direct run` or `--peak-mpa`.
+    /// `direct run`, `--peak-mpa` or `lab (Table 2 mean)`.
     pub direct_peak_source: String,
     /// Shear displacement when the first reversal happened (mm): the displacement before
     /// cycling (paper Fig. 18b).
