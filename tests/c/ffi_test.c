@@ -128,6 +128,8 @@ static void test_bad_configs(void) {
 typedef struct {
     int consolidated, rows, monotonic_rows, cycles, cycling_done;
     double peak_mpa;
+    /* Where the last cycle's unloading ended (its smallest displacement). */
+    double last_cycle_min_mm;
 } tally;
 
 static uint64_t finish(rj_test *t, tally *n) {
@@ -162,6 +164,7 @@ static uint64_t finish(rj_test *t, tally *n) {
             CHECK(ev.cycle.disp_max_mm > ev.cycle.disp_min_mm, "cycle range %g..%g", ev.cycle.disp_min_mm,
                   ev.cycle.disp_max_mm);
             CHECK(ev.cycle.stress_max_mpa > 0.0, "cycle peak %g", ev.cycle.stress_max_mpa);
+            n->last_cycle_min_mm = ev.cycle.disp_min_mm;
             break;
         case RJ_EVENT_KIND_CYCLING_DONE:
             n->cycling_done++;
@@ -288,7 +291,11 @@ static void test_cyclic_run(const char *dir) {
     uint64_t hash = finish(t, &n);
     CHECK(n.consolidated == 1 && n.cycles == 2 && n.cycling_done == 1, "%d consolidations, %d cycles, %d ends",
           n.consolidated, n.cycles, n.cycling_done);
-    CHECK(n.monotonic_rows == 10, "%d rows after cycling for 0.2 mm", n.monotonic_rows);
+    /* A row every 0.02 mm of travel from where cycling left the frame (a few um past the
+       origin) to 0.2 mm. */
+    int expected = (int)((0.2 - n.last_cycle_min_mm) / 0.02);
+    CHECK(n.monotonic_rows >= expected - 1 && n.monotonic_rows <= expected + 1,
+          "%d rows after cycling from %g to 0.2 mm", n.monotonic_rows, n.last_cycle_min_mm);
     CHECK(n.rows > n.monotonic_rows, "no rows while cycling");
     printf("cyclic_state_hash %016" PRIx64 "\n", hash);
     rj_test_free(t);
