@@ -252,6 +252,34 @@ fn cyclic_series_run_on_several_packings_with_the_chosen_protocol() {
         cyclic[0]["state_hash"], cyclic[1]["state_hash"],
         "two packings"
     );
+    let means = r["cyclic_means"].as_array().expect("cyclic_means");
+    assert_eq!(means.len(), 3, "a mean per case and count");
+    for (k, m) in means.iter().enumerate() {
+        assert_eq!(m["packings"], 2);
+        let of = |key: &str| {
+            (cyclic[2 * k][key].as_f64().unwrap() + cyclic[2 * k + 1][key].as_f64().unwrap()) / 2.0
+        };
+        for key in [
+            "peak_mpa",
+            "residual_mpa",
+            "cycling_cracks",
+            "cycling_tensile",
+        ] {
+            assert!(
+                (m[key].as_f64().unwrap() - of(key)).abs() < 1e-12,
+                "{key}: {m}"
+            );
+        }
+        let (a, b) = (
+            cyclic[2 * k]["peak_mpa"].as_f64().unwrap(),
+            cyclic[2 * k + 1]["peak_mpa"].as_f64().unwrap(),
+        );
+        let sd = m["peak_sd_mpa"].as_f64().unwrap();
+        assert!((sd - (a - b).abs() / 2f64.sqrt()).abs() < 1e-12, "sd {sd}");
+    }
+    assert!(Path::new(TMP)
+        .join("paper-cyc-pk/cyclic_means.csv")
+        .exists());
     assert!(Path::new(TMP)
         .join("paper-cyc-pk/runs/cyclic-15deg-1mpa-N1-seed2.csv")
         .exists());

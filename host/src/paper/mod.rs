@@ -537,6 +537,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         particles,
         direct,
         direct_packings,
+        cyclic_means: report::cyclic_means(&cyclic),
         cyclic,
         elapsed_s: elapsed,
         cost,

@@ -2,7 +2,7 @@
 //! `cyclic.csv`, `paper.json`, the SVG figures, and every run's curve and crack map.
 
 use super::failed_mark;
-use super::report::{CyclicRow, Report};
+use super::report::{CyclicMean, Report};
 use super::{RunFile, PAPER_AMPLITUDE};
 use crate::io::output::OutputDir;
 use crate::io::plot::{self, Panel, Series};
@@ -62,6 +62,43 @@ pub(super) fn print_tables(r: &Report) {
                 failed_mark(&c.status)
             );
         }
+        if r.cyclic_means.iter().any(|m| m.packings > 1) {
+            println!(
+                "Over the packings (mean, sd): cracks at the end of cycling and strength after:"
+            );
+            println!(
+                "{:>5} {:>6} {:>5} {:>3} {:>15} {:>9} {:>9} {:>7} {:>7} {:>15} {:>9}",
+                "i_w",
+                "sigma",
+                "N",
+                "k",
+                "cracks",
+                "tensile",
+                "shear",
+                "subord",
+                "primary",
+                "peak",
+                "residual"
+            );
+            for m in &r.cyclic_means {
+                println!(
+                    "{:>5} {:>6} {:>5} {:>3} {:>8.1} ({:>4.1}) {:>9.1} {:>9.1} {:>7.1} {:>7.1} {:>7.3} ({:.3}) {:>9.3}",
+                    m.angle_deg,
+                    m.normal_stress_mpa,
+                    m.cycles,
+                    m.packings,
+                    m.cycling_cracks,
+                    m.cycling_cracks_sd,
+                    m.cycling_tensile,
+                    m.cycling_shear,
+                    m.cycling_subordinate,
+                    m.cycling_primary,
+                    m.peak_mpa,
+                    m.peak_sd_mpa,
+                    m.residual_mpa
+                );
+            }
+        }
     }
     let c = &r.cost;
     println!(
@@ -91,6 +128,13 @@ pub(super) fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::R
         w.serialize(c)?;
     }
     out.write("cyclic.csv", &w.into_inner()?)?;
+    if !r.cyclic_means.is_empty() {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for m in &r.cyclic_means {
+            w.serialize(m)?;
+        }
+        out.write("cyclic_means.csv", &w.into_inner()?)?;
+    }
     let mut json = serde_json::to_string_pretty(r)?;
     json.push('\n');
     out.write("paper.json", json.as_bytes())?;
@@ -153,29 +197,16 @@ fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
         .map(|d| format!("{} deg / {} MPa", d.angle_deg, d.normal_stress_mpa))
         .collect();
     // The mean over the packings at each N.
-    let series = |f: &dyn Fn(&CyclicRow) -> f64| -> Vec<Vec<(f64, f64)>> {
+    let series = |f: &dyn Fn(&CyclicMean) -> f64| -> Vec<Vec<(f64, f64)>> {
         r.direct
             .iter()
             .map(|d| {
-                let rows: Vec<&CyclicRow> = r
-                    .cyclic
+                r.cyclic_means
                     .iter()
                     .filter(|c| {
                         c.angle_deg == d.angle_deg && c.normal_stress_mpa == d.normal_stress_mpa
                     })
-                    .collect();
-                let mut counts: Vec<u32> = rows.iter().map(|c| c.cycles).collect();
-                counts.dedup();
-                counts
-                    .iter()
-                    .map(|&n| {
-                        let at: Vec<f64> = rows
-                            .iter()
-                            .filter(|c| c.cycles == n)
-                            .map(|c| f(c))
-                            .collect();
-                        (n as f64, at.iter().sum::<f64>() / at.len() as f64)
-                    })
+                    .map(|c| (c.cycles as f64, f(c)))
                     .collect()
             })
             .collect()

@@ -98,6 +98,86 @@ pub struct CyclicRow {
     pub cost: series::Cost,
 }
 
+/// A case's cyclic results at one count `N`, over the packings that ran the series: the
+/// mean and sample standard deviation (0 for one packing) of each quantity.
+#[derive(serde::Serialize, Clone, Debug)]
+pub struct CyclicMean {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    pub cycles: u32,
+    /// Packings that completed this count.
+    pub packings: usize,
+    pub peak_mpa: f64,
+    pub peak_sd_mpa: f64,
+    pub residual_mpa: f64,
+    pub residual_sd_mpa: f64,
+    pub cycling_cracks: f64,
+    pub cycling_cracks_sd: f64,
+    pub cycling_tensile: f64,
+    pub cycling_shear: f64,
+    pub cycling_subordinate: f64,
+    pub cycling_primary: f64,
+    pub dilation_after_cycling_mm: f64,
+    pub max_dilation_mm: f64,
+}
+
+/// Mean and sample standard deviation.
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let sd = match v.len() {
+        0 | 1 => 0.0,
+        _ => (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0)).sqrt(),
+    };
+    (mean, sd)
+}
+
+/// The rows' means per case and count (rows sorted by case, then count), over the
+/// complete ones.
+pub fn cyclic_means(rows: &[CyclicRow]) -> Vec<CyclicMean> {
+    let mut out: Vec<CyclicMean> = Vec::new();
+    let mut i = 0;
+    while i < rows.len() {
+        let key = |r: &CyclicRow| (r.angle_deg, r.normal_stress_mpa, r.cycles);
+        let j = i + rows[i..]
+            .iter()
+            .take_while(|r| key(r) == key(&rows[i]))
+            .count();
+        let group: Vec<&CyclicRow> = rows[i..j]
+            .iter()
+            .filter(|r| r.status == "complete")
+            .collect();
+        if !group.is_empty() {
+            let of = |f: &dyn Fn(&CyclicRow) -> f64| {
+                mean_sd(&group.iter().map(|r| f(r)).collect::<Vec<_>>())
+            };
+            let (peak, peak_sd) = of(&|r| r.peak_mpa);
+            let (residual, residual_sd) = of(&|r| r.residual_mpa);
+            let (cracks, cracks_sd) = of(&|r| r.cycling_cracks as f64);
+            out.push(CyclicMean {
+                angle_deg: rows[i].angle_deg,
+                normal_stress_mpa: rows[i].normal_stress_mpa,
+                cycles: rows[i].cycles,
+                packings: group.len(),
+                peak_mpa: peak,
+                peak_sd_mpa: peak_sd,
+                residual_mpa: residual,
+                residual_sd_mpa: residual_sd,
+                cycling_cracks: cracks,
+                cycling_cracks_sd: cracks_sd,
+                cycling_tensile: of(&|r| r.cycling_tensile as f64).0,
+                cycling_shear: of(&|r| r.cycling_shear as f64).0,
+                cycling_subordinate: of(&|r| r.cycling_subordinate as f64).0,
+                cycling_primary: of(&|r| r.cycling_primary as f64).0,
+                dilation_after_cycling_mm: of(&|r| r.dilation_after_cycling_mm).0,
+                max_dilation_mm: of(&|r| r.max_dilation_mm).0,
+            });
+        }
+        i = j;
+    }
+    out
+}
+
 /// `paper.json`.
 #[derive(serde::Serialize, Debug)]
 pub struct Report {
@@ -111,6 +191,8 @@ pub struct Report {
     /// Every packing's direct test, by case then seed.
     pub direct_packings: Vec<PackingRow>,
     pub cyclic: Vec<CyclicRow>,
+    /// `cyclic` over its packings, per case and count.
+    pub cyclic_means: Vec<CyclicMean>,
     pub elapsed_s: f64,
     pub cost: JobCost,
 }
