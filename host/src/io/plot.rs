@@ -1,5 +1,6 @@
 //! SVG plots of results (plotters).
 
+use plotters::coord::combinators::{BindKeyPoints, IntoLogRange};
 use plotters::prelude::*;
 
 /// A labelled series.
@@ -476,6 +477,153 @@ pub fn ratio_bars(title: &str, labels: &[String], sets: &[RatioSet<'_>]) -> anyh
     Ok(svg)
 }
 
+/// One series of [`cycle_series`]: `(N, mean, sd)` per count (`N = 0`: the direct test),
+/// and a count to mark on the x axis (the lab's `N*`).
+pub struct CycleSeries<'a> {
+    pub label: &'a str,
+    pub points: &'a [(u32, f64, f64)],
+    pub color: RGBColor,
+    pub mark: Option<u32>,
+}
+
+/// One panel of [`cycle_series`].
+pub struct CyclePanel<'a> {
+    pub y_label: &'a str,
+    pub series: Vec<CycleSeries<'a>>,
+    /// A quantity that cannot be negative (a count): the axis and the error bars stop at 0.
+    pub nonnegative: bool,
+}
+
+/// Quantities against the number of cycles on a log axis, the direct test (`N = 0`) at
+/// its left end: a marker at each count with its standard deviation as an error bar
+/// (none where it is 0), lines between, each series' mark as a vertical line, and the
+/// series' key below the panels, clear of the data. Returns the SVG text.
+pub fn cycle_series(title: &str, panels: &[CyclePanel<'_>]) -> anyhow::Result<String> {
+    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("{e}");
+    let keys: Vec<(&str, RGBColor)> = panels
+        .first()
+        .map(|p| p.series.iter().map(|s| (s.label, s.color)).collect())
+        .unwrap_or_default();
+    let counts = || {
+        panels.iter().flat_map(|p| {
+            p.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|q| q.0).chain(s.mark))
+        })
+    };
+    let n_max = f64::from(counts().max().unwrap_or(1).max(2));
+    let n_min = f64::from(counts().filter(|&n| n > 0).min().unwrap_or(1));
+    // The direct test sits half a decade left of the smallest count.
+    let direct_at = n_min / 10f64.sqrt();
+    let x = |n: u32| if n == 0 { direct_at } else { f64::from(n) };
+    let mut ticks = vec![direct_at];
+    ticks.extend(
+        [
+            1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0,
+        ]
+        .into_iter()
+        .filter(|&t| t >= n_min && t <= n_max * 1.05),
+    );
+    let mut svg = String::new();
+    {
+        let chart_h = 300 * panels.len() as u32;
+        let height = 40 + chart_h + 26 + 20 * keys.len().div_ceil(2) as u32;
+        let whole = SVGBackend::with_string(&mut svg, (820, height)).into_drawing_area();
+        whole.fill(&WHITE).map_err(|e| err(&e))?;
+        let whole = whole
+            .titled(title, ("sans-serif", 20))
+            .map_err(|e| err(&e))?;
+        let (charts, legend) = whole.split_vertically(chart_h);
+        let areas = charts.split_evenly((panels.len(), 1));
+        for (panel, area) in panels.iter().zip(areas.iter()) {
+            let floor = |v: f64| if panel.nonnegative { v.max(0.0) } else { v };
+            let (y0, y1) = range(panel.series.iter().flat_map(|s| {
+                s.points
+                    .iter()
+                    .flat_map(|&(_, m, sd)| [floor(m - sd.max(0.0)), m + sd.max(0.0)])
+            }));
+            let y0 = floor(y0);
+            let mut chart = ChartBuilder::on(area)
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(64)
+                .build_cartesian_2d(
+                    (direct_at / 1.4..n_max * 1.4)
+                        .log_scale()
+                        .with_key_points(ticks.clone()),
+                    y0..y1,
+                )
+                .map_err(|e| err(&e))?;
+            chart
+                .configure_mesh()
+                .x_label_formatter(&|v| {
+                    if (*v - direct_at).abs() < 1e-9 * direct_at {
+                        "direct".into()
+                    } else {
+                        format!("{v:.0}")
+                    }
+                })
+                .x_desc("cycles N (log; the direct test at the left)")
+                .y_desc(panel.y_label)
+                .label_style(("sans-serif", 14))
+                .draw()
+                .map_err(|e| err(&e))?;
+            for s in &panel.series {
+                let color = s.color;
+                if let Some(n) = s.mark {
+                    chart
+                        .draw_series(LineSeries::new(
+                            [(x(n), y0), (x(n), y1)],
+                            color.mix(0.45).stroke_width(1),
+                        ))
+                        .map_err(|e| err(&e))?;
+                }
+                let pts: Vec<(f64, f64, f64)> = s
+                    .points
+                    .iter()
+                    .filter(|p| p.1.is_finite())
+                    .map(|&(n, m, sd)| (x(n), m, if sd.is_finite() { sd } else { 0.0 }))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(
+                        pts.iter().map(|&(x, m, _)| (x, m)),
+                        color.stroke_width(2),
+                    ))
+                    .map_err(|e| err(&e))?;
+                chart
+                    .draw_series(pts.iter().filter(|p| p.2 > 0.0).map(|&(x, m, sd)| {
+                        ErrorBar::new_vertical(
+                            x,
+                            floor(m - sd),
+                            m,
+                            m + sd,
+                            color.stroke_width(1),
+                            8,
+                        )
+                    }))
+                    .map_err(|e| err(&e))?;
+                chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|&(x, m, _)| Circle::new((x, m), 4, color.filled())),
+                    )
+                    .map_err(|e| err(&e))?;
+            }
+        }
+        for (j, (label, color)) in keys.iter().enumerate() {
+            let (kx, ky) = (86 + 360 * (j % 2) as i32, 8 + 20 * (j / 2) as i32);
+            legend
+                .draw(&Circle::new((kx, ky + 7), 4, color.filled()))
+                .map_err(|e| err(&e))?;
+            legend
+                .draw(&Text::new(*label, (kx + 10, ky), ("sans-serif", 13)))
+                .map_err(|e| err(&e))?;
+        }
+        whole.present().map_err(|e| err(&e))?;
+    }
+    Ok(svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -509,6 +657,48 @@ mod tests {
         assert_eq!(svg.matches("<polygon").count(), 3 * 2, "{svg}");
         assert!(svg.contains("tensile (green) 5, shear (red) 1"));
         assert!(rose("t", &[]).is_err());
+    }
+
+    #[test]
+    fn a_cycle_series_draws_a_marker_per_count_and_an_error_bar_where_there_is_scatter() {
+        let a = [(0, 1.0, 0.1), (20, 1.2, 0.0), (500, 0.9, 0.2)];
+        let b = [(0, 3.0, 0.0), (50, 3.1, 0.3)];
+        let panel = CyclePanel {
+            y_label: "peak (MPa)",
+            series: vec![
+                CycleSeries {
+                    label: "case A, lab N* = 20",
+                    points: &a,
+                    color: RGBColor(200, 40, 40),
+                    mark: Some(20),
+                },
+                CycleSeries {
+                    label: "case B",
+                    points: &b,
+                    color: RGBColor(30, 90, 200),
+                    mark: None,
+                },
+            ],
+            nonnegative: false,
+        };
+        let svg = cycle_series("t", &[panel]).expect("plot");
+        // Five markers and two legend dots (filled), three error bars (each with an open
+        // circle at its mean); the ticks say "direct" and whole counts.
+        let circles: Vec<&str> = svg.split("<circle").skip(1).collect();
+        let open = circles
+            .iter()
+            .filter(|c| {
+                c.split('>')
+                    .next()
+                    .is_some_and(|tag| tag.contains("fill=\"none\""))
+            })
+            .count();
+        assert_eq!(circles.len() - open, 5 + 2, "{svg}");
+        assert_eq!(open, 3, "{svg}");
+        let label = |t: &str| svg.contains(&format!(">\n{t}\n</text>"));
+        assert!(label("direct") && label("20") && label("500"), "{svg}");
+        assert!(!label("500.0") && !label("20.0"), "decimals on the axis");
+        assert!(svg.contains("case A, lab N* = 20"));
     }
 
     #[test]

@@ -53,6 +53,10 @@ use std::time::Instant;
 pub const PAPER_AMPLITUDE: f64 = 0.5;
 /// The paper's cycle counts (Table 1).
 pub const PAPER_CYCLES: [u32; 5] = [20, 50, 100, 200, 500];
+/// The lab's count of the highest peak after cycling per case (angle, normal stress, N*):
+/// the peak rises from the direct test's to N* cycles, then falls (section 3.2, Fig. 7a-c).
+pub const LAB_PEAK_CYCLES: [(f64, f64, u32); 3] =
+    [(15.0, 1.0, 20), (30.0, 2.0, 50), (45.0, 4.0, 200)];
 
 #[derive(Args, Debug)]
 pub struct PaperArgs {
@@ -490,6 +494,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
             normal_stress_mpa: row.normal_stress_mpa,
             seed: base.specimen.seed.wrapping_add(k as u64),
             peak_mpa: row.peak_mpa,
+            residual_mpa: row.residual_mpa,
             error_pct: row.error_pct,
             failure_mode: row.failure_mode.clone(),
             climbing_index: row.climbing_index,

@@ -2,10 +2,10 @@
 //! `cyclic.csv`, `paper.json`, the SVG figures, and every run's curve and crack map.
 
 use super::failed_mark;
-use super::report::{CyclicMean, Report};
-use super::{RunFile, PAPER_AMPLITUDE};
+use super::report::{CyclicMean, PackingRow, Report};
+use super::{RunFile, LAB_PEAK_CYCLES, PAPER_AMPLITUDE};
 use crate::io::output::OutputDir;
-use crate::io::plot::{self, Panel, Series};
+use crate::io::plot::{self, CyclePanel, CycleSeries, Panel, Series};
 use plotters::style::RGBColor;
 
 pub(super) fn print_tables(r: &Report) {
@@ -190,50 +190,124 @@ fn direct_svg(r: &Report) -> anyhow::Result<String> {
     )
 }
 
+/// The cyclic series against N: peak and residual after cycling (the direct test at
+/// N = 0, both the mean over the packings that ran the series, with their standard
+/// deviation), and the cracks at the end of cycling; the lab's N* marked on each case.
 fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
-    let labels: Vec<String> = r
+    let cases: Vec<(f64, f64)> = r
         .direct
         .iter()
-        .map(|d| format!("{} deg / {} MPa", d.angle_deg, d.normal_stress_mpa))
+        .map(|d| (d.angle_deg, d.normal_stress_mpa))
         .collect();
-    // The mean over the packings at each N.
-    let series = |f: &dyn Fn(&CyclicMean) -> f64| -> Vec<Vec<(f64, f64)>> {
-        r.direct
+    let is = |(a, s): (f64, f64), angle: f64, stress: f64| a == angle && s == stress;
+    let labels: Vec<String> = cases
+        .iter()
+        .map(|&(a, s)| {
+            let lab = LAB_PEAK_CYCLES.iter().find(|l| is((a, s), l.0, l.1));
+            match lab {
+                Some(l) => format!("{a} deg / {s} MPa (lab: highest peak at N* = {})", l.2),
+                None => format!("{a} deg / {s} MPa"),
+            }
+        })
+        .collect();
+    // The direct tests of the packings that ran the series.
+    let direct = |case: (f64, f64), f: &dyn Fn(&PackingRow) -> f64| -> Option<(u32, f64, f64)> {
+        let seeds: Vec<u64> = r
+            .cyclic
             .iter()
-            .map(|d| {
-                r.cyclic_means
-                    .iter()
-                    .filter(|c| {
-                        c.angle_deg == d.angle_deg && c.normal_stress_mpa == d.normal_stress_mpa
-                    })
-                    .map(|c| (c.cycles as f64, f(c)))
+            .filter(|c| is(case, c.angle_deg, c.normal_stress_mpa))
+            .map(|c| c.seed)
+            .collect();
+        let v: Vec<f64> = r
+            .direct_packings
+            .iter()
+            .filter(|d| is(case, d.angle_deg, d.normal_stress_mpa) && seeds.contains(&d.seed))
+            .filter(|d| d.status == "complete")
+            .map(f)
+            .collect();
+        (!v.is_empty()).then(|| {
+            let (m, sd) = super::report::mean_sd(&v);
+            (0, m, sd)
+        })
+    };
+    type Points = Vec<Vec<(u32, f64, f64)>>;
+    let series = |f: &dyn Fn(&CyclicMean) -> (f64, f64),
+                  at_zero: &dyn Fn((f64, f64)) -> Option<(u32, f64, f64)>|
+     -> Points {
+        cases
+            .iter()
+            .map(|&case| {
+                at_zero(case)
+                    .into_iter()
+                    .chain(
+                        r.cyclic_means
+                            .iter()
+                            .filter(|c| is(case, c.angle_deg, c.normal_stress_mpa))
+                            .map(|c| {
+                                let (m, sd) = f(c);
+                                (c.cycles, m, sd)
+                            }),
+                    )
                     .collect()
             })
             .collect()
     };
-    let peaks = series(&|c| c.peak_mpa);
-    let residuals = series(&|c| c.residual_mpa);
-    fn panel<'a>(y_label: &'a str, data: &'a [Vec<(f64, f64)>], labels: &'a [String]) -> Panel<'a> {
-        Panel {
-            y_label,
-            series: data
+    let peaks = series(&|c| (c.peak_mpa, c.peak_sd_mpa), &|case| {
+        direct(case, &|d| d.peak_mpa)
+    });
+    let residuals = series(&|c| (c.residual_mpa, c.residual_sd_mpa), &|case| {
+        direct(case, &|d| d.residual_mpa)
+    });
+    let cracks = series(&|c| (c.cycling_cracks, c.cycling_cracks_sd), &|_| None);
+    let marks: Vec<Option<u32>> = cases
+        .iter()
+        .map(|&case| {
+            LAB_PEAK_CYCLES
                 .iter()
-                .zip(labels)
-                .zip(COLORS)
-                .map(|((points, label), color)| Series {
-                    label: label.as_str(),
-                    points,
-                    color,
-                })
-                .collect(),
-        }
+                .find(|l| is(case, l.0, l.1))
+                .map(|l| l.2)
+        })
+        .collect();
+    fn make<'a>(
+        data: &'a [Vec<(u32, f64, f64)>],
+        labels: &'a [String],
+        marks: &[Option<u32>],
+    ) -> Vec<CycleSeries<'a>> {
+        data.iter()
+            .zip(labels)
+            .zip(COLORS)
+            .zip(marks)
+            .map(|(((points, label), color), &mark)| CycleSeries {
+                label: label.as_str(),
+                points,
+                color,
+                mark,
+            })
+            .collect()
     }
-    plot::stacked(
-        "Strength after N pre-peak cycles (A = 50 %)",
-        "cycles N",
+    plot::cycle_series(
+        &format!(
+            "After N pre-peak cycles (A = {:.0} % of the {} peak, {} reversal)",
+            100.0 * PAPER_AMPLITUDE,
+            r.amplitude_of,
+            r.reversal
+        ),
         &[
-            panel("peak after cycling (MPa)", &peaks, &labels),
-            panel("residual (MPa)", &residuals, &labels),
+            CyclePanel {
+                y_label: "peak after cycling (MPa)",
+                series: make(&peaks, &labels, &marks),
+                nonnegative: false,
+            },
+            CyclePanel {
+                y_label: "residual (MPa)",
+                series: make(&residuals, &labels, &marks),
+                nonnegative: false,
+            },
+            CyclePanel {
+                y_label: "cracks at the end of cycling",
+                series: make(&cracks, &labels, &marks),
+                nonnegative: true,
+            },
         ],
     )
 }

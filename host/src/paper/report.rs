@@ -46,6 +46,7 @@ pub struct PackingRow {
     pub normal_stress_mpa: f64,
     pub seed: u64,
     pub peak_mpa: f64,
+    pub residual_mpa: f64,
     pub error_pct: f64,
     pub failure_mode: String,
     pub climbing_index: Option<f64>,
@@ -122,7 +123,7 @@ pub struct CyclicMean {
 }
 
 /// Mean and sample standard deviation.
-fn mean_sd(v: &[f64]) -> (f64, f64) {
+pub(super) fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let mean = v.iter().sum::<f64>() / n;
     let sd = match v.len() {
