@@ -49,6 +49,17 @@ fn run_with<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64, u64) {
 
 type TestWorld = World<rockjoint_run::store::VecStore>;
 
+/// Packing genesis and assembly of `p`; the world and its timestep (s).
+fn assembled<E: Executor>(p: &RunParams, exec: &E) -> (TestWorld, f64) {
+    let n = packing::particle_count(p);
+    let store = rockjoint_run::store::VecStore::new(n + 1, assembly::grid_cells(p));
+    let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
+    let valid = p.checked().expect("valid parameters");
+    packing::generate(&mut world, &valid, exec).expect("packing");
+    let report = assembly::assemble(&mut world, &valid).expect("assembly");
+    (world, report.timestep_s)
+}
+
 /// Packing genesis, assembly, then `before_shear` (a test's change to the assembled world)
 /// and the direct shear of `p` to its end.
 fn sheared<E: Executor>(
@@ -56,14 +67,9 @@ fn sheared<E: Executor>(
     exec: &E,
     before_shear: impl FnOnce(&mut TestWorld),
 ) -> TestWorld {
-    let n = packing::particle_count(p);
-    let store = rockjoint_run::store::VecStore::new(n + 1, assembly::grid_cells(p));
-    let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
-    let valid = p.checked().expect("valid parameters");
-    packing::generate(&mut world, &valid, exec).expect("packing");
-    let report = assembly::assemble(&mut world, &valid).expect("assembly");
+    let (mut world, timestep_s) = assembled(p, exec);
     before_shear(&mut world);
-    let mut proto = DirectShear::new(p, report.timestep_s).expect("protocol");
+    let mut proto = DirectShear::new(p, timestep_s).expect("protocol");
     while proto.advance(&mut world, exec).expect("step") != Event::Finished {}
     world
 }
@@ -196,19 +202,14 @@ const INSTANT_REVERSAL: u64 = 0x6b47_1294_2908_d3c6;
 
 /// Two cycles of `params()` at A = 0.5 of 2 MPa, then monotonic shear to 0.3 mm.
 fn cycled<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64) {
-    let n = packing::particle_count(p);
-    let store = rockjoint_run::store::VecStore::new(n + 1, assembly::grid_cells(p));
-    let mut world = World::new(store, packing::packing_constants(p).expect("constants"));
-    let valid = p.checked().expect("valid parameters");
-    packing::generate(&mut world, &valid, exec).expect("packing");
-    let report = assembly::assemble(&mut world, &valid).expect("assembly");
+    let (mut world, timestep_s) = assembled(p, exec);
     let spec = CyclicSpec {
         amplitude: 0.5,
         direct_peak_pa: 2.0e6,
         cycles: 2,
         lower_bound: LowerBound::Zero,
     };
-    let mut proto = CyclicShear::new(p, &spec, report.timestep_s).expect("protocol");
+    let mut proto = CyclicShear::new(p, &spec, timestep_s).expect("protocol");
     let mut cycles = 0;
     loop {
         match proto.advance(&mut world, exec).expect("step") {
