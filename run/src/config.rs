@@ -81,6 +81,46 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_bundled_sandstone_fatigue_follows_its_s_n_line() {
+        use rockjoint_core::contact::bond_fatigue::{BondFatigue, CycleCounter};
+        use rockjoint_core::units::convert::fraction;
+        let p = parse(include_str!("../../data/fatigue-sandstone.toml")).unwrap();
+        let f = p.effects.bond_fatigue;
+        assert!(f.enabled);
+        let law = BondFatigue {
+            threshold: fraction(f.threshold).unwrap(),
+            rate: fraction(f.rate).unwrap(),
+        };
+        // Cycles to failure of a bond loaded to `rho` of its first strength, 0 to peak.
+        let life = |rho: f64| -> u32 {
+            let k0 = 1i64 << 40;
+            let load = (rho * k0 as f64) as i64;
+            let (mut caps, mut counter) = ([k0, k0], CycleCounter::default());
+            for n in 1..=20_000 {
+                caps = law.step(&mut counter, caps, [load, 0]);
+                caps = law.step(&mut counter, caps, [0, 0]);
+                if caps[0] <= load {
+                    return n;
+                }
+            }
+            u32::MAX
+        };
+        // The file's S-N line, S = 1 - 0.07 log10 N, within a factor of 2.1 over the
+        // paper's range of cycles (and its tenfold), and no loss below the endurance
+        // threshold. (Just above it, at 0.74, a cycle's loss is under the law's 2^-16
+        // resolution: no loss either, where the line gives 5,200 cycles.)
+        for rho in [0.88, 0.86, 0.84, 0.82, 0.80, 0.78, 0.76] {
+            let basquin = 10f64.powf((1.0 - rho) / 0.07);
+            let n = life(rho) as f64;
+            assert!(
+                n > basquin / 2.1 && n < basquin * 2.1,
+                "rho {rho}: {n} cycles, S-N line {basquin:.0}"
+            );
+        }
+        assert_eq!(life(0.73), u32::MAX);
+    }
+
+    #[test]
     fn unknown_keys_and_bad_types_are_located() {
         let err = parse("[specimen]\nangle_deg = 30.0\nangel = 2\n").unwrap_err();
         assert!(err.contains("line 3"), "{err}");
