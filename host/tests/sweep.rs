@@ -94,7 +94,10 @@ fn sharded_sweeps_merge_into_the_unsharded_table_and_resume() {
     // Interrupted: one result lost. Only that run is redone, and the table is the same.
     std::fs::remove_file(all.join("results").join("S0002.json")).unwrap();
     let err = ok(&["sweep", "--plan", &plan, "--out", &p(&all)]);
-    assert!(err.contains("4 done, 1 to run (0 direct peaks)"), "{err}");
+    assert!(
+        err.contains("4 done, 1 to run (0 direct peaks, 1 chains of cycles)"),
+        "{err}"
+    );
     assert_eq!(
         std::fs::read_to_string(all.join("table.csv")).unwrap(),
         table
@@ -109,6 +112,44 @@ fn sharded_sweeps_merge_into_the_unsharded_table_and_resume() {
         std::fs::read_to_string(all.join("table.csv")).unwrap(),
         table
     );
+}
+
+#[test]
+fn the_cycle_counts_of_one_specimen_grow_one_chain_with_the_bits_of_separate_runs() {
+    let chained = plan_file(
+        "sweep-chain.toml",
+        "[defaults]\nresolution = \"coarse\"\nmax_disp_mm = 0.3\namplitude = 0.5\n\
+         [grid]\nangle_deg = [15.0]\nnormal_stress_mpa = [1.0]\ncycles = [2, 1]\n",
+    );
+    let alone = plan_file(
+        "sweep-alone.toml",
+        "[defaults]\nresolution = \"coarse\"\nmax_disp_mm = 0.3\namplitude = 0.5\n\
+         [[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\ncycles = 2\n",
+    );
+    let (a, b) = (dir("sw-chain"), dir("sw-alone"));
+    let p = |d: &PathBuf| d.to_str().unwrap().to_string();
+    let err = ok(&["sweep", "--plan", &chained, "--out", &p(&a)]);
+    assert!(
+        err.contains("(1 direct peaks, 1 chains of cycles)"),
+        "{err}"
+    );
+    ok(&["sweep", "--plan", &alone, "--out", &p(&b)]);
+    let hash = |path: PathBuf| -> String {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        v["state_hash"].as_str().unwrap().to_string()
+    };
+    // S0001 is the 2-cycle member, grown from the 1-cycle one (S0002).
+    let (chain2, chain1) = (
+        hash(a.join("results/S0001.json")),
+        hash(a.join("results/S0002.json")),
+    );
+    assert_eq!(
+        chain2,
+        hash(b.join("results/S0001.json")),
+        "chained == alone"
+    );
+    assert_ne!(chain1, chain2, "one more cycle changes the state");
 }
 
 #[test]

@@ -24,11 +24,12 @@
 //! ```
 //!
 //! Conditions are numbered in plan order: the grid first (last key varying fastest, in the
-//! order angle, normal stress, amplitude, cycles, seed, resolution, reversal), then the
-//! runs. A condition's `reversal` overrides the config's `loading.reversal`. Unknown
-//! keys are errors with line and column. `effects` (in `[defaults]` or a `[[run]]`) lists
-//! DEM micro-effects to switch on (`bond_fatigue`, `joint_dilation`; their parameters come
-//! from the `config` file's `[effects.NAME]`).
+//! order angle, normal stress, amplitude, cycles, seed, resolution, reversal; `cycles = 0`,
+//! a direct test, is taken with the first amplitude only), then the runs. A condition's
+//! `reversal` overrides the config's `loading.reversal`. Unknown keys are errors with line
+//! and column. `effects` (in `[defaults]` or a `[[run]]`) lists DEM micro-effects to switch
+//! on (`bond_fatigue`, `joint_dilation`; their parameters come from the `config` file's
+//! `[effects.NAME]`).
 
 use crate::args::parse_resolution;
 use crate::InputError;
@@ -159,8 +160,13 @@ impl Plan {
                 .unwrap_or_else(|| vec![None]);
             for &a in &angles {
                 for &s in &stresses {
-                    for &amp in &amps {
+                    for (k, &amp) in amps.iter().enumerate() {
                         for &n in &cycles {
+                            // A direct test has no amplitude: one per specimen, not one
+                            // per amplitude of the list.
+                            if n == Some(0) && k > 0 {
+                                continue;
+                            }
                             for &seed in &seeds {
                                 for r in &resolutions {
                                     for rev in &reversals {
@@ -314,6 +320,27 @@ mod tests {
         );
         assert_eq!(c[4].resolution, "coarse");
         assert!(c[4].effects.is_empty());
+        // Several amplitudes: each specimen's direct test once, with the first.
+        let p = parse(
+            "[grid]\nangle_deg = [15.0]\nnormal_stress_mpa = [1.0]\namplitude = [0.3, 0.8]\ncycles = [0, 20]\nseed = [1, 2]\n",
+        )
+        .unwrap();
+        let got: Vec<(f64, u32, u64)> = p
+            .conditions
+            .iter()
+            .map(|c| (c.amplitude, c.cycles, c.seed))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (0.0, 0, 1),
+                (0.0, 0, 2),
+                (0.3, 20, 1),
+                (0.3, 20, 2),
+                (0.8, 20, 1),
+                (0.8, 20, 2)
+            ]
+        );
         let p = parse(
             "[defaults]\neffects = [\"joint_dilation\", \"bond_fatigue\"]\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\neffects = []\n",
         )

@@ -3,16 +3,20 @@
 //! A plan ([`crate::io::plan`]) lists conditions. A condition with `cycles = 0` is a direct
 //! shear test; one with `cycles > 0` is a cyclic test whose bounds come from the direct
 //! peak of the same specimen (same angle, stress, seed, resolution, displacement), which the
-//! sweep runs once per specimen. Runs execute side by side on `--threads` workers, each on
-//! one thread with the serial executor, so every result is independent of the schedule.
+//! sweep runs once per specimen. The cyclic conditions of one specimen, amplitude and
+//! reversal are one chain ([`rockjoint_run::series`]): cycled once to the largest count,
+//! each smaller count shearing on from a copy (the same bits as its own run). Runs execute
+//! side by side on `--threads` workers, each on one thread with the serial executor, so
+//! every result is independent of the schedule.
 //!
 //! The output directory holds `plan.toml` (a copy), `sweep.json` (the plan's hash and the
 //! shard), `results/<test_id>.json` per finished run, `directs/<key>.json` per direct peak,
 //! and `table.csv` in the measurement format (`fit` and `compare` read it directly).
 //! Running again on the same directory resumes: finished runs are not redone. A directory
-//! of a different plan or shard is refused. `--shard K/N` runs the conditions whose index
-//! is `K - 1` modulo `N`; `rockjoint sweep merge --out DIR SHARD...` joins the shards into
-//! the table the unsharded sweep writes (byte for byte).
+//! of a different plan or shard is refused. `--shard K/N` runs the chains and direct
+//! tests (shard units, numbered in plan order) whose index is `K - 1` modulo `N`, so that
+//! no two shards cycle one specimen; `rockjoint sweep merge --out DIR SHARD...` joins the
+//! shards into the table the unsharded sweep writes (byte for byte).
 
 mod directory;
 mod merge;
@@ -28,6 +32,8 @@ use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_run::exec::Rayon;
 use rockjoint_run::packing_cache::PackingCache;
+use rockjoint_run::series::{grow_chain, Cost};
+use rockjoint_run::shear_test::CyclicResult;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -160,12 +166,13 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         shard,
     };
     open_dir(out, &info, &plan_text, args.force)?;
+    let units = unit_indices(&plan.conditions);
     let mine: Vec<&Condition> = plan
         .conditions
         .iter()
-        .enumerate()
-        .filter(|(i, _)| shard.is_none_or(|[k, n]| i % n == k - 1))
-        .map(|(_, c)| c)
+        .zip(&units)
+        .filter(|(_, &u)| shard.is_none_or(|[k, n]| u % n == k - 1))
+        .map(|(c, _)| c)
         .collect();
     let cache = PackingCache::new(
         args.cache_dir
@@ -196,13 +203,15 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 .is_none_or(|r| direct_key(&r.condition) != direct_key(c))
         })
         .collect();
+    let chains = chains_of(todo.iter().copied().filter(|c| c.cycles > 0));
     eprintln!(
-        "sweep: {} conditions in this {}, {} done, {} to run ({} direct peaks)",
+        "sweep: {} conditions in this {}, {} done, {} to run ({} direct peaks, {} chains of cycles)",
         mine.len(),
         if shard.is_some() { "shard" } else { "plan" },
         mine.len() - todo.len(),
         todo.len(),
-        directs_todo.len()
+        directs_todo.len(),
+        chains.len()
     );
     let bar = crate::progress::progress_bar((directs_todo.len() + todo.len()) as u64, "runs");
     bar.set_message("sweep");
@@ -222,32 +231,54 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
             s.spawn(move |_| {
                 let r = direct_run(base, c, cache).and_then(|rec| write_json(&path, &rec));
                 if let Err(e) = r {
-                    if let Ok(mut v) = errors.lock() {
-                        v.push(format!("{}: {e:#}", c.test_id));
-                    }
+                    record_error(errors, c, &e);
                 }
                 bar.inc(1);
             });
         }
     });
-    // Phase 2: every condition (a direct one copies its specimen's direct test).
-    pool.scope(|s| {
-        for c in &todo {
+    // Phase 2: a direct condition copies its specimen's direct test; the cyclic conditions
+    // of one chain (specimen, amplitude, reversal) grow one chain of cycles.
+    for c in todo.iter().filter(|c| c.cycles == 0) {
+        let r = match read_json::<RunRecord>(&direct_path(&direct_key(c))) {
+            None => Err(anyhow::anyhow!("its direct test did not complete")),
+            Some(d) => Ok(RunRecord {
+                condition: (*c).clone(),
+                ..d
+            }),
+        }
+        .and_then(|rec| write_json(&result_path(c), &rec));
+        if let Err(e) = r {
+            record_error(&errors, c, &e);
+        }
+        bar.inc(1);
+    }
+    pool.scope_fifo(|s| {
+        for members in &chains {
             let (base, cache, bar, errors) = (&base, &cache, &bar, &errors);
-            let direct = read_json::<RunRecord>(&direct_path(&direct_key(c)));
-            let path = result_path(c);
-            s.spawn(move |_| {
+            let direct = read_json::<RunRecord>(&direct_path(&direct_key(members[0])));
+            let result_path = &result_path;
+            s.spawn_fifo(move |s| {
                 let r = match direct {
                     None => Err(anyhow::anyhow!("its direct test did not complete")),
-                    Some(d) => condition_run(base, c, &d, cache),
-                }
-                .and_then(|rec| write_json(&path, &rec));
+                    Some(d) => chain_run(base, members, &d, cache, s, move |c, rec| {
+                        let r = rec.and_then(|rec| write_json(&result_path(c), &rec));
+                        if let Err(e) = r {
+                            record_error(errors, c, &e);
+                        }
+                        bar.inc(1);
+                    }),
+                };
                 if let Err(e) = r {
-                    if let Ok(mut v) = errors.lock() {
-                        v.push(format!("{}: {e:#}", c.test_id));
+                    // The members the chain reached before it failed have their records.
+                    let unfinished = |c: &&Condition| {
+                        read_json::<RunRecord>(&result_path(c)).is_none_or(|r| r.condition != **c)
+                    };
+                    for c in members.iter().copied().filter(unfinished) {
+                        record_error(errors, c, &e);
+                        bar.inc(1);
                     }
                 }
-                bar.inc(1);
             });
         }
     });
@@ -299,45 +330,160 @@ fn direct_run(base: &RunParams, c: &Condition, cache: &PackingCache) -> anyhow::
     })
 }
 
-/// A condition's run, given its specimen's direct test.
-fn condition_run(
+/// Notes a failed condition for the report at the end.
+fn record_error(errors: &Mutex<Vec<String>>, c: &Condition, e: &anyhow::Error) {
+    if let Ok(mut v) = errors.lock() {
+        v.push(format!("{}: {e:#}", c.test_id));
+    }
+}
+
+/// What identifies a chain of cycles: one specimen cycled at one amplitude with one
+/// reversal. Its conditions differ only in their number of cycles (and test id).
+fn chain_key(c: &Condition) -> String {
+    format!(
+        "{}-A{}-{}",
+        direct_key(c),
+        c.amplitude,
+        c.reversal.as_deref().unwrap_or("config")
+    )
+}
+
+/// What a shard takes whole: a chain of cycles, or a direct test's conditions, so that no
+/// two shards cycle the same specimen.
+fn shard_unit(c: &Condition) -> String {
+    match c.cycles {
+        0 => direct_key(c),
+        _ => chain_key(c),
+    }
+}
+
+/// The plan's index of `c`'s shard unit (units numbered in plan order of first appearance).
+fn unit_indices(conditions: &[Condition]) -> Vec<usize> {
+    let mut units: BTreeMap<String, usize> = BTreeMap::new();
+    conditions
+        .iter()
+        .map(|c| {
+            let next = units.len();
+            *units.entry(shard_unit(c)).or_insert(next)
+        })
+        .collect()
+}
+
+/// Cyclic conditions grouped by chain (in plan order of first appearance), each group in
+/// ascending order of cycles.
+fn chains_of<'a>(conditions: impl Iterator<Item = &'a Condition>) -> Vec<Vec<&'a Condition>> {
+    let mut index: BTreeMap<String, usize> = BTreeMap::new();
+    let mut chains: Vec<Vec<&Condition>> = Vec::new();
+    for c in conditions {
+        let next = chains.len();
+        let k = *index.entry(chain_key(c)).or_insert(next);
+        if k == chains.len() {
+            chains.push(Vec::new());
+        }
+        chains[k].push(c);
+    }
+    for chain in &mut chains {
+        chain.sort_by_key(|c| c.cycles);
+    }
+    chains
+}
+
+/// The cyclic conditions of one chain (`members`, ascending in cycles), given their
+/// specimen's direct test: one chain of cycles grown through every count
+/// ([`rockjoint_run::series::grow_chain`], each count the same bits as its own run), a
+/// monotonic shear branching off at each. `on_record` receives every member's record, from
+/// a worker of `scope`.
+fn chain_run<'s, F>(
     base: &RunParams,
-    c: &Condition,
+    members: &'s [&'s Condition],
     direct: &RunRecord,
     cache: &PackingCache,
-) -> anyhow::Result<RunRecord> {
-    if c.cycles == 0 {
-        return Ok(RunRecord {
-            condition: c.clone(),
-            ..direct.clone()
-        });
-    }
+    scope: &rayon::ScopeFifo<'s>,
+    on_record: F,
+) -> anyhow::Result<()>
+where
+    F: Fn(&Condition, anyhow::Result<RunRecord>) + Send + Sync + 's,
+{
     if direct.status != "complete" {
         anyhow::bail!("its direct test {}", direct.status);
     }
-    let p = params(base, c)?;
+    let first = members[0];
+    let p = params(base, first)?;
     let spec_c = CyclicSpec {
-        amplitude: c.amplitude,
+        amplitude: first.amplitude,
         direct_peak_pa: direct.peak_mpa * 1e6,
-        cycles: c.cycles,
+        cycles: first.cycles,
         lower_bound: LowerBound::Zero,
     };
+    let mut counts: Vec<u32> = members.iter().map(|c| c.cycles).collect();
+    counts.dedup();
     let pool1 = Rayon::new(1)?;
-    let mut spec = build_specimen(&p, &pool1, Some(cache))?;
-    let r =
-        rockjoint_run::shear_test::cyclic::run_cyclic(&mut spec, &p, &spec_c, &Serial, |_, _| {})?;
-    let tally = spec.world.state.cracks;
-    Ok(RunRecord {
-        condition: c.clone(),
-        peak_mpa: r.run.peak_mpa,
-        residual_mpa: r.run.residual_mpa,
-        cracks_tensile: tally.tensile,
-        cracks_shear: tally.shear,
-        direct_peak_mpa: Some(direct.peak_mpa),
-        state_hash: format!("{:016x}", r.run.state_hash),
-        status: match r.run.error {
-            None => "complete".into(),
-            Some(e) => format!("failed: {e}"),
-        },
-    })
+    let specimen = build_specimen(&p, &pool1, Some(cache))?;
+    let direct_peak_mpa = direct.peak_mpa;
+    let on_result = move |_: usize, n: u32, r: &CyclicResult, _: Cost| {
+        for c in members.iter().filter(|c| c.cycles == n) {
+            let tally = r.run.crack_tally;
+            on_record(
+                c,
+                Ok(RunRecord {
+                    condition: (*c).clone(),
+                    peak_mpa: r.run.peak_mpa,
+                    residual_mpa: r.run.residual_mpa,
+                    cracks_tensile: tally.tensile,
+                    cracks_shear: tally.shear,
+                    direct_peak_mpa: Some(direct_peak_mpa),
+                    state_hash: format!("{:016x}", r.run.state_hash),
+                    status: match &r.run.error {
+                        None => "complete".into(),
+                        Some(e) => format!("failed: {e}"),
+                    },
+                }),
+            );
+        }
+    };
+    grow_chain(specimen, &p, &spec_c, &counts, scope, on_result, &|| {})?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn the_bundled_surrogate_plans_are_whole_chains_of_the_chosen_model() {
+        // The full plan, and the short one: the same specimens and model, fewer cycles.
+        for (name, counts) in [
+            ("surrogate.toml", &[20, 50, 100, 200, 500][..]),
+            ("surrogate-short.toml", &[20, 50][..]),
+        ] {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../data/plans")
+                .join(name);
+            let plan = Plan::read(&path).unwrap();
+            assert_eq!(plan.conditions.len(), 12 + 36 * counts.len(), "{name}");
+            let directs = plan.conditions.iter().filter(|c| c.cycles == 0).count();
+            assert_eq!(directs, 12, "three angles x four stresses");
+            let chains = chains_of(plan.conditions.iter().filter(|c| c.cycles > 0));
+            assert_eq!(chains.len(), 36, "x three amplitudes");
+            for chain in &chains {
+                let got: Vec<u32> = chain.iter().map(|c| c.cycles).collect();
+                assert_eq!(got, counts, "{name}");
+            }
+            // A shard takes a chain whole: the units are the chains and the directs.
+            let units = unit_indices(&plan.conditions);
+            assert_eq!(units.iter().max(), Some(&(36 + 12 - 1)));
+            let base = rockjoint_run::config::load(plan.config.as_ref().unwrap()).unwrap();
+            for c in &plan.conditions {
+                assert_eq!(c.effects, ["bond_fatigue"]);
+                let p = params(&base, c).unwrap();
+                assert_eq!(
+                    p.loading.reversal,
+                    rockjoint_core::params::Reversal::Instant
+                );
+                assert!(p.effects.bond_fatigue.enabled);
+                assert_eq!(p.effects.bond_fatigue.threshold, 0.736);
+            }
+        }
+    }
 }

@@ -9,7 +9,7 @@ pub mod summary;
 
 use crate::error::TestFailure;
 use crate::store::VecStore;
-use rockjoint_core::cracks::CrackEvent;
+use rockjoint_core::cracks::{CrackEvent, CrackTally};
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::{mm, peak_and_residual, stress_pa};
@@ -25,6 +25,9 @@ pub struct ShearResult {
     pub steps: u64,
     pub peak_mpa: f64,
     pub residual_mpa: f64,
+    /// Every crack of the specimen's history at the end of the run (assembly and
+    /// consolidation included), by kind and region.
+    pub crack_tally: CrackTally,
     /// Why the run stopped early (the curve and cracks up to then are kept).
     pub error: Option<TestFailure>,
 }
@@ -60,6 +63,7 @@ impl ShearResult {
             steps: world.state.step,
             peak_mpa,
             residual_mpa,
+            crack_tally: world.state.cracks,
             error: failure,
         }
     }
