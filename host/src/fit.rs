@@ -10,7 +10,7 @@ use rockjoint_core::diagnose::VerdictKind;
 use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::{ModelSpec, Params};
 use rockjoint_run::measurements::Table;
-use rockjoint_run::rom_file::{spec_from_names, Provenance, Rom};
+use rockjoint_run::rom_file::{spec_from_names, HeldOut, Provenance, Rom, SavedRom};
 use rockjoint_run::rom_model::{calibrate, describe, effect_names};
 use std::path::PathBuf;
 
@@ -25,9 +25,89 @@ pub struct FitArgs {
     /// Effects of the model (comma-separated) [default: chosen by forward selection].
     #[arg(long, value_name = "A,B")]
     pub effects: Option<String>,
+    /// Leave out of the fit the rows whose condition COLUMN (angle_deg, normal_stress_mpa,
+    /// amplitude or cycles) has one of the values, and report the model's error on them
+    /// (saved in the model's `held_out`), e.g. `normal_stress_mpa=3` or `cycles=200,500`.
+    #[arg(long, value_name = "COLUMN=V[,V]")]
+    pub hold_out: Option<String>,
     /// Replace an existing --out file.
     #[arg(long)]
     pub force: bool,
+}
+
+/// A `--hold-out` choice: the column and its values.
+struct HoldOutChoice {
+    column: &'static str,
+    values: Vec<f64>,
+}
+
+const HOLD_OUT_COLUMNS: [&str; 4] = ["angle_deg", "normal_stress_mpa", "amplitude", "cycles"];
+
+fn parse_hold_out(text: &str) -> Result<HoldOutChoice, InputError> {
+    let err = |why: String| InputError(format!("--hold-out `{text}`: {why}"));
+    let (name, list) = text
+        .split_once('=')
+        .ok_or_else(|| err("expected COLUMN=V[,V...]".into()))?;
+    let column = HOLD_OUT_COLUMNS
+        .iter()
+        .copied()
+        .find(|c| *c == name.trim())
+        .ok_or_else(|| {
+            err(format!(
+                "the column must be one of {}",
+                HOLD_OUT_COLUMNS.join(", ")
+            ))
+        })?;
+    let values = list
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| err(format!("`{v}` is not a number")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(HoldOutChoice { column, values })
+}
+
+impl HoldOutChoice {
+    fn holds(&self, o: &rockjoint_core::rom::Observation) -> bool {
+        let c = &o.condition;
+        let x = match self.column {
+            "angle_deg" => c.angle_deg,
+            "normal_stress_mpa" => c.normal_stress_mpa,
+            "amplitude" => c.amplitude,
+            _ => c.cycles,
+        };
+        // Table values are parsed from decimal text as the option's are: equal bits.
+        self.values.contains(&x)
+    }
+}
+
+/// The error of `rom` on the held-out rows `table`.
+fn held_out_error(rom: &Rom, h: &HoldOutChoice, table: &Table) -> HeldOut {
+    let errors: Vec<(f64, f64)> = table
+        .rows
+        .iter()
+        .map(|r| {
+            let o = &r.observation;
+            let p = rockjoint_core::rom::model::predict(&rom.spec, &rom.params, &o.condition);
+            (
+                p.peak_mpa - o.peak_mpa,
+                100.0 * (p.peak_mpa - o.peak_mpa) / o.peak_mpa,
+            )
+        })
+        .collect();
+    let n = errors.len().max(1) as f64;
+    HeldOut {
+        column: h.column.into(),
+        values: h.values.clone(),
+        rows: errors.len(),
+        peak_rmse_mpa: (errors.iter().map(|e| e.0 * e.0).sum::<f64>() / n).sqrt(),
+        peak_mean_abs_error_pct: errors.iter().map(|e| e.1.abs()).sum::<f64>() / n,
+        peak_max_abs_error_pct: errors.iter().map(|e| e.1.abs()).fold(0.0, f64::max),
+    }
 }
 
 /// Forward selection with `diagnose` until no effect is missing (its verdict, peak and
@@ -61,11 +141,68 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         .into());
     }
     let table = Table::read(&args.runs)?;
-    let spec = match &args.effects {
-        Some(list) => spec_from_names(effect_names(Some(list)), "--effects")?,
-        None => select(&table)?,
+    let hold_out = args.hold_out.as_deref().map(parse_hold_out).transpose()?;
+    let (fit_rows, held) = match &hold_out {
+        None => (table, None),
+        Some(h) => {
+            let out: Vec<bool> = table.rows.iter().map(|r| h.holds(&r.observation)).collect();
+            let held = table.subset(&out);
+            let kept = table.subset(&out.iter().map(|o| !o).collect::<Vec<_>>());
+            if held.rows.is_empty() || kept.rows.is_empty() {
+                return Err(InputError(format!(
+                    "--hold-out {}: leaves {} rows to fit and {} to hold out; both need some",
+                    args.hold_out.as_deref().unwrap_or_default(),
+                    kept.rows.len(),
+                    held.rows.len()
+                ))
+                .into());
+            }
+            (kept, Some(held))
+        }
     };
-    let fitted = calibrate(&spec, &Params::defaults(&spec), &table)?;
+    let mut fitted = fit_table(&fit_rows, args.effects.as_deref())?;
+    if let (Some(h), Some(held)) = (&hold_out, &held) {
+        fitted.saved.held_out = Some(held_out_error(&fitted.rom, h, held));
+    }
+    write_atomic(
+        &args.out,
+        serde_json::to_string_pretty(&fitted.saved)?.as_bytes(),
+    )?;
+    println!("model: {}", describe(&fitted.rom.spec));
+    print!("{}", fitted.saved.params_table());
+    println!(
+        "RMSE {:.3} MPa over {} data points; saved {}",
+        fitted.rmse_mpa,
+        fitted.points,
+        args.out.display()
+    );
+    if let Some(h) = &fitted.saved.held_out {
+        println!(
+            "held out ({} in {:?}): {} rows, peak RMSE {:.3} MPa, error mean {:.1} %, largest {:.1} %",
+            h.column, h.values, h.rows, h.peak_rmse_mpa, h.peak_mean_abs_error_pct, h.peak_max_abs_error_pct
+        );
+    }
+    Ok(())
+}
+
+/// A ROM fitted to a table.
+pub struct Fitted {
+    pub rom: Rom,
+    /// What `rom.json` holds (the model, its parameters, the table it was fitted to).
+    pub saved: SavedRom,
+    pub rmse_mpa: f64,
+    /// Data points fitted (peak and residual strengths).
+    pub points: usize,
+}
+
+/// Fits the ROM with `effects` (comma-separated names), or those forward selection
+/// chooses, to `table`.
+pub fn fit_table(table: &Table, effects: Option<&str>) -> Result<Fitted, InputError> {
+    let spec = match effects {
+        Some(list) => spec_from_names(effect_names(Some(list)), "--effects")?,
+        None => select(table)?,
+    };
+    let fitted = calibrate(&spec, &Params::defaults(&spec), table)?;
     let rom = Rom {
         spec,
         params: fitted.params,
@@ -76,14 +213,10 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         rows: table.rows.len(),
         rmse_mpa: fitted.rmse(),
     }));
-    write_atomic(&args.out, serde_json::to_string_pretty(&saved)?.as_bytes())?;
-    println!("model: {}", describe(&spec));
-    print!("{}", saved.params_table());
-    println!(
-        "RMSE {:.3} MPa over {} data points; saved {}",
-        fitted.rmse(),
-        fitted.points,
-        args.out.display()
-    );
-    Ok(())
+    Ok(Fitted {
+        rom,
+        saved,
+        rmse_mpa: fitted.rmse(),
+        points: fitted.points,
+    })
 }

@@ -296,6 +296,81 @@ fn fit_then_predict_and_bad_model_files_are_refused() {
 }
 
 #[test]
+fn a_held_out_condition_is_left_out_of_the_fit_and_scored() {
+    let dir = scratch("wf-holdout");
+    let rom = dir.join("rom.json");
+    let r = rom.to_str().unwrap();
+    let out = ok(&[
+        "fit",
+        "--runs",
+        TABLE2,
+        "--out",
+        r,
+        "--hold-out",
+        "angle_deg=45",
+    ]);
+    assert!(
+        out.contains("held out (angle_deg in [45.0]): 5 rows"),
+        "{out}"
+    );
+    let saved = json(&std::fs::read_to_string(&rom).unwrap());
+    let h = &saved["held_out"];
+    assert_eq!(h["rows"], 5);
+    // Its error, recomputed from `predict` on the five 45-degree rows of Table 2.
+    let table = std::fs::read_to_string(TABLE2).unwrap();
+    let rows: Vec<Vec<&str>> = table
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .filter(|c: &Vec<&str>| c[1] == "45")
+        .collect();
+    assert_eq!(rows.len(), 5);
+    let (mut sq, mut worst) = (0.0, 0.0f64);
+    for c in &rows {
+        let p = json(&ok(&[
+            "predict",
+            "--rom",
+            r,
+            "--angle",
+            "45",
+            "--normal-stress",
+            c[2],
+            "--json",
+        ]));
+        let measured: f64 = c[5].parse().unwrap();
+        let e = p["peak_mpa"].as_f64().unwrap() - measured;
+        sq += e * e;
+        worst = worst.max((100.0 * e / measured).abs());
+    }
+    let rmse = (sq / 5.0f64).sqrt();
+    assert!(
+        (h["peak_rmse_mpa"].as_f64().unwrap() - rmse).abs() < 1e-9,
+        "{h} vs {rmse}"
+    );
+    assert!((h["peak_max_abs_error_pct"].as_f64().unwrap() - worst).abs() < 1e-9);
+    // The fit saw the 15 and 30 degree rows only.
+    assert_eq!(saved["fitted_on"]["rows"], 10);
+    // Refused, naming why: an unknown column, nothing left to fit or hold out, a non-number.
+    let other = dir.join("b.json");
+    let fit_holding = |h: &str, needle: &str| {
+        let args = [
+            "fit",
+            "--runs",
+            TABLE2,
+            "--out",
+            other.to_str().unwrap(),
+            "--hold-out",
+            h,
+        ];
+        fails_with(&args, needle)
+    };
+    fit_holding("colour=3", "must be one of");
+    fit_holding("cycles=20", "both need some");
+    fit_holding("cycles=x", "not a number");
+}
+
+#[test]
 fn bad_tables_name_file_line_and_column() {
     let dir = scratch("wf-bad");
     let head = "test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa,residual_mpa\n";

@@ -65,6 +65,46 @@ impl Table {
         self.rows.iter().map(|r| r.observation).collect()
     }
 
+    /// The rows where `keep` is true (one flag per row), with their extra columns' cells.
+    pub fn subset(&self, keep: &[bool]) -> Table {
+        let pick = |i: usize| keep.get(i).copied().unwrap_or(false);
+        let kept = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .enumerate()
+                .filter(|(i, _)| pick(*i))
+                .map(|(_, &x)| x)
+                .collect()
+        };
+        Table {
+            path: self.path.clone(),
+            hash: self.hash.clone(),
+            rows: (0..self.rows.len())
+                .filter(|&i| pick(i))
+                .map(|i| self.rows[i].clone())
+                .collect(),
+            covariates: self
+                .covariates
+                .iter()
+                .map(|c| Covariate {
+                    name: c.name.clone(),
+                    values: kept(&c.values),
+                })
+                .collect(),
+            text_columns: self.text_columns.clone(),
+            text_values: self
+                .text_values
+                .iter()
+                .map(|col| {
+                    col.iter()
+                        .enumerate()
+                        .filter(|(i, _)| pick(*i))
+                        .map(|(_, x)| x.clone())
+                        .collect()
+                })
+                .collect(),
+        }
+    }
+
     /// Reads and checks a table.
     pub fn read(path: &Path) -> Result<Table, InputError> {
         let bytes = std::fs::read(path)

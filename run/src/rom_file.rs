@@ -40,6 +40,23 @@ pub struct SavedRom {
     pub effects: Vec<String>,
     pub params: Vec<SavedParam>,
     pub fitted_on: Option<Provenance>,
+    /// The model's error on rows of the table it was not fitted on (`fit --hold-out`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub held_out: Option<HeldOut>,
+}
+
+/// How a ROM predicts the rows left out of its fit: those whose condition `column` has
+/// one of `values`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct HeldOut {
+    pub column: String,
+    pub values: Vec<f64>,
+    pub rows: usize,
+    /// Of the peak strength: root mean square error, mean and largest error relative to
+    /// the row's peak.
+    pub peak_rmse_mpa: f64,
+    pub peak_mean_abs_error_pct: f64,
+    pub peak_max_abs_error_pct: f64,
 }
 
 /// A model ready to predict.
@@ -71,6 +88,7 @@ impl Rom {
                 })
                 .collect(),
             fitted_on,
+            held_out: None,
         }
     }
 }
