@@ -89,12 +89,78 @@ fn json_report_has_every_case_and_does_not_depend_on_threads() {
         "runs/direct-30deg-2mpa.csv",
         "runs/direct-30deg-2mpa-cracks.svg",
         "runs/cyclic-45deg-4mpa-N2-cracks.svg",
+        "runs.csv",
+        "rom.json",
     ] {
         assert!(
             Path::new(TMP).join("paper-1t").join(f).exists(),
             "{f} missing"
         );
     }
+
+    // The lab's trend, a row per case, its verdict from its own numbers.
+    let trend = one["lab_trend"].as_array().expect("lab_trend");
+    assert_eq!(trend.len(), 3);
+    for (t, n_star) in trend.iter().zip([20, 50, 200]) {
+        assert_eq!(t["lab_peak_cycles"], n_star);
+        let f = |k: &str| t[k].as_f64().unwrap();
+        // One packing: a move counts beyond 3 % of the direct peak.
+        let margin = 0.03 * f("direct_peak_mpa");
+        assert_eq!(
+            t["rises"],
+            f("max_peak_mpa") - f("direct_peak_mpa") > margin,
+            "{t}"
+        );
+        assert_eq!(
+            t["falls"],
+            f("direct_peak_mpa") - f("last_peak_mpa") > margin,
+            "{t}"
+        );
+        let reproduced = t["rises"] == true && t["falls"] == true && f("max_peak_cycles") < 2.0;
+        assert_eq!(t["reproduced"], reproduced, "{t}");
+    }
+
+    // The ROM of the job's runs: fitted to runs.csv (three directs, six post-cycling runs),
+    // and `predict` with it gives back the RMSE paper.json reports.
+    let dir = Path::new(TMP).join("paper-1t");
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert_eq!(runs.lines().count(), 1 + 3 + 6, "{runs}");
+    let rom = &one["rom"];
+    assert!(
+        rom["model"].as_str().unwrap().starts_with("baseline"),
+        "{rom}"
+    );
+    let mut sq = 0.0;
+    let mut points = 0;
+    for line in runs.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        let o = Command::new(BIN)
+            .args(["predict", "--rom", dir.join("rom.json").to_str().unwrap()])
+            .args([
+                "--angle",
+                c[1],
+                "--normal-stress",
+                c[2],
+                "--amplitude",
+                c[3],
+            ])
+            .args(["--cycles", c[4], "--json"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let p: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for (key, col) in [("peak_mpa", 5), ("residual_mpa", 6)] {
+            let d = p[key].as_f64().unwrap() - c[col].parse::<f64>().unwrap();
+            sq += d * d;
+            points += 1;
+        }
+    }
+    assert_eq!(rom["points"], points);
+    let rmse = (sq / points as f64).sqrt();
+    assert!(
+        (rmse - rom["rmse_mpa"].as_f64().unwrap()).abs() < 1e-4,
+        "{rmse} vs {rom}"
+    );
 }
 
 #[test]

@@ -19,7 +19,11 @@
 //! (each simulation is deterministic and independent), so the tables are the same bytes
 //! on any thread count.
 //!
-//! Writes `direct.csv`, `cyclic.csv`, `paper.json`, `direct.svg`, `cyclic.svg` and, per run,
+//! It closes with the lab's trend per case, reproduced or not, and the ROM fitted from the
+//! job's runs (`surrogate.rs`).
+//!
+//! Writes `direct.csv`, `cyclic.csv`, `runs.csv`, `rom.json`, `paper.json`, `direct.svg`,
+//! `cyclic.svg` and, per run,
 //! `runs/<name>.csv` (its curve) and `runs/<name>-cracks.svg` (its crack map; a cyclic
 //! run's at the end of its cycles) into `--out`.
 //!
@@ -28,6 +32,7 @@
 
 mod output;
 mod report;
+mod surrogate;
 
 pub use report::{table2_cases, Case, CyclicRow, DirectRow, JobCost, PackingRow, Report};
 
@@ -535,7 +540,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         monotonic_after_cycling_s: cyclic.iter().fold(0.0, |s, c| s + c.cost.monotonic_s),
         wall_s: elapsed,
     };
-    let report = Report {
+    let mut report = Report {
         resolution,
         reversal: base.loading.reversal.name().into(),
         amplitude_of: args.protocol.amplitude_of().name().into(),
@@ -544,10 +549,26 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         direct_packings,
         cyclic_means: report::cyclic_means(&cyclic),
         cyclic,
+        lab_trend: Vec::new(),
+        rom: None,
         elapsed_s: elapsed,
         cost,
     };
-    output::write(&out, &report, &files)?;
+    report.lab_trend = surrogate::lab_trends(&report);
+    let runs_csv = surrogate::runs_table(&report)?;
+    // A ROM needs the cycles' effect on the strength: no series, no ROM. A fit that fails
+    // must not cost the simulations' results: they are written all the same.
+    let rom = match report.cyclic.is_empty() {
+        true => None,
+        false => surrogate::fit_rom(&runs_csv)
+            .map_err(|e| eprintln!("warning: no ROM from the job's runs (runs.csv): {e}"))
+            .ok(),
+    };
+    report.rom = rom.as_ref().map(|(_, summary)| summary.clone());
+    let rom_json = rom
+        .map(|(fitted, _)| serde_json::to_string_pretty(&fitted.saved))
+        .transpose()?;
+    output::write(&out, &report, &files, &runs_csv, rom_json.as_deref())?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

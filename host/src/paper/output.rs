@@ -100,6 +100,39 @@ pub(super) fn print_tables(r: &Report) {
             }
         }
     }
+    if !r.lab_trend.is_empty() {
+        println!("The lab's trend (Fig. 7: the peak rises to its maximum at N*, then falls below the direct peak):");
+        println!(
+            "{:>5} {:>6} {:>8} {:>8} {:>9} {:>9} {:>12} {:>11}",
+            "i_w", "sigma", "lab N*", "DEM N*", "direct", "max", "last (N)", "reproduced"
+        );
+        for t in &r.lab_trend {
+            println!(
+                "{:>5} {:>6} {:>8} {:>8} {:>9.3} {:>9.3} {:>6.3} ({:>3}) {:>11}",
+                t.angle_deg,
+                t.normal_stress_mpa,
+                t.lab_peak_cycles,
+                t.max_peak_cycles,
+                t.direct_peak_mpa,
+                t.max_peak_mpa,
+                t.last_peak_mpa,
+                t.last_cycles,
+                match (t.reproduced, t.rises, t.falls) {
+                    (true, _, _) => "yes",
+                    (false, true, false) => "no: no fall",
+                    (false, false, true) => "no: no rise",
+                    (false, true, true) => "no: max last",
+                    (false, false, false) => "no: flat",
+                }
+            );
+        }
+    }
+    if let Some(rom) = &r.rom {
+        println!(
+            "ROM fitted to the job's runs (runs.csv -> rom.json): {}, RMSE {:.3} MPa over {} points",
+            rom.model, rom.rmse_mpa, rom.points
+        );
+    }
     let c = &r.cost;
     println!(
         "{:.1} s ({:.0} s of one thread: direct tests {:.0}, cycling {:.0}, monotonic after cycling {:.0})",
@@ -111,8 +144,18 @@ pub(super) fn print_tables(r: &Report) {
     );
 }
 
-pub(super) fn write(out: &OutputDir, r: &Report, files: &[RunFile]) -> anyhow::Result<()> {
+pub(super) fn write(
+    out: &OutputDir,
+    r: &Report,
+    files: &[RunFile],
+    runs_csv: &[u8],
+    rom_json: Option<&str>,
+) -> anyhow::Result<()> {
     out.create()?;
+    out.write("runs.csv", runs_csv)?;
+    if let Some(rom) = rom_json {
+        out.write("rom.json", format!("{rom}\n").as_bytes())?;
+    }
     let mut w = csv::Writer::from_writer(Vec::new());
     for d in &r.direct {
         w.serialize(d)?;

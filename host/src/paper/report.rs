@@ -179,6 +179,38 @@ pub fn cyclic_means(rows: &[CyclicRow]) -> Vec<CyclicMean> {
     out
 }
 
+/// One case's series against the lab's trend (`paper.json` `lab_trend`).
+#[derive(serde::Serialize, Clone, Debug, PartialEq)]
+pub struct TrendRow {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    /// The lab's count of the highest peak after cycling (Fig. 7).
+    pub lab_peak_cycles: u32,
+    /// Packings of the series.
+    pub packings: usize,
+    /// Mean direct peak of those packings, and the highest mean peak after cycling with
+    /// its count (the DEM's N*).
+    pub direct_peak_mpa: f64,
+    pub max_peak_mpa: f64,
+    pub max_peak_cycles: u32,
+    /// The series' last count and its mean peak.
+    pub last_cycles: u32,
+    pub last_peak_mpa: f64,
+    pub rises: bool,
+    pub falls: bool,
+    pub reproduced: bool,
+}
+
+/// The ROM of the job's runs (`paper.json` `rom`).
+#[derive(serde::Serialize, Clone, Debug, PartialEq)]
+pub struct RomSummary {
+    /// `baseline` plus the effects forward selection chose.
+    pub model: String,
+    pub rmse_mpa: f64,
+    /// Data points fitted (peak and residual of every run).
+    pub points: usize,
+}
+
 /// `paper.json`.
 #[derive(serde::Serialize, Debug)]
 pub struct Report {
@@ -194,6 +226,10 @@ pub struct Report {
     pub cyclic: Vec<CyclicRow>,
     /// `cyclic` over its packings, per case and count.
     pub cyclic_means: Vec<CyclicMean>,
+    /// Each case's series against the lab's trend (`surrogate::lab_trends`).
+    pub lab_trend: Vec<TrendRow>,
+    /// The ROM fitted from the job's runs (`rom.json`); none without a cyclic series.
+    pub rom: Option<RomSummary>,
     pub elapsed_s: f64,
     pub cost: JobCost,
 }
