@@ -451,28 +451,35 @@ mod tests {
     use std::path::Path;
 
     #[test]
-    fn the_bundled_surrogate_plans_are_whole_chains_of_the_chosen_model() {
-        // The full plan, and the short one: the same specimens and model, fewer cycles.
-        for (name, counts) in [
-            ("surrogate.toml", &[20, 50, 100, 200, 500][..]),
-            ("surrogate-short.toml", &[20, 50][..]),
+    fn the_bundled_plans_are_whole_chains_of_the_chosen_model() {
+        // The surrogate's plan, its short cut (the same specimens and model, fewer cycles),
+        // and the amplitude study (one case over three packings).
+        for (name, specimens, counts) in [
+            ("surrogate.toml", 12, &[20, 50, 100, 200, 500][..]),
+            ("surrogate-short.toml", 12, &[20, 50][..]),
+            ("amplitude.toml", 3, &[20, 50, 100][..]),
         ] {
             let path = Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("../data/plans")
                 .join(name);
             let plan = Plan::read(&path).unwrap();
-            assert_eq!(plan.conditions.len(), 12 + 36 * counts.len(), "{name}");
+            let n_chains = 3 * specimens;
+            assert_eq!(
+                plan.conditions.len(),
+                specimens + n_chains * counts.len(),
+                "{name}"
+            );
             let directs = plan.conditions.iter().filter(|c| c.cycles == 0).count();
-            assert_eq!(directs, 12, "three angles x four stresses");
+            assert_eq!(directs, specimens, "{name}");
             let chains = chains_of(plan.conditions.iter().filter(|c| c.cycles > 0));
-            assert_eq!(chains.len(), 36, "x three amplitudes");
+            assert_eq!(chains.len(), n_chains, "{name}: x three amplitudes");
             for chain in &chains {
                 let got: Vec<u32> = chain.iter().map(|c| c.cycles).collect();
                 assert_eq!(got, counts, "{name}");
             }
             // A shard takes a chain whole: the units are the chains and the directs.
             let units = unit_indices(&plan.conditions);
-            assert_eq!(units.iter().max(), Some(&(36 + 12 - 1)));
+            assert_eq!(units.iter().max(), Some(&(n_chains + specimens - 1)));
             let base = rockjoint_run::config::load(plan.config.as_ref().unwrap()).unwrap();
             for c in &plan.conditions {
                 assert_eq!(c.effects, ["bond_fatigue"]);
