@@ -454,16 +454,16 @@ mod tests {
     fn the_bundled_plans_are_whole_chains_of_the_chosen_model() {
         // The surrogate's plan, its short cut (the same specimens and model, fewer cycles),
         // and the amplitude study (one case over three packings).
-        for (name, specimens, counts) in [
-            ("surrogate.toml", 12, &[20, 50, 100, 200, 500][..]),
-            ("surrogate-short.toml", 12, &[20, 50][..]),
-            ("amplitude.toml", 3, &[20, 50, 100][..]),
+        for (name, specimens, amplitudes, counts) in [
+            ("surrogate.toml", 12, 3, &[20, 50, 100, 200, 500][..]),
+            ("surrogate-short.toml", 12, 2, &[20, 50][..]),
+            ("amplitude.toml", 3, 3, &[20, 50, 100][..]),
         ] {
             let path = Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("../data/plans")
                 .join(name);
             let plan = Plan::read(&path).unwrap();
-            let n_chains = 3 * specimens;
+            let n_chains = amplitudes * specimens;
             assert_eq!(
                 plan.conditions.len(),
                 specimens + n_chains * counts.len(),
@@ -472,7 +472,7 @@ mod tests {
             let directs = plan.conditions.iter().filter(|c| c.cycles == 0).count();
             assert_eq!(directs, specimens, "{name}");
             let chains = chains_of(plan.conditions.iter().filter(|c| c.cycles > 0));
-            assert_eq!(chains.len(), n_chains, "{name}: x three amplitudes");
+            assert_eq!(chains.len(), n_chains, "{name}");
             for chain in &chains {
                 let got: Vec<u32> = chain.iter().map(|c| c.cycles).collect();
                 assert_eq!(got, counts, "{name}");
