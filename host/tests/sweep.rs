@@ -153,6 +153,74 @@ fn the_cycle_counts_of_one_specimen_grow_one_chain_with_the_bits_of_separate_run
 }
 
 #[test]
+fn the_table_counts_the_cracks_made_while_cycling_as_the_cyclic_command_does() {
+    // A cycle at 0.9 of the peak under 4 MPa breaks bonds, and the post-cycling shear more.
+    let plan = plan_file(
+        "sweep-cycling-cracks.toml",
+        "[defaults]\nresolution = \"coarse\"\nmax_disp_mm = 0.6\namplitude = 0.9\n\
+         reversal = \"instant\"\n[grid]\nangle_deg = [45.0]\nnormal_stress_mpa = [4.0]\n\
+         cycles = [0, 1]\n",
+    );
+    let (sw, cy) = (dir("sw-cycling-cracks"), dir("cy-cycling-cracks"));
+    let p = |d: &PathBuf| d.to_str().unwrap().to_string();
+    ok(&["sweep", "--plan", &plan, "--out", &p(&sw)]);
+    ok(&[
+        "cyclic",
+        "--angle",
+        "45",
+        "--normal-stress",
+        "4",
+        "--resolution",
+        "coarse",
+        "--max-disp-mm",
+        "0.6",
+        "--amplitude",
+        "0.9",
+        "--cycles",
+        "1",
+        "--reversal",
+        "instant",
+        "--out",
+        &p(&cy),
+    ]);
+    let table = std::fs::read_to_string(sw.join("table.csv")).unwrap();
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let cell = |row: usize, name: &str| -> u64 { rows[row][col(name)].parse().unwrap() };
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cy.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        rows[1][col("test_id")],
+        "S0002",
+        "the cyclic condition: {table}"
+    );
+    let after = &summary["cyclic"];
+    assert_eq!(
+        cell(1, "cycling_cracks_tensile"),
+        after["cracks_tensile_after_cycling"].as_u64().unwrap()
+    );
+    assert_eq!(
+        cell(1, "cycling_cracks_shear"),
+        after["cracks_shear_after_cycling"].as_u64().unwrap()
+    );
+    assert!(cell(1, "cycling_cracks_tensile") > 0, "{table}");
+    assert!(
+        cell(1, "cracks_tensile") > cell(1, "cycling_cracks_tensile"),
+        "the post-cycling shear breaks more: {table}"
+    );
+    // A direct test makes none while cycling.
+    assert_eq!(
+        (
+            cell(0, "cycling_cracks_tensile"),
+            cell(0, "cycling_cracks_shear")
+        ),
+        (0, 0)
+    );
+}
+
+#[test]
 fn bad_plans_exit_2_naming_the_place() {
     let out = dir("sw-bad");
     let o = out.to_str().unwrap();

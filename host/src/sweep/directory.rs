@@ -21,8 +21,15 @@ pub struct RunRecord {
     pub condition: Condition,
     pub peak_mpa: f64,
     pub residual_mpa: f64,
+    /// Every crack of the run, at its end (after the post-cycling shear of a cyclic run).
     pub cracks_tensile: u64,
     pub cracks_shear: u64,
+    /// The cracks made up to the end of the last cycle (the paper's Figs. 11-16): none for a
+    /// direct test; absent from the records of earlier versions, an empty cell in the table.
+    #[serde(default)]
+    pub cycling_cracks_tensile: Option<u64>,
+    #[serde(default)]
+    pub cycling_cracks_shear: Option<u64>,
     /// The direct peak the cyclic bounds came from (cyclic runs).
     pub direct_peak_mpa: Option<f64>,
     pub state_hash: String,
@@ -87,6 +94,8 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
         "residual_mpa",
         "cracks_tensile",
         "cracks_shear",
+        "cycling_cracks_tensile",
+        "cycling_cracks_shear",
         "specimen",
         "effects",
     ];
@@ -105,6 +114,10 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
             format!("{:.6}", r.residual_mpa),
             r.cracks_tensile.to_string(),
             r.cracks_shear.to_string(),
+            r.cycling_cracks_tensile
+                .map_or(String::new(), |n| n.to_string()),
+            r.cycling_cracks_shear
+                .map_or(String::new(), |n| n.to_string()),
             format!("{} seed {}", c.resolution, c.seed),
             c.effects.join("+"),
         ])?;

@@ -321,6 +321,8 @@ fn direct_run(base: &RunParams, c: &Condition, cache: &PackingCache) -> anyhow::
         residual_mpa: r.residual_mpa,
         cracks_tensile: tally.tensile,
         cracks_shear: tally.shear,
+        cycling_cracks_tensile: Some(0),
+        cycling_cracks_shear: Some(0),
         direct_peak_mpa: None,
         state_hash: format!("{:016x}", r.state_hash),
         status: match r.error {
@@ -421,6 +423,8 @@ where
     let specimen = build_specimen(&p, &pool1, Some(cache))?;
     let direct_peak_mpa = direct.peak_mpa;
     let on_result = move |_: usize, n: u32, r: &CyclicResult, _: Cost| {
+        // As `cyclic`'s summary.json counts them: at the end of the last cycle.
+        let cycling = r.cycles.last();
         for c in members.iter().filter(|c| c.cycles == n) {
             let tally = r.run.crack_tally;
             on_record(
@@ -431,6 +435,8 @@ where
                     residual_mpa: r.run.residual_mpa,
                     cracks_tensile: tally.tensile,
                     cracks_shear: tally.shear,
+                    cycling_cracks_tensile: cycling.map(|c| c.cracks_tensile),
+                    cycling_cracks_shear: cycling.map(|c| c.cracks_shear),
                     direct_peak_mpa: Some(direct_peak_mpa),
                     state_hash: format!("{:016x}", r.run.state_hash),
                     status: match &r.run.error {
