@@ -4,7 +4,8 @@
 
 use crate::InputError;
 use clap::Args;
-use rockjoint_core::params::{Resolution, Reversal, RunParams};
+use rockjoint_core::params::{Reversal, RunParams};
+use rockjoint_run::options::{self, Field, OptionError, SpecimenOptions};
 use rockjoint_run::packing_cache::PackingCache;
 use std::path::PathBuf;
 
@@ -214,66 +215,49 @@ impl SpecimenArgs {
     }
 }
 
-/// Parses `--resolution`.
-pub fn parse_resolution(s: &str) -> Result<(f64, String), InputError> {
-    let named = match s {
-        "coarse" => Some(Resolution::Coarse),
-        "medium" => Some(Resolution::Medium),
-        "paper" => Some(Resolution::Paper),
-        _ => None,
-    };
-    if let Some(r) = named {
-        return Ok((r.radius_factor(), r.name().to_string()));
-    }
-    match s.parse::<f64>() {
-        Ok(f) if f.is_finite() && (0.5..=20.0).contains(&f) => Ok((f, format!("factor {f}"))),
-        _ => Err(InputError(format!(
-            "--resolution: expected coarse, medium, paper or a radius factor in [0.5, 20], got `{s}`"
-        ))),
+/// The flag that sets each option, to name it in an error.
+fn flag(field: Field) -> &'static str {
+    match field {
+        Field::Angle => "--angle",
+        Field::NormalStress => "--normal-stress",
+        Field::Resolution => "--resolution",
+        Field::Threads => "--threads",
+        Field::Effects => "--effects",
+        Field::MaxDisp => "--max-disp-mm",
+        Field::Config => "--config",
     }
 }
 
+/// A bad option as the CLI reports it: the flag, then the reason (a configuration file's
+/// error names the file itself).
+pub fn option_error(e: OptionError) -> InputError {
+    match e.field {
+        Field::Config => InputError(e.reason),
+        f => InputError(format!("{}: {}", flag(f), e.reason)),
+    }
+}
+
+/// Parses `--resolution`.
+pub fn parse_resolution(s: &str) -> Result<(f64, String), InputError> {
+    options::parse_resolution(s).map_err(option_error)
+}
+
 impl SpecimenArgs {
-    /// The run parameters: defaults, then `--config`, then the flags.
+    /// The run parameters: defaults, then `--config`, then the flags
+    /// ([`SpecimenOptions::params`]).
     pub fn params(&self) -> Result<(RunParams, String), InputError> {
-        let mut p = match &self.config {
-            Some(path) => rockjoint_run::config::load(path)?,
-            None => RunParams::default(),
-        };
-        let mut resolution = "medium".to_string();
-        if let Some(a) = self.angle {
-            if !(a.is_finite() && (0.0..75.0).contains(&a)) {
-                return Err(InputError(format!(
-                    "--angle: must be in [0, 75) degrees, got {a}"
-                )));
-            }
-            p.specimen.angle_deg = a;
+        SpecimenOptions {
+            angle_deg: self.angle,
+            normal_stress_mpa: self.normal_stress,
+            resolution: self.resolution.clone(),
+            seed: self.seed,
+            config: self.config.clone(),
+            effects: self.effects.clone(),
+            max_disp_mm: None,
+            threads: self.threads,
         }
-        if let Some(s) = self.normal_stress {
-            if !(s.is_finite() && s > 0.0 && s <= 100.0) {
-                return Err(InputError(format!(
-                    "--normal-stress: must be in (0, 100] MPa, got {s}"
-                )));
-            }
-            p.loading.normal_stress_pa = s * 1e6;
-        }
-        if let Some(r) = &self.resolution {
-            let (f, name) = parse_resolution(r)?;
-            p.specimen.radius_factor = f;
-            resolution = name;
-        } else if self.config.is_some() {
-            resolution = format!("factor {}", p.specimen.radius_factor);
-        }
-        if let Some(seed) = self.seed {
-            p.specimen.seed = seed;
-        }
-        if self.threads == Some(0) {
-            return Err(InputError("--threads: must be at least 1".into()));
-        }
-        if let Some(names) = &self.effects {
-            apply_effects(&mut p, names)?;
-        }
-        Ok((p, resolution))
+        .params()
+        .map_err(option_error)
     }
 
     pub fn cache(&self) -> Option<PackingCache> {
@@ -283,13 +267,5 @@ impl SpecimenArgs {
 
 /// Applies `--max-disp-mm`.
 pub fn set_max_disp(p: &mut RunParams, max_disp_mm: Option<f64>) -> Result<(), InputError> {
-    if let Some(d) = max_disp_mm {
-        if !(d.is_finite() && d > 0.0 && d <= 50.0) {
-            return Err(InputError(format!(
-                "--max-disp-mm: must be in (0, 50] mm, got {d}"
-            )));
-        }
-        p.loading.max_disp_m = d * 1e-3;
-    }
-    Ok(())
+    options::set_max_disp(p, max_disp_mm).map_err(option_error)
 }

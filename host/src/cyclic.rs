@@ -377,22 +377,13 @@ fn write_results(
     elapsed: f64,
 ) -> anyhow::Result<()> {
     let mut summary = summary(specimen, p, resolution, threads, &result.run, elapsed);
-    let last = result.cycles.last();
-    summary.cyclic = Some(CyclicSummary {
-        amplitude: spec.amplitude,
-        cycles: spec.cycles,
-        cycles_completed: result.cycles.len() as u32,
-        lower_bound: spec.lower_bound.name().into(),
-        reversal: p.loading.reversal.name().into(),
-        direct_peak_mpa: spec.direct_peak_pa * 1e-6,
-        direct_peak_source: peak_source.into(),
-        disp_before_cycling_mm: result.cycles.first().map(|c| mm(c.disp_max)),
-        last_cycle_disp_min_mm: last.map(|c| mm(c.disp_min)),
-        last_cycle_disp_max_mm: last.map(|c| mm(c.disp_max)),
-        cracks_tensile_after_cycling: last.map(|c| c.cracks_tensile),
-        cracks_shear_after_cycling: last.map(|c| c.cracks_shear),
-        state_hash_after_cycling: result.hash_after_cycling.map(|h| format!("{h:016x}")),
-    });
+    summary.cyclic = Some(CyclicSummary::new(
+        spec,
+        p,
+        peak_source,
+        &result.cycles,
+        result.hash_after_cycling,
+    ));
     out.create()?;
     let run = &result.run;
     out.write(

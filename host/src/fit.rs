@@ -6,12 +6,10 @@
 use crate::io::output::write_atomic;
 use crate::InputError;
 use clap::Args;
-use rockjoint_core::diagnose::VerdictKind;
-use rockjoint_core::rom::effects::CATALOGUE;
-use rockjoint_core::rom::{ModelSpec, Params};
 use rockjoint_run::measurements::Table;
-use rockjoint_run::rom_file::{spec_from_names, HeldOut, Provenance, Rom, SavedRom};
-use rockjoint_run::rom_model::{calibrate, describe, effect_names};
+use rockjoint_run::rom_file::{HeldOut, Rom};
+use rockjoint_run::rom_fit::{self, Fitted};
+use rockjoint_run::rom_model::describe;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -110,28 +108,6 @@ fn held_out_error(rom: &Rom, h: &HoldOutChoice, table: &Table) -> HeldOut {
     }
 }
 
-/// Forward selection with `diagnose` until no effect is missing (its verdict, peak and
-/// residual strength judged apart).
-pub fn select(table: &Table) -> Result<ModelSpec, InputError> {
-    let mut spec = ModelSpec::BASELINE;
-    loop {
-        let r = rockjoint_run::diagnosis::report_with(&spec, None, "forward selection", table)?;
-        let found = (r.verdict.kind == VerdictKind::MissingEffect.as_str())
-            .then_some(r.verdict.effect.as_deref())
-            .flatten()
-            .and_then(|name| spec.index_of(name));
-        match found {
-            Some(i) => {
-                eprintln!("adding {}: {}", CATALOGUE[i].name(), r.verdict.explanation);
-                spec = spec
-                    .with(i)
-                    .map_err(|e| InputError(format!("{}: {e}", table.path.display())))?;
-            }
-            None => return Ok(spec),
-        }
-    }
-}
-
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     if args.out.exists() && !args.force {
         return Err(InputError(format!(
@@ -185,38 +161,12 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A ROM fitted to a table.
-pub struct Fitted {
-    pub rom: Rom,
-    /// What `rom.json` holds (the model, its parameters, the table it was fitted to).
-    pub saved: SavedRom,
-    pub rmse_mpa: f64,
-    /// Data points fitted (peak and residual strengths).
-    pub points: usize,
-}
-
 /// Fits the ROM with `effects` (comma-separated names), or those forward selection
-/// chooses, to `table`.
+/// chooses, to `table`, showing each effect selection adds on stderr.
 pub fn fit_table(table: &Table, effects: Option<&str>) -> Result<Fitted, InputError> {
-    let spec = match effects {
-        Some(list) => spec_from_names(effect_names(Some(list)), "--effects")?,
-        None => select(table)?,
-    };
-    let fitted = calibrate(&spec, &Params::defaults(&spec), table)?;
-    let rom = Rom {
-        spec,
-        params: fitted.params,
-    };
-    let saved = rom.to_saved(Some(Provenance {
-        file: table.path.display().to_string(),
-        hash: table.hash.clone(),
-        rows: table.rows.len(),
-        rmse_mpa: fitted.rmse(),
-    }));
-    Ok(Fitted {
-        rom,
-        saved,
-        rmse_mpa: fitted.rmse(),
-        points: fitted.points,
-    })
+    let fitted = rom_fit::fit_table(table, effects, "--effects")?;
+    for a in &fitted.added {
+        eprintln!("adding {}: {}", a.effect, a.explanation);
+    }
+    Ok(fitted)
 }

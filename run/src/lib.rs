@@ -10,6 +10,7 @@
 //! - [`files`]: atomic writes;
 //! - [`store`], [`exec`]: heap storage and the rayon executor for the core's world;
 //! - [`config`]: TOML configurations into [`rockjoint_core::params::RunParams`];
+//!   [`options`]: a user's options (angle, stress, resolution, ...) checked over them;
 //! - [`packing_cache`], [`specimen`]: building a jointed specimen (packing, assembly);
 //! - [`results`]: what a test produced (curve, cracks, strengths), `summary.json` and the
 //!   CSV files;
@@ -18,7 +19,8 @@
 //! - [`series`]: cyclic series on one specimen, grown as one chain of cycles;
 //! - [`measurements`], [`rom_file`]: strength tables and saved reduced-order models;
 //! - [`rom_model`], [`dem_model`]: the ROM and the DEM as models of a strength table;
-//!   [`diagnosis`]: which effect a model is missing;
+//!   [`diagnosis`]: which effect a model is missing; [`rom_fit`]: a ROM fitted to a table
+//!   (forward selection over the diagnosis);
 //! - [`compression_test`]: the intact block's UCS and modulus;
 //! - [`calibration`]: micro-parameters fitted to laboratory values over many packings.
 
@@ -32,9 +34,11 @@ pub mod error;
 pub mod exec;
 pub mod files;
 pub mod measurements;
+pub mod options;
 pub mod packing_cache;
 pub mod results;
 pub mod rom_file;
+pub mod rom_fit;
 pub mod rom_model;
 pub mod series;
 pub mod shear_test;

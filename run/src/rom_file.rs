@@ -191,9 +191,14 @@ pub fn load(path: &Path) -> Result<(Rom, SavedRom), InputError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("{file}: cannot read: {e}")))?;
-    let saved: SavedRom = serde_json::from_str(&text)
+    parse(&text, &file)
+}
+
+/// Reads a ROM from the text of a ROM file; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<(Rom, SavedRom), InputError> {
+    let saved: SavedRom = serde_json::from_str(text)
         .map_err(|e| InputError(format!("{file}: not a valid ROM file: {e}")))?;
-    Ok((saved.to_rom(&file)?, saved))
+    Ok((saved.to_rom(file)?, saved))
 }
 
 #[cfg(test)]

@@ -268,7 +268,9 @@ fn forward_selection_picks_the_hidden_effect() {
     let file = dir.join("degradation.csv");
     std::fs::write(&file, csv(&table(Hidden::Degradation, 4, ROWS))).unwrap();
     let t = rockjoint_run::measurements::Table::read(&file).unwrap();
-    let spec = rockjoint_cli::fit::select(&t).unwrap();
+    let (spec, added) = rockjoint_run::rom_fit::select(&t).unwrap();
     let names: Vec<&str> = spec.effects().map(|i| CATALOGUE[i].name()).collect();
     assert_eq!(names, ["asperity_degradation"]);
+    assert_eq!(added.len(), 1);
+    assert!(added[0].explanation.contains("asperity_degradation"));
 }

@@ -17,9 +17,10 @@
 
 use super::report::{mean_sd, Report, RomSummary, TrendRow};
 use super::LAB_PEAK_CYCLES;
-use crate::fit::{fit_table, Fitted};
+use crate::fit::fit_table;
 use crate::InputError;
 use rockjoint_run::measurements::Table;
+use rockjoint_run::rom_fit::Fitted;
 use std::path::Path;
 
 /// Smallest move of a peak that counts, as a fraction of the direct peak: a specimen's

@@ -7,6 +7,8 @@ use crate::specimen::Specimen;
 use rockjoint_core::contact::BreakKind;
 use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicSpec};
+use rockjoint_core::protocol::observe::mm;
 
 /// The summary written to `summary.json`.
 #[derive(serde::Serialize, serde::Deserialize, Debug)]
@@ -172,4 +174,33 @@ pub struct CyclicSummary {
     pub cracks_shear_after_cycling: Option<u64>,
     /// State hash when cycling ended (before the monotonic stage).
     pub state_hash_after_cycling: Option<String>,
+}
+
+impl CyclicSummary {
+    /// The section for a cyclic test of `spec` (loading as in `p`) whose cycles are
+    /// `cycles`; `peak_source` says where the direct peak came from.
+    pub fn new(
+        spec: &CyclicSpec,
+        p: &RunParams,
+        peak_source: &str,
+        cycles: &[CycleRecord],
+        hash_after_cycling: Option<u64>,
+    ) -> Self {
+        let last = cycles.last();
+        CyclicSummary {
+            amplitude: spec.amplitude,
+            cycles: spec.cycles,
+            cycles_completed: cycles.len() as u32,
+            lower_bound: spec.lower_bound.name().into(),
+            reversal: p.loading.reversal.name().into(),
+            direct_peak_mpa: spec.direct_peak_pa * 1e-6,
+            direct_peak_source: peak_source.into(),
+            disp_before_cycling_mm: cycles.first().map(|c| mm(c.disp_max)),
+            last_cycle_disp_min_mm: last.map(|c| mm(c.disp_min)),
+            last_cycle_disp_max_mm: last.map(|c| mm(c.disp_max)),
+            cracks_tensile_after_cycling: last.map(|c| c.cracks_tensile),
+            cracks_shear_after_cycling: last.map(|c| c.cracks_shear),
+            state_hash_after_cycling: hash_after_cycling.map(|h| format!("{h:016x}")),
+        }
+    }
 }
