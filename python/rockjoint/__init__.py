@@ -42,6 +42,7 @@ __all__ = [
     "RockjointError",
     "SimulationError",
     "TestResult",
+    "Test",
     "Prediction",
     "Rom",
     "shear",
@@ -238,6 +239,118 @@ def cyclic(
     )
 
 
+class Test:
+    """A direct or cyclic test driven event by event.
+
+    ``Test.direct(...)`` and ``Test.cyclic(...)`` take the options of :func:`shear` and
+    :func:`cyclic` (but ``progress``) and build the specimen; ``next_event()`` runs to the
+    next event and returns it as a dict (``kind``: ``consolidated``, ``point`` (a curve
+    row), ``cycle``, ``cycling_done``, ``finished``); iterating over the test gives the
+    events up to and including ``finished``. ``checkpoint()`` is the whole state in the
+    CLI's ``.rjck`` format (``rockjoint shear --resume FILE`` continues it to the same
+    bits); ``Test.load_checkpoint`` restores one. ``result()`` runs what is left and returns
+    the :class:`TestResult`.
+    """
+
+    __test__ = False  # not a pytest test class
+
+    def __init__(self, native: "_native.Test"):
+        self._native = native
+
+    @classmethod
+    def direct(cls, *, angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
+               config=None, effects=None, max_disp_mm=None, threads=None, cache=True) -> "Test":
+        o = _common(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
+                    max_disp_mm, threads, cache, None)
+        del o["progress"]
+        return cls(_native.Test.direct(**o))
+
+    @classmethod
+    def cyclic(cls, *, amplitude, cycles, lower_bound="zero", reversal=None, peak_mpa=None,
+               angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
+               config=None, effects=None, max_disp_mm=None, threads=None, cache=True) -> "Test":
+        o = _common(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
+                    max_disp_mm, threads, cache, None)
+        del o["progress"]
+        return cls(_native.Test.cyclic(
+            amplitude=float(amplitude), cycles=int(cycles), lower_bound=str(lower_bound),
+            reversal=None if reversal is None else str(reversal),
+            peak_mpa=None if peak_mpa is None else float(peak_mpa), **o))
+
+    @classmethod
+    def from_checkpoint(cls, data: bytes, threads: Optional[int] = None) -> "Test":
+        return cls(_native.Test.from_checkpoint(bytes(data), threads))
+
+    @classmethod
+    def load_checkpoint(cls, path: Union[str, os.PathLike], threads: Optional[int] = None) -> "Test":
+        """Restores a test saved by :meth:`save_checkpoint` or by the CLI
+        (``checkpoint.rjck``, ``checkpoint-latest.rjck``)."""
+        path = os.fspath(path)
+        try:
+            with open(path, "rb") as f:
+                data = f.read()
+        except OSError as e:
+            raise RockjointError(f"{path}: cannot read: {e.strerror}") from None
+        try:
+            return cls.from_checkpoint(data, threads)
+        except RockjointError as e:
+            raise RockjointError(f"{path}: {e}") from None
+
+    @property
+    def kind(self) -> str:
+        """``direct`` or ``cyclic``."""
+        return self._native.kind
+
+    @property
+    def finished(self) -> bool:
+        return self._native.finished
+
+    @property
+    def step(self) -> int:
+        return self._native.step
+
+    @property
+    def state_hash(self) -> str:
+        """The hash of the state now (after ``result()``: the run's ``state_hash``)."""
+        return self._native.state_hash()
+
+    def next_event(self) -> dict:
+        return self._native.next_event()
+
+    def __iter__(self):
+        while True:
+            event = self.next_event()
+            yield event
+            if event["kind"] == "finished":
+                return
+
+    def checkpoint(self) -> bytes:
+        return self._native.checkpoint()
+
+    def save_checkpoint(self, path: Union[str, os.PathLike], overwrite: bool = False) -> None:
+        """Writes :meth:`checkpoint` atomically; an existing file only with ``overwrite``."""
+        _write_atomic(path, self.checkpoint(), overwrite)
+
+    def result(self) -> TestResult:
+        return _result(self._native.result())
+
+
+def _write_atomic(path: Union[str, os.PathLike], data: Union[bytes, str], overwrite: bool) -> None:
+    path = os.fspath(path)
+    if os.path.exists(path) and not overwrite:
+        raise RockjointError(f"{path}: exists (pass overwrite=True to replace it)")
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".rockjoint-", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.encode() if isinstance(data, str) else data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
 def table2() -> pd.DataFrame:
     """The paper's Table 2 (direct shear peaks of the three cases), as bundled with the CLI."""
     return pd.read_csv(io.StringIO(_native.table2_csv()), comment="#")
@@ -316,19 +429,7 @@ class Rom:
 
     def save(self, path: Union[str, os.PathLike], overwrite: bool = False) -> None:
         """Writes ``rom.json`` atomically; an existing file only with ``overwrite``."""
-        path = os.fspath(path)
-        if os.path.exists(path) and not overwrite:
-            raise RockjointError(f"{path}: exists (pass overwrite=True to replace it)")
-        directory = os.path.dirname(os.path.abspath(path))
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=".rom-", suffix=".json.tmp")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(self.to_json())
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        _write_atomic(path, self.to_json(), overwrite)
 
     @property
     def effects(self) -> list:

@@ -64,3 +64,50 @@ class Rom:
     def predict(
         self, angle_deg: bytes, normal_stress_mpa: bytes, amplitude: bytes, cycles: bytes
     ) -> tuple[bytes, bytes]: ...
+
+class Test:
+    @staticmethod
+    def direct(
+        *,
+        angle_deg: Optional[float] = ...,
+        normal_stress_mpa: Optional[float] = ...,
+        resolution: Optional[str] = ...,
+        seed: Optional[int] = ...,
+        config_file: Optional[str] = ...,
+        config_json: Optional[str] = ...,
+        effects: Optional[Sequence[str]] = ...,
+        max_disp_mm: Optional[float] = ...,
+        threads: Optional[int] = ...,
+        cache_dir: Optional[str] = ...,
+    ) -> "Test": ...
+    @staticmethod
+    def cyclic(
+        *,
+        amplitude: float,
+        cycles: int,
+        lower_bound: str = ...,
+        reversal: Optional[str] = ...,
+        peak_mpa: Optional[float] = ...,
+        angle_deg: Optional[float] = ...,
+        normal_stress_mpa: Optional[float] = ...,
+        resolution: Optional[str] = ...,
+        seed: Optional[int] = ...,
+        config_file: Optional[str] = ...,
+        config_json: Optional[str] = ...,
+        effects: Optional[Sequence[str]] = ...,
+        max_disp_mm: Optional[float] = ...,
+        threads: Optional[int] = ...,
+        cache_dir: Optional[str] = ...,
+    ) -> "Test": ...
+    @staticmethod
+    def from_checkpoint(data: bytes, threads: Optional[int] = ...) -> "Test": ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def finished(self) -> bool: ...
+    @property
+    def step(self) -> int: ...
+    def next_event(self) -> dict: ...
+    def state_hash(self) -> str: ...
+    def checkpoint(self) -> bytes: ...
+    def result(self) -> _Outcome: ...

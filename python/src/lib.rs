@@ -7,13 +7,15 @@
 //! numpy arrays with the same column names as the CLI's files. Errors are the run
 //! library's messages raised as `rockjoint.RockjointError`; simulations release the GIL.
 //!
-//! - `shear`: direct and cyclic shear tests;
+//! - `shear`: direct and cyclic shear tests; `events`: one driven event by event, with
+//!   checkpoints;
 //! - `rom`: the reduced-order model (fit, load, save, predict over arrays);
 //! - `analysis`: diagnose a strength table.
 
 use pyo3::prelude::*;
 
 mod analysis;
+mod events;
 mod rom;
 mod shear;
 
@@ -42,6 +44,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(table2_csv, m)?)?;
     m.add_function(wrap_pyfunction!(shear::shear, m)?)?;
     m.add_function(wrap_pyfunction!(shear::cyclic, m)?)?;
+    m.add_class::<events::Test>()?;
     m.add_class::<rom::Rom>()?;
     m.add_function(wrap_pyfunction!(analysis::diagnose, m)?)?;
     Ok(())

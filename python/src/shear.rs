@@ -13,8 +13,10 @@ use rockjoint_run::options::{Field, OptionError, SpecimenOptions};
 use rockjoint_run::packing_cache::PackingCache;
 use rockjoint_run::results::csv::{cracks_csv, curve_csv, cycles_csv, cyclic_curve_csv};
 use rockjoint_run::results::summary::{summary, CyclicSummary};
+use rockjoint_run::results::ShearResult;
 use rockjoint_run::shear_test::cyclic::run_cyclic;
 use rockjoint_run::shear_test::direct::run_direct;
+use rockjoint_run::shear_test::CyclicResult;
 use rockjoint_run::specimen::{build_specimen, Specimen};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -41,7 +43,7 @@ fn option_error(e: OptionError) -> PyErr {
 
 /// The options every test takes, as the Python layer passes them.
 #[derive(Clone, Debug, Default)]
-struct Options {
+pub(crate) struct Options {
     specimen: SpecimenOptions,
     /// A configuration given as JSON (a dict in Python, sections as in the TOML files).
     config_json: Option<String>,
@@ -51,7 +53,7 @@ struct Options {
 
 impl Options {
     /// The run parameters, the resolution's name and the packing cache.
-    fn resolve(&self) -> PyResult<(RunParams, String, Option<PackingCache>)> {
+    pub(crate) fn resolve(&self) -> PyResult<(RunParams, String, Option<PackingCache>)> {
         let (p, name) = match &self.config_json {
             Some(json) => {
                 if self.specimen.config.is_some() {
@@ -78,14 +80,14 @@ impl Options {
 /// Calls a Python progress callback `(stage, done, total)`, at most once per percent; the
 /// first exception it raises is kept to be raised when the run ends (the callback is not
 /// called again). Shared with the worker pool, hence the locks.
-struct Progress {
+pub(crate) struct Progress {
     callback: Option<Py<PyAny>>,
     last: Mutex<(String, i64)>,
     raised: Mutex<Option<PyErr>>,
 }
 
 impl Progress {
-    fn new(callback: Option<Py<PyAny>>) -> Self {
+    pub(crate) fn new(callback: Option<Py<PyAny>>) -> Self {
         Progress {
             callback,
             last: Mutex::new((String::new(), -1)),
@@ -93,7 +95,7 @@ impl Progress {
         }
     }
 
-    fn report(&self, stage: &str, done: f64, total: f64) {
+    pub(crate) fn report(&self, stage: &str, done: f64, total: f64) {
         let Some(cb) = &self.callback else { return };
         let percent = if total > 0.0 {
             (100.0 * done / total).floor() as i64
@@ -119,7 +121,7 @@ impl Progress {
         });
     }
 
-    fn finish(self) -> PyResult<()> {
+    pub(crate) fn finish(self) -> PyResult<()> {
         match self.raised.into_inner() {
             Ok(Some(e)) => Err(e),
             _ => Ok(()),
@@ -127,19 +129,23 @@ impl Progress {
     }
 }
 
-fn executor(options: &Options) -> PyResult<Rayon> {
+pub(crate) fn executor(options: &Options) -> PyResult<Rayon> {
     Rayon::new(options.specimen.threads.unwrap_or(0))
         .map_err(|e| error(format!("threads: cannot start the worker threads: {e}")))
 }
 
-fn specimen(p: &RunParams, exec: &Rayon, cache: Option<&PackingCache>) -> PyResult<Specimen> {
+pub(crate) fn specimen(
+    p: &RunParams,
+    exec: &Rayon,
+    cache: Option<&PackingCache>,
+) -> PyResult<Specimen> {
     build_specimen(p, exec, cache).map_err(|e| error(format!("{e:#}")))
 }
 
 /// What a test returns to Python: the summary (JSON), the curve, cycles (cyclic only) and
 /// cracks (CSV bytes), and the failure when the simulation failed (its partial results
 /// are the rest).
-type Outcome = (
+pub(crate) type Outcome = (
     String,
     Py<PyBytes>,
     Option<Py<PyBytes>>,
@@ -147,7 +153,7 @@ type Outcome = (
     Option<String>,
 );
 
-struct Files {
+pub(crate) struct Files {
     summary: String,
     curve: Vec<u8>,
     cycles: Option<Vec<u8>>,
@@ -156,7 +162,7 @@ struct Files {
 }
 
 impl Files {
-    fn into_py(self, py: Python<'_>) -> Outcome {
+    pub(crate) fn into_py(self, py: Python<'_>) -> Outcome {
         (
             self.summary,
             PyBytes::new(py, &self.curve).unbind(),
@@ -187,37 +193,49 @@ fn run_shear(options: &Options, progress: &Progress) -> PyResult<Files> {
             progress.report("shearing", d.max(0.0), total_mm)
         })
         .map_err(|e| error(e.to_string()))?;
-        let s = summary(
-            &spec,
-            &p,
-            resolution,
-            exec.threads(),
-            &result,
-            started.elapsed().as_secs_f64(),
-        );
-        Ok(Files {
-            summary: json(&s)?,
-            curve: curve_csv(&result.curve, &p).map_err(csv_error)?,
-            cycles: None,
-            cracks: cracks_csv(&result.cracks).map_err(csv_error)?,
-            failure: result.error.map(|e| e.to_string()),
-        })
+        direct_files(&spec, &p, resolution, exec.threads(), &result, started)
+    })
+}
+
+/// The files of a direct test on `spec` that produced `result`.
+pub(crate) fn direct_files(
+    spec: &Specimen,
+    p: &RunParams,
+    resolution: String,
+    threads: usize,
+    result: &ShearResult,
+    started: Instant,
+) -> PyResult<Files> {
+    let s = summary(
+        spec,
+        p,
+        resolution,
+        threads,
+        result,
+        started.elapsed().as_secs_f64(),
+    );
+    Ok(Files {
+        summary: json(&s)?,
+        curve: curve_csv(&result.curve, p).map_err(csv_error)?,
+        cycles: None,
+        cracks: cracks_csv(&result.cracks).map_err(csv_error)?,
+        failure: result.error.map(|e| e.to_string()),
     })
 }
 
 /// The cyclic protocol's options.
 #[derive(Clone, Debug)]
-struct Cyclic {
-    amplitude: f64,
-    cycles: i64,
-    lower_bound: String,
-    reversal: Option<String>,
-    peak_mpa: Option<f64>,
+pub(crate) struct Cyclic {
+    pub(crate) amplitude: f64,
+    pub(crate) cycles: i64,
+    pub(crate) lower_bound: String,
+    pub(crate) reversal: Option<String>,
+    pub(crate) peak_mpa: Option<f64>,
 }
 
 impl Cyclic {
     /// Checks the options (as `rockjoint cyclic` does) against a direct peak.
-    fn spec(&self, peak_mpa: f64) -> PyResult<CyclicSpec> {
+    pub(crate) fn spec(&self, peak_mpa: f64) -> PyResult<CyclicSpec> {
         let a = self.amplitude;
         if !(a.is_finite() && a > 0.0 && a < 1.0) {
             return Err(error(format!(
@@ -247,7 +265,7 @@ impl Cyclic {
         Ok(spec)
     }
 
-    fn apply_reversal(&self, p: &mut RunParams) -> PyResult<()> {
+    pub(crate) fn apply_reversal(&self, p: &mut RunParams) -> PyResult<()> {
         match self.reversal.as_deref() {
             None => {}
             Some("smooth") => p.loading.reversal = Reversal::Smooth,
@@ -259,6 +277,26 @@ impl Cyclic {
             }
         }
         Ok(())
+    }
+}
+
+/// The direct peak (MPa) of the specimen of `p`: a direct run of it, as `rockjoint cyclic`
+/// measures the peak its amplitude is a fraction of.
+pub(crate) fn measure_peak(
+    p: &RunParams,
+    exec: &Rayon,
+    cache: Option<&PackingCache>,
+    progress: &Progress,
+) -> PyResult<f64> {
+    let total_mm = p.loading.max_disp_m * 1e3;
+    let mut direct = specimen(p, exec, cache)?;
+    let r = run_direct(&mut direct, p, exec, |d| {
+        progress.report("direct peak", d.max(0.0), total_mm)
+    })
+    .map_err(|e| error(e.to_string()))?;
+    match r.error {
+        Some(e) => Err(error(format!("the direct run for the peak strength {e}"))),
+        None => Ok(r.peak_mpa),
     }
 }
 
@@ -276,15 +314,7 @@ fn run_cyclic_test(options: &Options, cyclic: &Cyclic, progress: &Progress) -> P
         let peak_source = match cyclic.peak_mpa {
             Some(_) => "--peak-mpa",
             None => {
-                let mut direct = specimen(&p, &exec, cache.as_ref())?;
-                let r = run_direct(&mut direct, &p, &exec, |d| {
-                    progress.report("direct peak", d.max(0.0), total_mm)
-                })
-                .map_err(|e| error(e.to_string()))?;
-                if let Some(e) = r.error {
-                    return Err(error(format!("the direct run for the peak strength {e}")));
-                }
-                spec = cyclic.spec(r.peak_mpa)?;
+                spec = cyclic.spec(measure_peak(&p, &exec, cache.as_ref(), progress)?)?;
                 "direct run"
             }
         };
@@ -298,33 +328,49 @@ fn run_cyclic_test(options: &Options, cyclic: &Cyclic, progress: &Progress) -> P
             }
         })
         .map_err(|e| error(e.to_string()))?;
-        let mut s = summary(
+        let run = (&spec, peak_source);
+        cyclic_files(
             &specimen,
             &p,
             resolution,
             exec.threads(),
-            &result.run,
-            started.elapsed().as_secs_f64(),
-        );
-        s.cyclic = Some(CyclicSummary::new(
-            &spec,
-            &p,
-            peak_source,
-            &result.cycles,
-            result.hash_after_cycling,
-        ));
-        Ok(Files {
-            summary: json(&s)?,
-            curve: cyclic_curve_csv(&result.run.curve, &result.stages, &p).map_err(csv_error)?,
-            cycles: Some(cycles_csv(&result.cycles, &p).map_err(csv_error)?),
-            cracks: cracks_csv(&result.run.cracks).map_err(csv_error)?,
-            failure: result.run.error.map(|e| e.to_string()),
-        })
+            run,
+            &result,
+            started,
+        )
+    })
+}
+
+/// The files of a cyclic test of `spec` (the peak from `peak_source`) on `specimen`.
+pub(crate) fn cyclic_files(
+    specimen: &Specimen,
+    p: &RunParams,
+    resolution: String,
+    threads: usize,
+    (spec, peak_source): (&CyclicSpec, &str),
+    result: &CyclicResult,
+    started: Instant,
+) -> PyResult<Files> {
+    let elapsed = started.elapsed().as_secs_f64();
+    let mut s = summary(specimen, p, resolution, threads, &result.run, elapsed);
+    s.cyclic = Some(CyclicSummary::new(
+        spec,
+        p,
+        peak_source,
+        &result.cycles,
+        result.hash_after_cycling,
+    ));
+    Ok(Files {
+        summary: json(&s)?,
+        curve: cyclic_curve_csv(&result.run.curve, &result.stages, p).map_err(csv_error)?,
+        cycles: Some(cycles_csv(&result.cycles, p).map_err(csv_error)?),
+        cracks: cracks_csv(&result.run.cracks).map_err(csv_error)?,
+        failure: result.run.error.map(|e| e.to_string()),
     })
 }
 
 #[allow(clippy::too_many_arguments)]
-fn options(
+pub(crate) fn options(
     angle_deg: Option<f64>,
     normal_stress_mpa: Option<f64>,
     resolution: Option<String>,
