@@ -1,9 +1,9 @@
 //! `rockjoint ledger`: the error, model revision after model revision.
 
-use crate::io::ledger;
 use crate::io::output::write_atomic;
 use crate::io::plot;
 use clap::Args;
+use rockjoint_run::ledger;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]

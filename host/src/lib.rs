@@ -14,7 +14,7 @@
 //!   measurements), [`specimen`] (building one,
 //!   warnings shown), [`saver`] (checkpoints into the output directory), [`progress`],
 //!   [`figures`] (a run's SVG figures), [`io`] (output directories, plots,
-//!   plans, the ledger file).
+//!   plans).
 
 pub mod args;
 pub mod calibrate;

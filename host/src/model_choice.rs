@@ -8,12 +8,10 @@
 
 use crate::InputError;
 use clap::Args;
-use rockjoint_core::rom::effects::CATALOGUE;
-use rockjoint_core::rom::fit::FitReport;
-use rockjoint_core::rom::Params;
 use rockjoint_run::measurements::Table;
-use rockjoint_run::rom_file::{self, spec_from_names, Rom};
-use rockjoint_run::rom_model::{calibrate, describe, effect_names};
+use rockjoint_run::model_choice::{self, Chosen};
+use rockjoint_run::rom_file;
+use rockjoint_run::rom_model::effect_names;
 use std::path::PathBuf;
 
 /// Options naming the model and the data.
@@ -41,18 +39,6 @@ pub struct ModelArgs {
     pub dem: crate::dem_model::DemArgs,
 }
 
-/// The model chosen, with its parameters for this data.
-#[derive(Clone, Debug)]
-pub struct Chosen {
-    pub rom: Rom,
-    /// `calibrated`, `rom:<file>` or `rom:<file>+calibrated`.
-    pub source: String,
-    /// A sentence for people.
-    pub description: String,
-    /// The fit, when the parameters were fitted to this data.
-    pub fit: Option<FitReport>,
-}
-
 impl ModelArgs {
     /// `--model dem`: the DEM is the model (a file named `dem` is `./dem`).
     pub fn is_dem(&self) -> bool {
@@ -76,7 +62,6 @@ impl ModelArgs {
     /// The model to score, calibrated or not as the options say.
     pub fn choose(&self, table: &Table) -> Result<Chosen, InputError> {
         let extra = effect_names(self.effects.as_deref());
-        let data = table.path.display();
         match &self.model {
             None => {
                 if self.calibrate {
@@ -85,60 +70,21 @@ impl ModelArgs {
                             .into(),
                     ));
                 }
-                let spec = spec_from_names(extra, "--effects")?;
-                let fitted = calibrate(&spec, &Params::defaults(&spec), table)?;
-                Ok(Chosen {
-                    rom: Rom {
-                        spec,
-                        params: fitted.params,
-                    },
-                    source: "calibrated".into(),
-                    description: format!(
-                        "{}, calibrated to {data} ({} rows)",
-                        describe(&spec),
-                        table.rows.len()
-                    ),
-                    fit: Some(fitted),
-                })
+                model_choice::calibrated(table, &extra, "--effects")
             }
             Some(path) => {
                 let (rom, _) = rom_file::load(path)?;
-                let file = path.display();
+                let file = path.display().to_string();
                 if !extra.is_empty() && !self.calibrate {
                     return Err(InputError(
                         "--effects with --model: the added effects have no fitted parameters; add --calibrate".into(),
                     ));
                 }
-                let mut names: Vec<&str> =
-                    rom.spec.effects().map(|i| CATALOGUE[i].name()).collect();
-                names.extend(extra);
-                let spec = spec_from_names(names, "--effects")?;
-                if !self.calibrate {
-                    return Ok(Chosen {
-                        rom,
-                        source: format!("rom:{file}"),
-                        description: format!(
-                            "{} from {file}, as fitted (not calibrated to {data})",
-                            describe(&spec)
-                        ),
-                        fit: None,
-                    });
+                if self.calibrate {
+                    model_choice::recalibrated(&rom, &file, &extra, table, "--effects")
+                } else {
+                    Ok(model_choice::as_fitted(rom, &file, table))
                 }
-                let start = rockjoint_core::diagnose::select::extend(&rom.spec, &rom.params, &spec);
-                let fitted = calibrate(&spec, &start, table)?;
-                Ok(Chosen {
-                    rom: Rom {
-                        spec,
-                        params: fitted.params,
-                    },
-                    source: format!("rom:{file}+calibrated"),
-                    description: format!(
-                        "{} from {file}, recalibrated to {data} ({} rows)",
-                        describe(&spec),
-                        table.rows.len()
-                    ),
-                    fit: Some(fitted),
-                })
             }
         }
     }

@@ -14,6 +14,7 @@ Quick start::
     r.curve                                  # curve.csv as a DataFrame
     rom = rockjoint.Rom.fit(rockjoint.table2())
     rom.predict(angle_deg=[15, 30, 45], normal_stress_mpa=[1, 2, 4]).peak_mpa
+    rockjoint.compare(rockjoint.table2())["rmse_mpa"]
     rockjoint.diagnose(rockjoint.table2())["verdict"]
 
 Every error the engine finds (a bad option, a bad table cell, an unknown parameter name)
@@ -47,7 +48,9 @@ __all__ = [
     "Rom",
     "shear",
     "cyclic",
+    "compare",
     "diagnose",
+    "ledger",
     "table2",
 ]
 
@@ -467,3 +470,52 @@ def diagnose(table: Union[pd.DataFrame, str, os.PathLike],
     if effects is not None and not isinstance(effects, str):
         effects = ",".join(effects)
     return json.loads(_native.diagnose(data, name, effects, noise_pct))
+
+
+def compare(table: Union[pd.DataFrame, str, os.PathLike],
+            rom: Union["Rom", str, os.PathLike, None] = None,
+            effects: Union[str, Sequence[str], None] = None,
+            calibrate: bool = False,
+            ledger: Union[str, os.PathLike, bool, None] = None) -> dict:
+    """Where does the model fail? The report as ``rockjoint compare --json`` gives it:
+    ``rmse_mpa``, ``mape_pct``, ``worst``, ``trends`` (residual against every column, with
+    a p-value), ``tests`` (measured, predicted, residual per row)...
+
+    The model: without ``rom``, the baseline plus ``effects`` calibrated to the table; with
+    ``rom`` (a :class:`Rom` or a ``rom.json`` path), that model as fitted, or with
+    ``calibrate=True`` refitted to the table (``effects`` then added to it).
+
+    Every comparison appends a line to a ledger, so the error can be watched falling from
+    model to model (:func:`ledger`): ``ledger`` names the file; by default
+    ``rockjoint-ledger.csv`` beside a table file (as the CLI), none for a DataFrame;
+    ``False`` for none.
+    """
+    data, name = _table_csv(table)
+    if effects is not None and not isinstance(effects, str):
+        effects = ",".join(effects)
+    if isinstance(rom, (str, os.PathLike)):
+        rom = Rom.load(rom)
+    if rom is not None and not isinstance(rom, Rom):
+        raise TypeError("rom: expected a rockjoint.Rom or a rom.json path")
+    if ledger is None:
+        ledger_path = None if isinstance(table, pd.DataFrame) else _native.default_ledger(name)
+    elif ledger is False:
+        ledger_path = None
+    elif ledger is True:
+        if isinstance(table, pd.DataFrame):
+            raise TypeError("ledger=True: a DataFrame has no file to put it beside; give a path")
+        ledger_path = _native.default_ledger(name)
+    else:
+        ledger_path = os.fspath(ledger)
+    native = None if rom is None else rom._native
+    return json.loads(_native.compare(data, name, native, effects, bool(calibrate), ledger_path))
+
+
+def ledger(path: Union[str, os.PathLike]) -> pd.DataFrame:
+    """The ledger (one row per :func:`compare`: time, data, model, effects, parameters,
+    RMSE, MAPE) as a DataFrame; an absent file is an empty ledger."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        return pd.DataFrame(columns=["time_utc", "data_file", "data_hash", "model", "effects",
+                                     "params", "rows", "rmse_mpa", "mape_pct"])
+    return pd.read_csv(path)

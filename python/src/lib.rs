@@ -10,7 +10,7 @@
 //! - `shear`: direct and cyclic shear tests; `events`: one driven event by event, with
 //!   checkpoints;
 //! - `rom`: the reduced-order model (fit, load, save, predict over arrays);
-//! - `analysis`: diagnose a strength table.
+//! - `analysis`: compare and diagnose a strength table, the ledger.
 
 use pyo3::prelude::*;
 
@@ -47,5 +47,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<events::Test>()?;
     m.add_class::<rom::Rom>()?;
     m.add_function(wrap_pyfunction!(analysis::diagnose, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::default_ledger, m)?)?;
     Ok(())
 }

@@ -16,8 +16,10 @@ use std::path::Path;
 /// A reduced-order model: the effects, their parameters, and what it was fitted to.
 #[pyclass(frozen, module = "rockjoint._native")]
 pub struct Rom {
-    rom: rom_file::Rom,
+    pub(crate) rom: rom_file::Rom,
     saved: SavedRom,
+    /// The file it was read from (`rom:<file>` in a comparison), or `<python>`.
+    pub(crate) file: String,
 }
 
 /// `f64`s from little-endian bytes; `what` names the array in an error.
@@ -68,6 +70,7 @@ impl Rom {
             Rom {
                 rom: fitted.rom,
                 saved: fitted.saved,
+                file: "<python>".into(),
             },
             added,
         ))
@@ -77,7 +80,11 @@ impl Rom {
     #[staticmethod]
     fn from_json(text: &str, name: &str) -> PyResult<Rom> {
         let (rom, saved) = rom_file::parse(text, name).map_err(|e| error(e.0))?;
-        Ok(Rom { rom, saved })
+        Ok(Rom {
+            rom,
+            saved,
+            file: name.to_string(),
+        })
     }
 
     /// The text of `rom.json`, as `rockjoint fit` writes it.

@@ -90,3 +90,38 @@ def test_diagnose_on_a_hidden_effect_table_gives_the_cli_report(cli, tmp_path):
     from_frame = rockjoint.diagnose(pd.read_csv(path))
     assert from_frame["verdict"]["effect"] == "asperity_degradation"
     assert from_frame["candidates"] == cli_report["candidates"]
+
+
+def test_compare_gives_the_cli_report_and_the_ledger_the_cli_line(cli, table2_path, tmp_path):
+    table = tmp_path / "lab.csv"
+    table.write_bytes(table2_path.read_bytes())
+    cli_report = json.loads(cli("compare", "--measurements", table, "--json").stdout)
+    py_report = rockjoint.compare(str(table))
+    assert py_report == cli_report
+    # Both appended to the default ledger beside the table, in one format.
+    lines = rockjoint.ledger(tmp_path / "rockjoint-ledger.csv")
+    assert len(lines) == 2
+    assert lines["rmse_mpa"].tolist() == [cli_report["rmse_mpa"]] * 2
+    assert lines["model"].tolist() == ["calibrated"] * 2
+    assert cli("ledger", "--ledger", tmp_path / "rockjoint-ledger.csv").returncode == 0
+
+
+def test_the_workflow_adds_the_missing_effect_and_the_error_falls(tmp_path):
+    path = hidden_degradation_table(tmp_path / "hidden.csv")
+    book = tmp_path / "ledger.csv"
+    before = rockjoint.compare(str(path), ledger=book)
+    verdict = rockjoint.diagnose(str(path))["verdict"]
+    after = rockjoint.compare(str(path), effects=[verdict["effect"]], ledger=book)
+    assert after["rmse_mpa"] < 0.5 * before["rmse_mpa"]
+    lines = rockjoint.ledger(book)
+    assert lines["effects"].tolist() == ["baseline", "asperity_degradation"]
+    assert lines["rmse_mpa"].is_monotonic_decreasing
+    # A ROM as fitted from elsewhere, and refitted with an effect added.
+    rom = rockjoint.Rom.fit(rockjoint.table2(), effects="shear_through")
+    as_fitted = rockjoint.compare(pd.read_csv(path), rom=rom)
+    refit = rockjoint.compare(pd.read_csv(path), rom=rom, effects="asperity_degradation",
+                              calibrate=True)
+    assert as_fitted["model_source"] == "rom:<python>"
+    assert refit["rmse_mpa"] < as_fitted["rmse_mpa"]
+    with pytest.raises(rockjoint.RockjointError, match="pass calibrate=True"):
+        rockjoint.compare(pd.read_csv(path), rom=rom, effects="asperity_degradation")

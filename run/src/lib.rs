@@ -7,7 +7,7 @@
 //! `tests/tests/layering.rs`):
 //! - [`error`]: [`RunError`] and its families ([`InputError`], [`TestFailure`],
 //!   [`CheckpointError`]), the core's [`rockjoint_core::error::Error`] kept as it is;
-//! - [`files`]: atomic writes;
+//! - [`files`]: atomic writes; [`ledger`]: one line per comparison of a model with a table;
 //! - [`store`], [`exec`]: heap storage and the rayon executor for the core's world;
 //! - [`config`]: TOML configurations into [`rockjoint_core::params::RunParams`];
 //!   [`options`]: a user's options (angle, stress, resolution, ...) checked over them;
@@ -19,6 +19,7 @@
 //! - [`series`]: cyclic series on one specimen, grown as one chain of cycles;
 //! - [`measurements`], [`rom_file`]: strength tables and saved reduced-order models;
 //! - [`rom_model`], [`dem_model`]: the ROM and the DEM as models of a strength table;
+//!   [`model_choice`]: which ROM a comparison scores; [`comparison`]: where it fails;
 //!   [`diagnosis`]: which effect a model is missing; [`rom_fit`]: a ROM fitted to a table
 //!   (forward selection over the diagnosis);
 //! - [`compression_test`]: the intact block's UCS and modulus;
@@ -26,6 +27,7 @@
 
 pub mod calibration;
 pub mod checkpoint;
+pub mod comparison;
 pub mod compression_test;
 pub mod config;
 pub mod dem_model;
@@ -33,7 +35,9 @@ pub mod diagnosis;
 pub mod error;
 pub mod exec;
 pub mod files;
+pub mod ledger;
 pub mod measurements;
+pub mod model_choice;
 pub mod options;
 pub mod packing_cache;
 pub mod results;

@@ -8,11 +8,12 @@
 //! sheared to 0.6 mm (past the peak at ~0.4 mm): about two minutes on two cores. Its own
 //! test binary, so it does not share the cores with other tests.
 
-use rockjoint_cli::compare::{dem_scored, report};
+use rockjoint_cli::compare::dem_scored;
 use rockjoint_cli::dem_model::DemArgs;
 use rockjoint_cli::diagnose::dem_report;
 use rockjoint_cli::model_choice::ModelArgs;
 use rockjoint_core::params::{Resolution, RunParams};
+use rockjoint_run::comparison::report;
 use rockjoint_run::dem_model::{predict, Quiet, Test};
 use rockjoint_run::measurements::Table;
 use std::path::{Path, PathBuf};

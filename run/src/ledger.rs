@@ -6,8 +6,8 @@
 //! rewriting the whole file through a temporary sibling and a rename: an interrupted
 //! compare never truncates the history.
 
-use crate::io::output::write_atomic;
-use crate::InputError;
+use crate::error::{InputError, RunError};
+use crate::files::write_atomic;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -61,17 +61,23 @@ pub fn read(path: &Path) -> Result<Vec<Entry>, InputError> {
 }
 
 /// Appends `entry`, keeping every earlier line.
-pub fn append(path: &Path, entry: &Entry) -> anyhow::Result<()> {
+pub fn append(path: &Path, entry: &Entry) -> Result<(), RunError> {
+    let file = path.display();
     let mut entries = read(path)?;
     entries.push(entry.clone());
     let mut w = csv::Writer::from_writer(Vec::new());
     for e in &entries {
-        w.serialize(e)?;
+        w.serialize(e)
+            .map_err(|e| InputError(format!("{file}: cannot write the ledger: {e}")))?;
     }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| InputError(format!("{file}: cannot write the ledger: {e}")))?;
+    let io = |e: std::io::Error| InputError(format!("{file}: cannot write the ledger: {e}"));
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).map_err(io)?;
     }
-    write_atomic(path, &w.into_inner()?)?;
+    write_atomic(path, &bytes).map_err(io)?;
     Ok(())
 }
 
