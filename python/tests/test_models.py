@@ -125,3 +125,19 @@ def test_the_workflow_adds_the_missing_effect_and_the_error_falls(tmp_path):
     assert refit["rmse_mpa"] < as_fitted["rmse_mpa"]
     with pytest.raises(rockjoint.RockjointError, match="pass calibrate=True"):
         rockjoint.compare(pd.read_csv(path), rom=rom, effects="asperity_degradation")
+
+
+def test_the_docs_workflow_example_runs_and_the_error_falls(tmp_path):
+    import subprocess
+    import sys
+
+    from conftest import REPO
+
+    p = subprocess.run([sys.executable, str(REPO / "docs" / "python_workflow.py"), str(tmp_path)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "diagnose: missing_effect: shear_through" in p.stdout
+    lines = rockjoint.ledger(tmp_path / "rockjoint-ledger.csv")
+    assert lines["effects"].tolist() == ["baseline", "shear_through"]
+    assert lines["rmse_mpa"].iloc[1] < lines["rmse_mpa"].iloc[0]
+    assert rockjoint.Rom.load(tmp_path / "rom.json").effects == ["shear_through"]
