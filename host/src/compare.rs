@@ -5,8 +5,9 @@
 //! conditions and any extra column), with a p-value. Plots in `--out DIR`: parity and
 //! residual against each covariate. Every compare appends a line to the ledger.
 //!
-//! One command over either kind of model (a ROM, the DEM): the scoring of each, the
-//! report they share (`Scored` -> `Report`), its text and its plots.
+//! One command over either kind of model (a ROM, the DEM): the report is the run
+//! library's (`rockjoint_run::comparison`, `Scored` -> `Report`); this module scores the
+//! DEM (a simulation per row, with a progress bar), prints the text and draws the plots.
 
 use crate::io::output::OutputDir;
 use crate::io::plot;

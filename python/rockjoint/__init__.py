@@ -138,10 +138,11 @@ def _progress(progress: Union[bool, ProgressCallback, None]) -> Optional[Progres
     raise TypeError("progress: expected True, False or a callable (stage, done, total)")
 
 
-def _common(
+def _options(
     angle_deg, normal_stress_mpa, resolution, seed, config, effects, max_disp_mm, threads,
-    cache, progress,
+    cache,
 ) -> dict:
+    """The specimen and test options as the compiled module takes them."""
     if isinstance(config, dict):
         config_file, config_json = None, json.dumps(config)
     elif config is None:
@@ -169,7 +170,6 @@ def _common(
         max_disp_mm=None if max_disp_mm is None else float(max_disp_mm),
         threads=None if threads is None else int(threads),
         cache_dir=cache_dir,
-        progress=_progress(progress),
     )
 
 
@@ -196,12 +196,9 @@ def shear(
     CLI's cache, a path: there, False: none). ``progress``: True for a bar on stderr, or a
     callable ``(stage, done, total)``. The GIL is released while it runs.
     """
-    return _result(
-        _native.shear(
-            **_common(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
-                      max_disp_mm, threads, cache, progress)
-        )
-    )
+    options = _options(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
+                       max_disp_mm, threads, cache)
+    return _result(_native.shear(options, _progress(progress)))
 
 
 def cyclic(
@@ -229,16 +226,19 @@ def cyclic(
     result's ``cycles`` is ``cycles.csv``; ``summary["cyclic"]`` the cyclic section. Other
     options as :func:`shear`.
     """
-    return _result(
-        _native.cyclic(
-            amplitude=float(amplitude),
-            cycles=int(cycles),
-            lower_bound=str(lower_bound),
-            reversal=None if reversal is None else str(reversal),
-            peak_mpa=None if peak_mpa is None else float(peak_mpa),
-            **_common(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
-                      max_disp_mm, threads, cache, progress),
-        )
+    options = _options(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
+                       max_disp_mm, threads, cache)
+    protocol = _protocol(amplitude, cycles, lower_bound, reversal, peak_mpa)
+    return _result(_native.cyclic(options, protocol, _progress(progress)))
+
+
+def _protocol(amplitude, cycles, lower_bound, reversal, peak_mpa) -> dict:
+    return dict(
+        amplitude=float(amplitude),
+        cycles=int(cycles),
+        lower_bound=str(lower_bound),
+        reversal=None if reversal is None else str(reversal),
+        peak_mpa=None if peak_mpa is None else float(peak_mpa),
     )
 
 
@@ -263,22 +263,17 @@ class Test:
     @classmethod
     def direct(cls, *, angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
                config=None, effects=None, max_disp_mm=None, threads=None, cache=True) -> "Test":
-        o = _common(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
-                    max_disp_mm, threads, cache, None)
-        del o["progress"]
-        return cls(_native.Test.direct(**o))
+        return cls(_native.Test.direct(_options(angle_deg, normal_stress_mpa, resolution, seed,
+                                                config, effects, max_disp_mm, threads, cache)))
 
     @classmethod
     def cyclic(cls, *, amplitude, cycles, lower_bound="zero", reversal=None, peak_mpa=None,
                angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
                config=None, effects=None, max_disp_mm=None, threads=None, cache=True) -> "Test":
-        o = _common(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
-                    max_disp_mm, threads, cache, None)
-        del o["progress"]
-        return cls(_native.Test.cyclic(
-            amplitude=float(amplitude), cycles=int(cycles), lower_bound=str(lower_bound),
-            reversal=None if reversal is None else str(reversal),
-            peak_mpa=None if peak_mpa is None else float(peak_mpa), **o))
+        options = _options(angle_deg, normal_stress_mpa, resolution, seed, config, effects,
+                           max_disp_mm, threads, cache)
+        protocol = _protocol(amplitude, cycles, lower_bound, reversal, peak_mpa)
+        return cls(_native.Test.cyclic(options, protocol))
 
     @classmethod
     def from_checkpoint(cls, data: bytes, threads: Optional[int] = None) -> "Test":

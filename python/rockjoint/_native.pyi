@@ -1,7 +1,7 @@
 """Type stubs of the compiled module (python/src). Use the package `rockjoint`, which turns
 these plain values (JSON text, CSV bytes, float64 bytes) into dicts, DataFrames and arrays."""
 
-from typing import Callable, Optional, Sequence
+from typing import Callable, Optional
 
 __version__: str
 
@@ -13,39 +13,11 @@ _Outcome = tuple[str, bytes, Optional[bytes], bytes, Optional[str]]
 _Progress = Optional[Callable[[str, float, float], None]]
 
 def table2_csv() -> str: ...
-def shear(
-    *,
-    angle_deg: Optional[float] = ...,
-    normal_stress_mpa: Optional[float] = ...,
-    resolution: Optional[str] = ...,
-    seed: Optional[int] = ...,
-    config_file: Optional[str] = ...,
-    config_json: Optional[str] = ...,
-    effects: Optional[Sequence[str]] = ...,
-    max_disp_mm: Optional[float] = ...,
-    threads: Optional[int] = ...,
-    cache_dir: Optional[str] = ...,
-    progress: _Progress = ...,
-) -> _Outcome: ...
-def cyclic(
-    *,
-    amplitude: float,
-    cycles: int,
-    lower_bound: str = ...,
-    reversal: Optional[str] = ...,
-    peak_mpa: Optional[float] = ...,
-    angle_deg: Optional[float] = ...,
-    normal_stress_mpa: Optional[float] = ...,
-    resolution: Optional[str] = ...,
-    seed: Optional[int] = ...,
-    config_file: Optional[str] = ...,
-    config_json: Optional[str] = ...,
-    effects: Optional[Sequence[str]] = ...,
-    max_disp_mm: Optional[float] = ...,
-    threads: Optional[int] = ...,
-    cache_dir: Optional[str] = ...,
-    progress: _Progress = ...,
-) -> _Outcome: ...
+# options: angle_deg, normal_stress_mpa, resolution, seed, config_file, config_json,
+# effects, max_disp_mm, threads, cache_dir (each optional; another key is refused).
+# protocol: amplitude, cycles (required), lower_bound, reversal, peak_mpa.
+def shear(options: dict, progress: _Progress = ...) -> _Outcome: ...
+def cyclic(options: dict, protocol: dict, progress: _Progress = ...) -> _Outcome: ...
 def compare(
     table_csv: bytes,
     name: str,
@@ -76,38 +48,9 @@ class Rom:
 
 class Test:
     @staticmethod
-    def direct(
-        *,
-        angle_deg: Optional[float] = ...,
-        normal_stress_mpa: Optional[float] = ...,
-        resolution: Optional[str] = ...,
-        seed: Optional[int] = ...,
-        config_file: Optional[str] = ...,
-        config_json: Optional[str] = ...,
-        effects: Optional[Sequence[str]] = ...,
-        max_disp_mm: Optional[float] = ...,
-        threads: Optional[int] = ...,
-        cache_dir: Optional[str] = ...,
-    ) -> "Test": ...
+    def direct(options: dict) -> "Test": ...
     @staticmethod
-    def cyclic(
-        *,
-        amplitude: float,
-        cycles: int,
-        lower_bound: str = ...,
-        reversal: Optional[str] = ...,
-        peak_mpa: Optional[float] = ...,
-        angle_deg: Optional[float] = ...,
-        normal_stress_mpa: Optional[float] = ...,
-        resolution: Optional[str] = ...,
-        seed: Optional[int] = ...,
-        config_file: Optional[str] = ...,
-        config_json: Optional[str] = ...,
-        effects: Optional[Sequence[str]] = ...,
-        max_disp_mm: Optional[float] = ...,
-        threads: Optional[int] = ...,
-        cache_dir: Optional[str] = ...,
-    ) -> "Test": ...
+    def cyclic(options: dict, protocol: dict) -> "Test": ...
     @staticmethod
     def from_checkpoint(data: bytes, threads: Optional[int] = ...) -> "Test": ...
     @property

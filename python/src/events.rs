@@ -101,35 +101,8 @@ impl Test {
 impl Test {
     /// A direct shear test on a new specimen (options as `rockjoint.shear`).
     #[staticmethod]
-    #[pyo3(signature = (*, angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
-        config_file=None, config_json=None, effects=None, max_disp_mm=None, threads=None,
-        cache_dir=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn direct(
-        py: Python<'_>,
-        angle_deg: Option<f64>,
-        normal_stress_mpa: Option<f64>,
-        resolution: Option<String>,
-        seed: Option<u64>,
-        config_file: Option<String>,
-        config_json: Option<String>,
-        effects: Option<Vec<String>>,
-        max_disp_mm: Option<f64>,
-        threads: Option<usize>,
-        cache_dir: Option<String>,
-    ) -> PyResult<Test> {
-        let o = shear::options(
-            angle_deg,
-            normal_stress_mpa,
-            resolution,
-            seed,
-            config_file,
-            config_json,
-            effects,
-            max_disp_mm,
-            threads,
-            cache_dir,
-        );
+    fn direct(py: Python<'_>, options: &Bound<'_, PyDict>) -> PyResult<Test> {
+        let o = Options::from_dict(options)?;
         py.detach(|| {
             let (p, resolution, cache) = o.resolve()?;
             let exec = shear::executor(&o)?;
@@ -140,51 +113,16 @@ impl Test {
         })
     }
 
-    /// A cyclic shear test on a new specimen (options as `rockjoint.cyclic`; without
-    /// `peak_mpa` a direct run of the same specimen measures the peak first).
+    /// A cyclic shear test on a new specimen (options and protocol as `rockjoint.cyclic`;
+    /// without `peak_mpa` a direct run of the same specimen measures the peak first).
     #[staticmethod]
-    #[pyo3(signature = (*, amplitude, cycles, lower_bound="zero".to_string(), reversal=None,
-        peak_mpa=None, angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
-        config_file=None, config_json=None, effects=None, max_disp_mm=None, threads=None,
-        cache_dir=None))]
-    #[allow(clippy::too_many_arguments)]
     fn cyclic(
         py: Python<'_>,
-        amplitude: f64,
-        cycles: i64,
-        lower_bound: String,
-        reversal: Option<String>,
-        peak_mpa: Option<f64>,
-        angle_deg: Option<f64>,
-        normal_stress_mpa: Option<f64>,
-        resolution: Option<String>,
-        seed: Option<u64>,
-        config_file: Option<String>,
-        config_json: Option<String>,
-        effects: Option<Vec<String>>,
-        max_disp_mm: Option<f64>,
-        threads: Option<usize>,
-        cache_dir: Option<String>,
+        options: &Bound<'_, PyDict>,
+        protocol: &Bound<'_, PyDict>,
     ) -> PyResult<Test> {
-        let o: Options = shear::options(
-            angle_deg,
-            normal_stress_mpa,
-            resolution,
-            seed,
-            config_file,
-            config_json,
-            effects,
-            max_disp_mm,
-            threads,
-            cache_dir,
-        );
-        let c = Cyclic {
-            amplitude,
-            cycles,
-            lower_bound,
-            reversal,
-            peak_mpa,
-        };
+        let o = Options::from_dict(options)?;
+        let c = Cyclic::from_dict(protocol)?;
         py.detach(|| {
             let (mut p, resolution, cache) = o.resolve()?;
             c.apply_reversal(&mut p)?;

@@ -5,7 +5,7 @@
 
 use crate::error;
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::{PyBytes, PyDict};
 use rockjoint_core::params::{Reversal, RunParams};
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
 use rockjoint_run::exec::Rayon;
@@ -369,67 +369,98 @@ pub(crate) fn cyclic_files(
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn options(
-    angle_deg: Option<f64>,
-    normal_stress_mpa: Option<f64>,
-    resolution: Option<String>,
-    seed: Option<u64>,
-    config_file: Option<String>,
-    config_json: Option<String>,
-    effects: Option<Vec<String>>,
-    max_disp_mm: Option<f64>,
-    threads: Option<usize>,
-    cache_dir: Option<String>,
-) -> Options {
-    Options {
-        specimen: SpecimenOptions {
-            angle_deg,
-            normal_stress_mpa,
-            resolution,
-            seed,
-            config: config_file.map(Into::into),
-            effects,
-            max_disp_mm,
-            threads,
-        },
-        config_json,
-        cache_dir,
+/// Reads one option of a dict; `None` when absent or None.
+fn get<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+) -> PyResult<Option<T>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => v
+            .extract::<T>()
+            .map(Some)
+            .map_err(|e| error(format!("{key}: {}", Into::<PyErr>::into(e)))),
+        _ => Ok(None),
     }
 }
 
-/// Runs a direct shear test; returns (summary JSON, curve CSV, None, cracks CSV, failure).
+/// Refuses a key of `d` outside `known` (a typo never falls back to a default).
+fn refuse_unknown(d: &Bound<'_, PyDict>, known: &[&str]) -> PyResult<()> {
+    for key in d.keys() {
+        let key: String = key.extract()?;
+        if !known.contains(&key.as_str()) {
+            return Err(error(format!(
+                "unknown option `{key}` (known: {})",
+                known.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+const SPECIMEN_KEYS: [&str; 10] = [
+    "angle_deg",
+    "normal_stress_mpa",
+    "resolution",
+    "seed",
+    "config_file",
+    "config_json",
+    "effects",
+    "max_disp_mm",
+    "threads",
+    "cache_dir",
+];
+
+impl Options {
+    /// The options of a dict with the [`SPECIMEN_KEYS`].
+    pub(crate) fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Options> {
+        refuse_unknown(d, &SPECIMEN_KEYS)?;
+        Ok(Options {
+            specimen: SpecimenOptions {
+                angle_deg: get(d, "angle_deg")?,
+                normal_stress_mpa: get(d, "normal_stress_mpa")?,
+                resolution: get(d, "resolution")?,
+                seed: get(d, "seed")?,
+                config: get::<String>(d, "config_file")?.map(Into::into),
+                effects: get(d, "effects")?,
+                max_disp_mm: get(d, "max_disp_mm")?,
+                threads: get(d, "threads")?,
+            },
+            config_json: get(d, "config_json")?,
+            cache_dir: get(d, "cache_dir")?,
+        })
+    }
+}
+
+impl Cyclic {
+    /// The cyclic protocol of a dict: `amplitude` and `cycles` (required), `lower_bound`,
+    /// `reversal`, `peak_mpa`.
+    pub(crate) fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Cyclic> {
+        refuse_unknown(
+            d,
+            &["amplitude", "cycles", "lower_bound", "reversal", "peak_mpa"],
+        )?;
+        Ok(Cyclic {
+            amplitude: get(d, "amplitude")?
+                .ok_or_else(|| error("amplitude: required (a fraction in (0, 1))"))?,
+            cycles: get(d, "cycles")?
+                .ok_or_else(|| error("cycles: required (a whole number >= 0)"))?,
+            lower_bound: get(d, "lower_bound")?.unwrap_or_else(|| "zero".into()),
+            reversal: get(d, "reversal")?,
+            peak_mpa: get(d, "peak_mpa")?,
+        })
+    }
+}
+
+/// Runs a direct shear test with the options of `options` (keys: [`SPECIMEN_KEYS`]);
+/// returns (summary JSON, curve CSV, None, cracks CSV, failure).
 #[pyfunction]
-#[pyo3(signature = (*, angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
-    config_file=None, config_json=None, effects=None, max_disp_mm=None, threads=None,
-    cache_dir=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (options, progress=None))]
 pub fn shear(
     py: Python<'_>,
-    angle_deg: Option<f64>,
-    normal_stress_mpa: Option<f64>,
-    resolution: Option<String>,
-    seed: Option<u64>,
-    config_file: Option<String>,
-    config_json: Option<String>,
-    effects: Option<Vec<String>>,
-    max_disp_mm: Option<f64>,
-    threads: Option<usize>,
-    cache_dir: Option<String>,
+    options: &Bound<'_, PyDict>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Outcome> {
-    let o = options(
-        angle_deg,
-        normal_stress_mpa,
-        resolution,
-        seed,
-        config_file,
-        config_json,
-        effects,
-        max_disp_mm,
-        threads,
-        cache_dir,
-    );
+    let o = Options::from_dict(options)?;
     let files = py.detach(|| {
         let progress = Progress::new(progress);
         let files = run_shear(&o, &progress);
@@ -439,52 +470,18 @@ pub fn shear(
     Ok(files.into_py(py))
 }
 
-/// Runs a cyclic shear test; returns (summary JSON, curve CSV, cycles CSV, cracks CSV,
-/// failure).
+/// Runs a cyclic shear test (`protocol`: amplitude, cycles, lower_bound, reversal,
+/// peak_mpa); returns (summary JSON, curve CSV, cycles CSV, cracks CSV, failure).
 #[pyfunction]
-#[pyo3(signature = (*, amplitude, cycles, lower_bound="zero".to_string(), reversal=None,
-    peak_mpa=None, angle_deg=None, normal_stress_mpa=None, resolution=None, seed=None,
-    config_file=None, config_json=None, effects=None, max_disp_mm=None, threads=None,
-    cache_dir=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (options, protocol, progress=None))]
 pub fn cyclic(
     py: Python<'_>,
-    amplitude: f64,
-    cycles: i64,
-    lower_bound: String,
-    reversal: Option<String>,
-    peak_mpa: Option<f64>,
-    angle_deg: Option<f64>,
-    normal_stress_mpa: Option<f64>,
-    resolution: Option<String>,
-    seed: Option<u64>,
-    config_file: Option<String>,
-    config_json: Option<String>,
-    effects: Option<Vec<String>>,
-    max_disp_mm: Option<f64>,
-    threads: Option<usize>,
-    cache_dir: Option<String>,
+    options: &Bound<'_, PyDict>,
+    protocol: &Bound<'_, PyDict>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Outcome> {
-    let o = options(
-        angle_deg,
-        normal_stress_mpa,
-        resolution,
-        seed,
-        config_file,
-        config_json,
-        effects,
-        max_disp_mm,
-        threads,
-        cache_dir,
-    );
-    let c = Cyclic {
-        amplitude,
-        cycles,
-        lower_bound,
-        reversal,
-        peak_mpa,
-    };
+    let o = Options::from_dict(options)?;
+    let c = Cyclic::from_dict(protocol)?;
     let files = py.detach(|| {
         let progress = Progress::new(progress);
         let files = run_cyclic_test(&o, &c, &progress);
