@@ -14,7 +14,7 @@ use crate::io::plot;
 use crate::model_choice::ModelArgs;
 use clap::Args;
 use rockjoint_run::comparison::{report, rom_scored, DemOut, ModelOut, Report, Scored};
-use rockjoint_run::ledger::{self, Entry};
+use rockjoint_run::ledger;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -263,20 +263,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| ledger::default_path(&args.model.measurements));
     r.ledger = ledger_path.display().to_string();
-    ledger::append(
-        &ledger_path,
-        &Entry {
-            time_utc: ledger::now_utc(),
-            data_file: r.data_file.clone(),
-            data_hash: r.data_hash.clone(),
-            model: r.model_source.clone(),
-            effects,
-            params,
-            rows: r.rows,
-            rmse_mpa: r.rmse_mpa,
-            mape_pct: r.mape_pct,
-        },
-    )?;
+    ledger::append(&ledger_path, &r.ledger_entry(effects, params))?;
     let json = serde_json::to_string_pretty(&r)?;
     if let Some(out) = &out {
         out.write("compare.json", json.as_bytes())?;

@@ -7,7 +7,7 @@ use crate::rom::Rom;
 use pyo3::prelude::*;
 use rockjoint_run::comparison::{report, rom_scored};
 use rockjoint_run::diagnosis::report_full;
-use rockjoint_run::ledger::{self, Entry};
+use rockjoint_run::ledger;
 use rockjoint_run::measurements::Table;
 use rockjoint_run::model_choice;
 use rockjoint_run::rom_file::spec_from_names;
@@ -54,17 +54,7 @@ pub fn compare(
     let mut r = report(scored, &table);
     if let Some(path) = ledger_path {
         r.ledger = path.clone();
-        let entry = Entry {
-            time_utc: ledger::now_utc(),
-            data_file: r.data_file.clone(),
-            data_hash: r.data_hash.clone(),
-            model: r.model_source.clone(),
-            effects,
-            params,
-            rows: r.rows,
-            rmse_mpa: r.rmse_mpa,
-            mape_pct: r.mape_pct,
-        };
+        let entry = r.ledger_entry(effects, params);
         ledger::append(Path::new(&path), &entry).map_err(|e| error(format!("{e:#}")))?;
     }
     serde_json::to_string(&r).map_err(|e| error(format!("report: {e}")))

@@ -6,6 +6,7 @@
 //! A model is first [`Scored`] (its predictions on every row: [`rom_scored`] for a ROM, the
 //! CLI's for the DEM, which runs a simulation per row), then [`report`]ed.
 
+use crate::ledger::{self, Entry};
 use crate::measurements::Table;
 use crate::model_choice::Chosen;
 use crate::rom_file::SavedRom;
@@ -177,6 +178,24 @@ pub fn report(scored: Scored, table: &Table) -> Report {
         tests,
         ledger: String::new(),
         plots: Vec::new(),
+    }
+}
+
+impl Report {
+    /// The ledger's line for this comparison, now; `effects` and `params` are the scored
+    /// model's ([`Scored`]).
+    pub fn ledger_entry(&self, effects: String, params: String) -> Entry {
+        Entry {
+            time_utc: ledger::now_utc(),
+            data_file: self.data_file.clone(),
+            data_hash: self.data_hash.clone(),
+            model: self.model_source.clone(),
+            effects,
+            params,
+            rows: self.rows,
+            rmse_mpa: self.rmse_mpa,
+            mape_pct: self.mape_pct,
+        }
     }
 }
 
