@@ -60,11 +60,12 @@ if ! pgrep -x munged >/dev/null; then
 fi
 munge -n | unmunge >/dev/null || { say "FAILED: munge does not authenticate"; exit 1; }
 
-# One node with this machine's CPUs and memory, as slurmd reads them.
+# One node with this machine's CPUs and memory, as slurmd reads them, on the loopback (the
+# host name need not resolve).
 node=$(slurmd -C | head -1 | sed 's/ UpTime=.*//')
 cat > "$work/etc/slurm.conf" <<CONF
 ClusterName=rockjoint-test
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=$(id -un)
 SlurmdUser=root
 AuthType=auth/munge
@@ -83,7 +84,7 @@ SlurmctldPidFile=$work/slurmctld.pid
 SlurmdPidFile=$work/slurmd.pid
 SlurmctldLogFile=$work/logs/slurmctld.log
 SlurmdLogFile=$work/logs/slurmd.log
-$node State=UNKNOWN
+$node NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$work/etc/slurm.conf
