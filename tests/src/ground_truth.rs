@@ -67,6 +67,8 @@ pub struct Setup {
     pub hidden: Hidden,
     /// A mechanism the model is told about, in the generator's form.
     pub known: Hidden,
+    /// A second hidden mechanism (two effects missing at once).
+    pub also: Hidden,
     pub residual: ResidualLaw,
     pub column: HiddenColumn,
     /// Multiplicative noise (standard deviation).
@@ -80,6 +82,7 @@ impl Setup {
         Setup {
             hidden,
             known: Hidden::None,
+            also: Hidden::None,
             residual: ResidualLaw::None,
             column: HiddenColumn::None,
             noise: NOISE,
@@ -206,7 +209,12 @@ pub fn table_of(setup: &Setup, seed: u64) -> Vec<Row> {
             };
             let moisture = rng.uniform();
             let (mut t, mut res) =
-                strengths(&[setup.hidden, setup.known], &c, moisture, setup.residual);
+                strengths(
+                    &[setup.hidden, setup.also, setup.known],
+                    &c,
+                    moisture,
+                    setup.residual,
+                );
             let column = match setup.column {
                 HiddenColumn::None => f64::NAN,
                 HiddenColumn::Saturated(f) => {

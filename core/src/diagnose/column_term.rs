@@ -142,6 +142,54 @@ impl RowFactor for ColumnTerm<'_> {
     }
 }
 
+/// Several column terms on one strength at once, their factors multiplied, their
+/// parameters laid out one term after another: the column part of the noise floor's
+/// over-flexible reference fit ([`super::noise`]). Every term acts on `quantity`.
+#[derive(Clone, Copy, Debug)]
+pub struct ColumnTerms<'a> {
+    pub terms: &'a [ColumnTerm<'a>],
+    pub quantity: Quantity,
+}
+
+impl ColumnTerms<'_> {
+    /// The term holding parameter `k`, and `k`'s place within it.
+    fn locate(&self, mut k: usize) -> Option<(&ColumnTerm<'_>, usize)> {
+        for t in self.terms {
+            let n = t.param_count();
+            if k < n {
+                return Some((t, k));
+            }
+            k -= n;
+        }
+        None
+    }
+}
+
+impl RowFactor for ColumnTerms<'_> {
+    fn quantity(&self) -> Quantity {
+        self.quantity
+    }
+    fn param_count(&self) -> usize {
+        self.terms.iter().map(|t| t.param_count()).sum()
+    }
+    fn bounds(&self, k: usize) -> (f64, f64) {
+        self.locate(k).map_or((0.0, 0.0), |(t, j)| t.bounds(j))
+    }
+    fn default(&self, k: usize) -> f64 {
+        self.locate(k).map_or(0.0, |(t, j)| t.default(j))
+    }
+    fn factor(&self, p: &[f64], row: usize) -> f64 {
+        let mut at = 0;
+        let mut f = 1.0;
+        for t in self.terms {
+            let n = t.param_count();
+            f *= t.factor(p.get(at..at + n).unwrap_or(&[]), row);
+            at += n;
+        }
+        f
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -210,6 +258,24 @@ mod tests {
         assert!((e.fit.params.values[2] + 0.1).abs() < 1e-6);
         assert_eq!(term.factor_at(&[-0.1], f64::NAN), 1.0);
         assert!(ColumnForm::log_linear(&[0.0, 1.0]).is_none());
+
+        // Both terms at once: the factors multiply, each with its own parameters.
+        let level = ColumnTerm {
+            values: &codes,
+            form: ColumnForm::Levels { count: 2 },
+            quantity: Quantity::Peak,
+        };
+        let both = [level, term];
+        let terms = ColumnTerms {
+            terms: &both,
+            quantity: Quantity::Peak,
+        };
+        assert_eq!(terms.param_count(), 2);
+        assert_eq!((terms.default(0), terms.default(1)), (1.0, 0.0));
+        assert_eq!(terms.bounds(1), SLOPE_BOUNDS);
+        let row = (0..24).find(|&i| codes[i] == 1.0 && x[i] > 0.9).unwrap();
+        let expect = 0.85 * term.factor_at(&[-0.1], x[row]);
+        assert!((terms.factor(&[0.85, -0.1], row) - expect).abs() < 1e-15);
         assert!(ColumnForm::linear(&[2.0, 2.0, f64::NAN]).is_none());
     }
 }

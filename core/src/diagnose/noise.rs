@@ -3,24 +3,39 @@
 //!
 //! Scatter is relative (a coefficient of variation): laboratory strengths scatter in
 //! proportion to their size (Table 2 of the paper: 4-7 % at 1-5 MPa). Three sources, the
-//! first available wins:
+//! first available wins; none of them comes from a candidate being judged:
 //!
 //! 1. **given**: the user knows it (`--noise-pct`);
 //! 2. **replicates**: the pooled relative standard deviation of rows with the same
 //!    condition, `s^2 = sum_g sum_i (y_i / mean_g - 1)^2 / sum_g (n_g - 1)`, when the
 //!    replicates give at least [`MIN_REPLICATE_DOF`] degrees of freedom;
-//! 3. **residuals**: a robust scale (`1.4826 x` the median absolute deviation, Hampel 1974)
-//!    of the relative residuals of the best explanation the diagnosis found, corrected
-//!    for its fitted parameters by `sqrt(n / (n - p))`: the scatter the data show around
-//!    their best fit, not swayed by a few outlying tests.
+//! 3. **reference**: a deliberately over-flexible reference fit (the current model with
+//!    every catalogue effect and every column term the table allows at once, the same
+//!    whichever candidate is judged), `s^2 = R_ref / (n - p_ref)` over its relative
+//!    residuals, with `n - p_ref` degrees of freedom.
 //!
-//! The test ([`floor_test`]): with relative residuals `r_i = (y_i - f_i) / y_i` of the
-//! current model, `X = sum (r_i / s)^2` is chi-square with `n - p` degrees of freedom
-//! when the model is right and the scatter is `s`. The misfit is at the noise floor when
-//! `P(chi2 >= X) >= FLOOR_ALPHA`; then no candidate is named for that quantity, whatever
-//! small gain a flexible one finds.
+//! The tests ([`FloorTest`]), with relative residuals `r_i = (y_i - f_i) / y_i` of the
+//! current model (`R_0 = sum r_i^2`, `p_0` parameters):
+//!
+//! - against a given or replicate scatter `s`: `X = R_0 / s^2` is chi-square with
+//!   `n - p_0` degrees of freedom when the model is right;
+//! - against the reference: the extra-sum-of-squares (lack-of-fit) F test of nested models
+//!   (Bates & Watts 1988, section 2.5; Seber & Wild 1989, section 5.9)
+//!
+//! ```text
+//! F = ((R_0 - R_ref) / (p_ref - p_0)) / (R_ref / (n - p_ref))  ~  F(p_ref - p_0, n - p_ref)
+//! ```
+//!
+//!   whose null distribution is that of this `n`: the scale's own uncertainty on `n`
+//!   points is in the denominator's degrees of freedom, which a chi-square test with an
+//!   estimated scale ignores.
+//!
+//! The misfit is at the noise floor when the p-value is at least [`FLOOR_ALPHA`]; then no
+//! candidate is named as missing for that quantity (at most as weak evidence).
+//! [`FloorTest::p_value_with`] projects the test to more rows of the same kind, which is
+//! how many rows would settle a weak verdict.
 
-use super::stats::chi_square_upper_p;
+use super::stats::{chi_square_upper_p, f_upper_p};
 use crate::rom::{Observation, Quantity};
 
 /// Significance level of the noise-floor test.
@@ -29,15 +44,18 @@ pub const FLOOR_ALPHA: f64 = 0.01;
 /// Replicate degrees of freedom needed before replicates set the scatter.
 pub const MIN_REPLICATE_DOF: usize = 4;
 
-/// Normal-consistency constant of the median absolute deviation (`1 / Phi^-1(3/4)`).
-pub const MAD_TO_SD: f64 = 1.4826;
+/// Degrees of freedom the reference fit must leave for its scale (`n - p_ref`).
+pub const MIN_REFERENCE_DOF: usize = 4;
 
 /// Where the scatter came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Source {
     Given,
     Replicates,
-    Residuals,
+    /// The over-flexible reference fit.
+    Reference,
+    /// Too few rows for a reference fit with spare degrees of freedom: no floor.
+    Unavailable,
 }
 
 impl Source {
@@ -46,7 +64,8 @@ impl Source {
         match self {
             Source::Given => "given",
             Source::Replicates => "replicates",
-            Source::Residuals => "residuals",
+            Source::Reference => "reference",
+            Source::Unavailable => "unavailable",
         }
     }
 }
@@ -101,70 +120,142 @@ pub fn replicate_scatter(
     })
 }
 
-/// Robust relative scatter of residuals `r` (reordered in place) of a fit with
-/// `free_params` parameters: `1.4826 MAD sqrt(n / (n - p))`. `None` for fewer than three
-/// residuals.
-pub fn robust_scatter(r: &mut [f64], free_params: usize) -> Option<Scatter> {
-    let n = r.len();
-    if n < 3 {
-        return None;
-    }
-    let centre = median(r);
-    for v in r.iter_mut() {
-        *v = (*v - centre).abs();
-    }
-    let mad = median(r);
-    let dof = n.saturating_sub(free_params).max(1);
-    Some(Scatter {
-        relative_sd: MAD_TO_SD * mad * libm::sqrt(n as f64 / dof as f64),
-        dof,
-        source: Source::Residuals,
-    })
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_unstable_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+/// Which test a [`FloorTest`] is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FloorKind {
+    /// `R_0 / s^2` against chi-square with `dof` degrees of freedom (given or replicate
+    /// scatter).
+    ChiSquare,
+    /// The lack-of-fit F test against the reference fit, with `p_ref - p_0` and `n - p_ref`
+    /// degrees of freedom.
+    LackOfFit {
+        dof_numerator: usize,
+        dof_denominator: usize,
+    },
 }
 
 /// The noise-floor test of one quantity's misfit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FloorTest {
     pub scatter: Scatter,
+    pub kind: FloorKind,
+    /// Points tested (`n`).
+    pub points: usize,
     /// Root-mean-square relative residual of the model (fraction).
     pub relative_rmse: f64,
-    /// `sum (r_i / s)^2`.
-    pub chi_square: f64,
+    /// The chi-square or F statistic.
+    pub statistic: f64,
+    /// Degrees of freedom of the model's residuals, `n - p_0`.
     pub dof: usize,
-    /// `P(chi2 >= chi_square)`.
+    /// `P(statistic >= observed)` under the null; NaN when the floor is unavailable.
     pub p_value: f64,
     /// The misfit is consistent with the scatter (`p_value >= FLOOR_ALPHA`).
     pub at_floor: bool,
 }
 
-/// Tests relative residuals `r` of a model with `free_params` parameters against `scatter`.
+/// Sum of squares and count of the finite values of `r`.
+fn sum_squares(r: impl Iterator<Item = f64>) -> (f64, usize) {
+    r.filter(|v| v.is_finite())
+        .fold((0.0, 0), |(ss, n), v| (ss + v * v, n + 1))
+}
+
+/// Tests relative residuals `r` of a model with `free_params` parameters against a given
+/// or replicate `scatter` (chi-square).
 pub fn floor_test(r: impl Iterator<Item = f64>, free_params: usize, scatter: Scatter) -> FloorTest {
-    let (mut n, mut ss) = (0usize, 0.0);
-    for v in r.filter(|v| v.is_finite()) {
-        n += 1;
-        ss += v * v;
-    }
+    let (ss, n) = sum_squares(r);
     let s = scatter.relative_sd.max(f64::MIN_POSITIVE);
     let chi_square = ss / (s * s);
     let dof = n.saturating_sub(free_params).max(1);
     let p_value = chi_square_upper_p(chi_square, dof as f64);
     FloorTest {
         scatter,
+        kind: FloorKind::ChiSquare,
+        points: n,
         relative_rmse: libm::sqrt(ss / n.max(1) as f64),
-        chi_square,
+        statistic: chi_square,
         dof,
         p_value,
         at_floor: p_value >= FLOOR_ALPHA,
+    }
+}
+
+/// The lack-of-fit test of the model's relative residuals `r` (`free_params`
+/// parameters) against those of the reference fit, `reference` (`reference_params`
+/// parameters, the same points). Unavailable (never at the floor) when the reference has
+/// no more parameters than the model or leaves fewer than [`MIN_REFERENCE_DOF`].
+pub fn reference_test(
+    r: impl Iterator<Item = f64>,
+    free_params: usize,
+    reference: impl Iterator<Item = f64>,
+    reference_params: usize,
+) -> FloorTest {
+    let (ss0, n) = sum_squares(r);
+    let (ss_ref, _) = sum_squares(reference);
+    let dof = n.saturating_sub(free_params).max(1);
+    let extra = reference_params.saturating_sub(free_params);
+    let dof_ref = n.saturating_sub(reference_params);
+    let relative_rmse = libm::sqrt(ss0 / n.max(1) as f64);
+    if extra == 0 || dof_ref < MIN_REFERENCE_DOF {
+        return FloorTest {
+            scatter: Scatter {
+                relative_sd: f64::NAN,
+                dof: dof_ref,
+                source: Source::Unavailable,
+            },
+            kind: FloorKind::ChiSquare,
+            points: n,
+            relative_rmse,
+            statistic: f64::NAN,
+            dof,
+            p_value: f64::NAN,
+            at_floor: false,
+        };
+    }
+    let mean_ref = ss_ref.max(f64::MIN_POSITIVE) / dof_ref as f64;
+    // A reference fitted in MPa may sit a hair above the model in relative terms.
+    let statistic = ((ss0 - ss_ref).max(0.0) / extra as f64) / mean_ref;
+    let p_value = f_upper_p(statistic, extra as f64, dof_ref as f64);
+    FloorTest {
+        scatter: Scatter {
+            relative_sd: libm::sqrt(mean_ref),
+            dof: dof_ref,
+            source: Source::Reference,
+        },
+        kind: FloorKind::LackOfFit {
+            dof_numerator: extra,
+            dof_denominator: dof_ref,
+        },
+        points: n,
+        relative_rmse,
+        statistic,
+        dof,
+        p_value,
+        at_floor: p_value >= FLOOR_ALPHA,
+    }
+}
+
+impl FloorTest {
+    /// The p-value the same test would give on `points` rows of the same kind: the same
+    /// mean squares per point, the degrees of freedom of `points`.
+    pub fn p_value_with(&self, points: usize) -> f64 {
+        let params = self.points.saturating_sub(self.dof);
+        match self.kind {
+            _ if self.p_value.is_nan() => f64::NAN,
+            FloorKind::ChiSquare => {
+                let per_point = self.statistic / self.points.max(1) as f64;
+                let dof = points.saturating_sub(params).max(1);
+                chi_square_upper_p(per_point * points as f64, dof as f64)
+            }
+            FloorKind::LackOfFit {
+                dof_numerator,
+                dof_denominator,
+            } => {
+                let reference_params = self.points.saturating_sub(dof_denominator);
+                let dof_ref = points.saturating_sub(reference_params).max(1);
+                let f = self.statistic * dof_ref as f64 / dof_denominator.max(1) as f64;
+                f_upper_p(f, dof_numerator as f64, dof_ref as f64)
+            }
+        }
     }
 }
 
@@ -214,15 +305,7 @@ mod tests {
     }
 
     #[test]
-    fn the_robust_scale_ignores_an_outlier_and_the_test_flags_a_misfit() {
-        // -0.10..0.10 by 0.01 (MAD 0.05), the largest replaced by a wild value: the MAD
-        // stays at 0.05.
-        let mut r: [f64; 21] = core::array::from_fn(|i| 0.01 * (i as f64 - 10.0));
-        r[20] = 0.9;
-        let s = robust_scatter(&mut r.clone(), 0).unwrap();
-        assert!((s.relative_sd - MAD_TO_SD * 0.05).abs() < 1e-12, "{s:?}");
-        let p = robust_scatter(&mut r.clone(), 5).unwrap();
-        assert!((p.relative_sd / s.relative_sd - libm::sqrt(21.0 / 16.0)).abs() < 1e-12);
+    fn the_chi_square_test_flags_a_misfit_and_projects_to_more_rows() {
         let given = Scatter {
             relative_sd: 0.03,
             dof: 0,
@@ -230,11 +313,45 @@ mod tests {
         };
         let clean: [f64; 40] = core::array::from_fn(|i| if i % 2 == 0 { 0.03 } else { -0.03 });
         let t = floor_test(clean.iter().copied(), 2, given);
-        assert!(t.at_floor && (t.chi_square - 40.0).abs() < 1e-9, "{t:?}");
+        assert!(t.at_floor && (t.statistic - 40.0).abs() < 1e-9, "{t:?}");
         // Twice the scatter: chi-square 160 on 38 dof.
         let t = floor_test(clean.iter().map(|v| 2.0 * v), 2, given);
         assert!(!t.at_floor && t.p_value < 1e-10, "{t:?}");
+        // 1.2 times the scatter on 40 points is within it; on 400 it is not.
+        let t = floor_test(clean.iter().map(|v| 1.2 * v), 2, given);
+        assert!(t.at_floor, "{t:?}");
+        assert!((t.p_value_with(40) - t.p_value).abs() < 1e-12);
+        assert!(t.p_value_with(400) < FLOOR_ALPHA);
+        let mut r = clean;
         r[7] = f64::NAN;
-        assert_eq!(floor_test(r.iter().copied(), 0, given).dof, 20);
+        assert_eq!(floor_test(r.iter().copied(), 0, given).dof, 39);
+    }
+
+    #[test]
+    fn the_reference_test_is_the_nested_f_test() {
+        // 30 points, model misfit 0.078 rms, reference 0.05 rms with 14 parameters.
+        let model = [0.078; 30];
+        let reference: [f64; 30] = core::array::from_fn(|i| if i < 16 { 0.05 } else { 0.0 });
+        let t = reference_test(model.iter().copied(), 2, reference.iter().copied(), 14);
+        // F = ((30 * 0.078^2 - 16 * 0.05^2) / 12) / (16 * 0.05^2 / 16).
+        let f = ((30.0 * 0.078 * 0.078 - 16.0 * 0.0025) / 12.0) / 0.0025;
+        assert!((t.statistic - f).abs() < 1e-9, "{t:?}");
+        assert!((t.scatter.relative_sd - 0.05).abs() < 1e-12);
+        assert_eq!(
+            t.kind,
+            FloorKind::LackOfFit {
+                dof_numerator: 12,
+                dof_denominator: 16
+            }
+        );
+        // F(12, 16) upper 1 % point is 3.55 (tables): 4.7 stands above the floor.
+        assert!(!t.at_floor && t.p_value < 0.01 && t.p_value > 1e-4, "{t:?}");
+        // The same misfit as the reference: at the floor.
+        let t = reference_test(reference.iter().copied(), 2, reference.iter().copied(), 14);
+        assert!(t.at_floor && t.statistic == 0.0);
+        // No spare degrees of freedom: unavailable, never at the floor.
+        let t = reference_test(model.iter().copied(), 2, reference.iter().copied(), 28);
+        assert_eq!(t.scatter.source, Source::Unavailable);
+        assert!(!t.at_floor && t.p_value.is_nan());
     }
 }

@@ -1,4 +1,4 @@
-//! Student's t distribution through the regularised incomplete beta function (continued
+//! Student's t and F distributions through the regularised incomplete beta function (continued
 //! fraction of Press et al., Numerical Recipes, 3rd ed., section 6.4), and the chi-square
 //! distribution through the regularised incomplete gamma function (series and continued
 //! fraction, section 6.2), with `libm`.
@@ -71,6 +71,18 @@ pub fn t_two_sided_p(t: f64, dof: f64) -> f64 {
     incomplete_beta(dof / 2.0, 0.5, dof / (dof + t * t))
 }
 
+/// Upper tail of the F distribution with `d1` and `d2` degrees of freedom:
+/// `P(F >= f) = I_{d2/(d2 + d1 f)}(d2/2, d1/2)`.
+pub fn f_upper_p(f: f64, d1: f64, d2: f64) -> f64 {
+    if f.is_nan() || d1 <= 0.0 || d2 <= 0.0 || f <= 0.0 {
+        return 1.0;
+    }
+    if f == f64::INFINITY {
+        return 0.0;
+    }
+    incomplete_beta(d2 / 2.0, d1 / 2.0, d2 / (d2 + d1 * f))
+}
+
 /// Regularised incomplete beta `I_x(a, b)`, `a, b > 0`, `0 <= x <= 1`.
 pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
     if x <= 0.0 {
@@ -139,6 +151,25 @@ mod tests {
         assert!((t_two_sided_p(2.845, 20.0) - 0.01).abs() < 1e-4);
         assert_eq!(t_two_sided_p(0.0, 10.0), 1.0);
         assert!(t_two_sided_p(50.0, 58.0) < 1e-40);
+    }
+
+    #[test]
+    fn matches_tabulated_f_quantiles() {
+        // Upper 5 % and 1 % points of F (any statistics table).
+        for (d1, d2, f05, f01) in [
+            (1.0, 10.0, 4.965, 10.044),
+            (5.0, 20.0, 2.711, 4.103),
+            (12.0, 16.0, 2.425, 3.553),
+            (10.0, 40.0, 2.077, 2.801),
+        ] {
+            let p = f_upper_p(f05, d1, d2);
+            assert!((p - 0.05).abs() < 3e-4, "F({d1}, {d2}): p {p}");
+            let p = f_upper_p(f01, d1, d2);
+            assert!((p - 0.01).abs() < 1e-4, "F({d1}, {d2}): p {p}");
+        }
+        // F(1, d) is t^2.
+        assert!((f_upper_p(2.228 * 2.228, 1.0, 10.0) - t_two_sided_p(2.228, 10.0)).abs() < 1e-12);
+        assert_eq!(f_upper_p(0.0, 3.0, 10.0), 1.0);
     }
 
     #[test]

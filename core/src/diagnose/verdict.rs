@@ -39,6 +39,9 @@ pub enum VerdictKind {
     MissingEffect,
     NoMissingEffect,
     UnexplainedStructure,
+    /// A candidate points the way, but the table cannot settle it: the misfit is within
+    /// the noise floor, or the gain falls short of the margin.
+    WeakEvidence,
 }
 
 impl VerdictKind {
@@ -48,6 +51,7 @@ impl VerdictKind {
             VerdictKind::MissingEffect => "missing_effect",
             VerdictKind::NoMissingEffect => "no_missing_effect",
             VerdictKind::UnexplainedStructure => "unexplained_structure",
+            VerdictKind::WeakEvidence => "weak_evidence",
         }
     }
 }
@@ -70,8 +74,12 @@ pub enum Rule {
     Column,
     /// An effect passed.
     Effect,
+    /// Effects together passed, and beat the best single effect with its best companion.
+    Combination,
     /// The residuals still follow a column (Bonferroni trend test).
     Trend,
+    /// Nothing passed; the best candidate has some support, short of the margin.
+    SmallGain,
     /// Nothing passed.
     Nothing,
 }
@@ -83,16 +91,17 @@ impl Rule {
             Rule::NoiseFloor => "noise_floor",
             Rule::Column => "column_term",
             Rule::Effect => "effect",
+            Rule::Combination => "combination",
             Rule::Trend => "trend",
+            Rule::SmallGain => "small_gain",
             Rule::Nothing => "nothing_significant",
         }
     }
 }
 
-/// A candidate (effect or column term) as the rules see it: its index in the caller's
-/// list, its AICc against the current model and its cross-validated RMSE, both on the
-/// quantity judged. Only candidates that pass ([`passes`](super::criteria::passes)) are
-/// contenders.
+/// A candidate (effect, combination of effects or column term) as the rules see it: its
+/// index in the caller's list, its AICc against the current model and its cross-validated
+/// RMSE, both on the quantity judged.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contender {
     pub index: usize,
@@ -100,79 +109,128 @@ pub struct Contender {
     pub cv_rmse_mpa: f64,
 }
 
-/// The verdict on one quantity and the rule that gave it. `effect` and `column` index the
-/// caller's lists of effects and column terms, `covariate` its trends.
+/// An explanation made of effects: one ([`Pick::Effect`], index into the caller's
+/// effects) or several together ([`Pick::Combination`], index into its combinations).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pick {
+    Effect(usize),
+    Combination(usize),
+}
+
+/// The verdict on one quantity and the rule that gave it. `effect` and `combination`
+/// index the caller's lists of effects and combinations, `column` its column terms,
+/// `covariate` its trends. A weak-evidence verdict names what it points to the same way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct QuantityVerdict {
     pub kind: VerdictKind,
     pub rule: Rule,
     pub effect: Option<usize>,
+    pub combination: Option<usize>,
     pub column: Option<usize>,
     pub covariate: Option<usize>,
 }
 
-/// True when `column` beats `effect` by the verdict's margin.
-pub fn column_beats(column: &Contender, effect: &Contender) -> bool {
-    column.delta_ic < effect.delta_ic - SIGNIFICANT_DELTA_IC
-        && column.cv_rmse_mpa < effect.cv_rmse_mpa
+/// What the rules weigh on one quantity. Every contender passes
+/// ([`passes`](super::criteria::passes)) but `weak`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Weighed<'a> {
+    /// The misfit is consistent with the noise floor ([`super::noise`]).
+    pub at_floor: bool,
+    /// The best passing single effect.
+    pub effect: Option<Contender>,
+    /// The best passing combination that holds `effect`: that effect with its best
+    /// companion, the path of a user who adds one effect at a time.
+    pub greedy: Option<Contender>,
+    /// The best passing combination that does not hold `effect`.
+    pub combination: Option<Contender>,
+    /// The best passing column term.
+    pub column: Option<Contender>,
+    /// The best explanation that does not pass but has some support
+    /// ([`super::criteria::supported`]).
+    pub weak: Option<Pick>,
+    /// The trends of the model's residuals.
+    pub trends: &'a [Trend],
 }
 
-/// The rules of this module's docs on one quantity: `at_floor` from the noise-floor
-/// test, the best passing effect and column term, the trends of the model's residuals.
-pub fn decide(
-    at_floor: bool,
-    effect: Option<Contender>,
-    column: Option<Contender>,
-    trends: &[Trend],
-) -> QuantityVerdict {
-    let v = |kind, rule, effect, column, covariate| QuantityVerdict {
+/// True when `column` beats `effect` by the verdict's margin.
+pub fn column_beats(column: &Contender, effect: &Contender) -> bool {
+    beats(column, effect)
+}
+
+/// True when `a` beats `b` by the verdict's margin: AICc lower by more than
+/// [`SIGNIFICANT_DELTA_IC`], and a lower cross-validated error.
+pub fn beats(a: &Contender, b: &Contender) -> bool {
+    a.delta_ic < b.delta_ic - SIGNIFICANT_DELTA_IC && a.cv_rmse_mpa < b.cv_rmse_mpa
+}
+
+/// The rules of this module's docs on one quantity.
+pub fn decide(w: &Weighed) -> QuantityVerdict {
+    let v = |kind, rule| QuantityVerdict {
         kind,
         rule,
-        effect,
-        column,
-        covariate,
+        effect: None,
+        combination: None,
+        column: None,
+        covariate: None,
     };
-    if at_floor {
-        return v(
-            VerdictKind::NoMissingEffect,
-            Rule::NoiseFloor,
-            None,
-            None,
-            None,
-        );
-    }
-    match (effect, column) {
-        (e, Some(c)) if e.is_none_or(|e| column_beats(&c, &e)) => v(
-            VerdictKind::UnexplainedStructure,
-            Rule::Column,
-            None,
-            Some(c.index),
-            None,
-        ),
-        (Some(e), _) => v(
-            VerdictKind::MissingEffect,
-            Rule::Effect,
-            Some(e.index),
-            None,
-            None,
-        ),
-        (None, _) => match strongest_trend(trends) {
-            Some(i) => v(
-                VerdictKind::UnexplainedStructure,
-                Rule::Trend,
-                None,
-                None,
-                Some(i),
-            ),
-            None => v(
-                VerdictKind::NoMissingEffect,
-                Rule::Nothing,
-                None,
-                None,
-                None,
-            ),
+    // The explanation made of effects: a combination only when it beats the greedy path.
+    let explanation = match (w.effect, w.combination) {
+        (e, Some(c)) if e.is_none_or(|e| beats(&c, &w.greedy.unwrap_or(e))) => {
+            Some((Pick::Combination(c.index), c))
+        }
+        (Some(e), _) => Some((Pick::Effect(e.index), e)),
+        _ => None,
+    };
+    let mut out = match (explanation, w.column) {
+        (e, Some(c)) if e.is_none_or(|(_, e)| column_beats(&c, &e)) => QuantityVerdict {
+            column: Some(c.index),
+            ..v(VerdictKind::UnexplainedStructure, Rule::Column)
         },
+        (Some((Pick::Effect(i), _)), _) => QuantityVerdict {
+            effect: Some(i),
+            ..v(VerdictKind::MissingEffect, Rule::Effect)
+        },
+        (Some((Pick::Combination(i), _)), _) => QuantityVerdict {
+            combination: Some(i),
+            ..v(VerdictKind::MissingEffect, Rule::Combination)
+        },
+        (None, _) => match strongest_trend(w.trends) {
+            Some(i) => QuantityVerdict {
+                covariate: Some(i),
+                ..v(VerdictKind::UnexplainedStructure, Rule::Trend)
+            },
+            None => v(VerdictKind::NoMissingEffect, Rule::Nothing),
+        },
+    };
+    if w.at_floor {
+        // What passed is only pointed to; a trend at the floor is no finding.
+        return match out.rule {
+            Rule::Effect | Rule::Combination | Rule::Column => QuantityVerdict {
+                kind: VerdictKind::WeakEvidence,
+                rule: Rule::NoiseFloor,
+                ..out
+            },
+            _ => v(VerdictKind::NoMissingEffect, Rule::NoiseFloor),
+        };
     }
+    if out.rule == Rule::Nothing {
+        match w.weak {
+            Some(Pick::Effect(i)) => {
+                out = QuantityVerdict {
+                    effect: Some(i),
+                    ..v(VerdictKind::WeakEvidence, Rule::SmallGain)
+                }
+            }
+            Some(Pick::Combination(i)) => {
+                out = QuantityVerdict {
+                    combination: Some(i),
+                    ..v(VerdictKind::WeakEvidence, Rule::SmallGain)
+                }
+            }
+            None => {}
+        }
+    }
+    out
 }
 
 /// Rule 2: the covariate whose trend is significant after the Bonferroni correction, the
@@ -237,29 +295,80 @@ mod tests {
             p_value: 1e-6,
             ..flat[0]
         }];
-        // The floor overrides everything.
-        let v = decide(true, c(1, -50.0, 0.1), c(2, -80.0, 0.05), &steep);
+        fn w<'a>(
+            effect: Option<Contender>,
+            column: Option<Contender>,
+            trends: &'a [Trend],
+        ) -> Weighed<'a> {
+            Weighed {
+                effect,
+                column,
+                trends,
+                ..Weighed::default()
+            }
+        }
+        let (steep, flat) = (&steep[..], &flat[..]);
+        // The floor turns what passed into weak evidence, and anything else into nothing.
+        let v = decide(&Weighed {
+            at_floor: true,
+            ..w(c(1, -50.0, 0.1), c(2, -80.0, 0.05), steep)
+        });
+        assert_eq!(
+            (v.kind, v.rule, v.column),
+            (VerdictKind::WeakEvidence, Rule::NoiseFloor, Some(2))
+        );
+        let v = decide(&Weighed {
+            at_floor: true,
+            ..w(None, None, steep)
+        });
         assert_eq!(
             (v.kind, v.rule),
             (VerdictKind::NoMissingEffect, Rule::NoiseFloor)
         );
         // A column must beat the effect by the margin and in cross-validation.
-        let v = decide(false, c(1, -30.0, 0.1), c(2, -80.0, 0.05), &flat);
+        let v = decide(&w(c(1, -30.0, 0.1), c(2, -80.0, 0.05), flat));
         assert_eq!(
             (v.kind, v.column),
             (VerdictKind::UnexplainedStructure, Some(2))
         );
-        let v = decide(false, c(1, -30.0, 0.1), c(2, -35.0, 0.05), &flat);
+        let v = decide(&w(c(1, -30.0, 0.1), c(2, -35.0, 0.05), flat));
         assert_eq!((v.kind, v.effect), (VerdictKind::MissingEffect, Some(1)));
-        let v = decide(false, c(1, -30.0, 0.1), c(2, -80.0, 0.12), &flat);
+        let v = decide(&w(c(1, -30.0, 0.1), c(2, -80.0, 0.12), flat));
         assert_eq!(v.effect, Some(1), "worse cross-validated: the effect stays");
-        // A column alone, a trend alone, nothing.
-        assert_eq!(
-            decide(false, None, c(0, -12.0, 0.1), &flat).rule,
-            Rule::Column
-        );
-        let v = decide(false, None, None, &steep);
+        // A column alone, a trend alone, nothing, a small gain.
+        assert_eq!(decide(&w(None, c(0, -12.0, 0.1), flat)).rule, Rule::Column);
+        let v = decide(&w(None, None, steep));
         assert_eq!((v.rule, v.covariate), (Rule::Trend, Some(0)));
-        assert_eq!(decide(false, None, None, &flat).rule, Rule::Nothing);
+        assert_eq!(decide(&w(None, None, flat)).rule, Rule::Nothing);
+        let v = decide(&Weighed {
+            weak: Some(Pick::Combination(3)),
+            ..w(None, None, flat)
+        });
+        assert_eq!(
+            (v.kind, v.rule, v.combination),
+            (VerdictKind::WeakEvidence, Rule::SmallGain, Some(3))
+        );
+    }
+
+    #[test]
+    fn a_combination_must_beat_the_greedy_path() {
+        let w = |effect, greedy, combination| Weighed {
+            effect,
+            greedy,
+            combination,
+            ..Weighed::default()
+        };
+        // The pair beats the best single effect with its best companion: the pair.
+        let v = decide(&w(c(0, -70.0, 0.4), c(1, -90.0, 0.3), c(2, -150.0, 0.1)));
+        assert_eq!((v.rule, v.combination), (Rule::Combination, Some(2)));
+        // Within the margin of the greedy path: the single effect, then its companion.
+        let v = decide(&w(c(0, -70.0, 0.4), c(1, -145.0, 0.12), c(2, -150.0, 0.1)));
+        assert_eq!((v.rule, v.effect), (Rule::Effect, Some(0)));
+        // Beaten in AICc but not in cross-validation: the single effect.
+        let v = decide(&w(c(0, -70.0, 0.4), c(1, -90.0, 0.05), c(2, -150.0, 0.1)));
+        assert_eq!(v.effect, Some(0));
+        // No single effect passes (one needs the other): the pair.
+        let v = decide(&w(None, None, c(4, -40.0, 0.2)));
+        assert_eq!((v.kind, v.combination), (VerdictKind::MissingEffect, Some(4)));
     }
 }

@@ -185,6 +185,11 @@ impl ModelSpec {
         })
     }
 
+    /// True when every effect's requirements are in the model (a model a fit may take).
+    pub fn is_complete(&self) -> bool {
+        self.effects().all(|i| self.admits(i))
+    }
+
     /// Length of the parameter vector.
     pub fn param_count(&self) -> usize {
         BASELINE.len()

@@ -395,11 +395,14 @@ fn verdict(best: Option<&CandidateOut>, trends: &[CovariateTrend], rmse0: f64) -
     let out =
         |kind: &str, effect: Option<String>, covariate: Option<String>, explanation| VerdictOut {
             kind: kind.into(),
+            effects: effect.iter().cloned().collect(),
             effect,
             covariate,
             explanation,
             quantity: None,
             rule: None,
+            rival: None,
+            rows_to_settle: None,
         };
     if let Some(best) = best.filter(|c| c.significant) {
         let f = best.fitted.as_ref();

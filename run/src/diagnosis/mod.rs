@@ -16,8 +16,12 @@
 //! judge each quantity, decide, say why); the JSON schema is [`report`].
 
 pub mod columns;
+pub mod combinations;
 pub mod quantity;
+pub mod reference;
 pub mod report;
+pub mod rival;
+pub mod words;
 
 pub use report::*;
 
@@ -25,6 +29,7 @@ use crate::error::InputError;
 use crate::measurements::Table;
 use crate::rom_file;
 use crate::rom_model::{describe, trends};
+use rockjoint_core::diagnose::noise::FloorKind;
 use rockjoint_core::diagnose::{self, VerdictKind};
 use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::{ModelSpec, Params};
@@ -53,10 +58,6 @@ fn noise_fraction(noise_pct: Option<f64>) -> Result<Option<f64>, InputError> {
         ))),
         p => Ok(p.map(|p| p / 100.0)),
     }
-}
-
-fn pct_of(x: f64, of: f64) -> f64 {
-    100.0 * (x - of) / of
 }
 
 /// [`report_with`] with a known scatter (`noise_pct`, % of the strength).
@@ -140,26 +141,46 @@ pub fn report_full(
                     .filter(|v| !v.is_nan()),
                 delta_ic: c.delta_ic,
                 form: c.form.as_str().into(),
-                size: column_size(j, c, &cols),
+                size: words::column_size(j, c, &cols),
                 significant: c.significant,
             });
         }
-        decision.extend(decision_lines(j, &cols));
+        decision.extend(words::decision_lines(j, &cols));
+        let rival = rival::rival(j, &data);
+        let f = &j.floor;
+        let finite = |v: f64| Some(v).filter(|v| v.is_finite());
         quantities.push(QuantityOut {
             quantity: q.into(),
             fitted_on: j.fitted_on.into(),
-            added_effect: j.added.map(|e| CATALOGUE[e].name().into()),
+            added_effects: j.added.iter().map(|&e| CATALOGUE[e].name().into()).collect(),
             points: j.model.score(j.quantity).points,
             rmse_mpa: j.model.score(j.quantity).rmse_mpa,
             cv_rmse_mpa: j.model.score(j.quantity).cv_rmse_mpa,
             noise: NoiseOut {
-                source: j.floor.scatter.source.as_str().into(),
-                scatter_pct: 100.0 * j.floor.scatter.relative_sd,
-                misfit_pct: 100.0 * j.floor.relative_rmse,
-                chi_square: j.floor.chi_square,
-                dof: j.floor.dof,
-                p_value: j.floor.p_value,
-                at_floor: j.floor.at_floor,
+                source: f.scatter.source.as_str().into(),
+                scatter_pct: finite(100.0 * f.scatter.relative_sd),
+                misfit_pct: 100.0 * f.relative_rmse,
+                test: match f.kind {
+                    FloorKind::ChiSquare => "chi_square",
+                    FloorKind::LackOfFit { .. } => "lack_of_fit_f",
+                }
+                .into(),
+                statistic: finite(f.statistic),
+                dof: match f.kind {
+                    FloorKind::ChiSquare => vec![f.dof],
+                    FloorKind::LackOfFit {
+                        dof_numerator,
+                        dof_denominator,
+                    } => vec![dof_numerator, dof_denominator],
+                },
+                p_value: finite(f.p_value),
+                at_floor: f.at_floor,
+                reference: j.reference.as_ref().map(|r| ReferenceOut {
+                    effects: r.effects.iter().map(|&e| CATALOGUE[e].name().into()).collect(),
+                    columns: r.columns.iter().map(|&c| cols[c].name.clone()).collect(),
+                    params: r.params,
+                    left_out: r.left_out,
+                }),
             },
             candidates: j
                 .effects
@@ -173,7 +194,18 @@ pub fn report_full(
                     significant: e.significant,
                 })
                 .collect(),
-            verdict: quantity_verdict(j, &cols),
+            combinations: j
+                .combinations
+                .iter()
+                .map(|c| CombinationOut {
+                    effects: c.effects.iter().map(|&e| CATALOGUE[e].name().into()).collect(),
+                    rmse_mpa: c.evaluated.score(j.quantity).rmse_mpa,
+                    cv_rmse_mpa: finite(c.evaluated.score(j.quantity).cv_rmse_mpa),
+                    delta_ic: c.delta_ic,
+                    significant: c.significant,
+                })
+                .collect(),
+            verdict: words::quantity_verdict(j, &cols, rival.as_ref()),
         });
     }
     // The verdict: the first strength with a finding (peak first), else the peak's.
@@ -202,239 +234,3 @@ pub fn report_full(
     })
 }
 
-/// A column term's fitted factor in words.
-fn column_size(
-    j: &quantity::Judged,
-    c: &quantity::ColumnTried,
-    cols: &[columns::TableColumn],
-) -> String {
-    use rockjoint_core::diagnose::column_term::{ColumnForm, ColumnTerm};
-    let col = &cols[c.column];
-    let n = j.model.spec.param_count();
-    let p = &c.evaluated.fit.params.values[n..c.evaluated.fit.params.len];
-    let what = format!("{} strength", j.quantity.as_str());
-    match c.form {
-        ColumnForm::Levels { .. } => {
-            let parts: Vec<String> = col
-                .labels
-                .iter()
-                .enumerate()
-                .skip(1)
-                .map(|(k, l)| format!("x {:.2} where `{}` = {l}", p[k - 1], col.name))
-                .collect();
-            format!(
-                "{what} {} (against `{}` = {})",
-                parts.join(", "),
-                col.name,
-                col.labels[0]
-            )
-        }
-        form => {
-            let term = ColumnTerm {
-                values: &col.values,
-                form,
-                quantity: j.quantity,
-            };
-            let (lo, hi) = col.range();
-            format!(
-                "{what} x {:.2} at `{}` = {lo} to x {:.2} at {hi} ({form})",
-                term.factor_at(p, lo),
-                col.name,
-                term.factor_at(p, hi),
-                form = form.as_str()
-            )
-        }
-    }
-}
-
-/// The verdict on one quantity, in words.
-fn quantity_verdict(j: &quantity::Judged, cols: &[columns::TableColumn]) -> VerdictOut {
-    use rockjoint_core::diagnose::verdict::Rule;
-    let q = j.quantity.as_str();
-    let m = j.model.score(j.quantity);
-    let v = j.verdict;
-    let f = &j.floor;
-    let explanation = match v.rule {
-        Rule::NoiseFloor => format!(
-            "the {q} strength needs nothing: its misfit ({:.1} %, RMSE {:.3} MPa) is within the measurements' scatter ({:.1} %, {}): chi-square {:.1} on {} dof, p = {:.2}.",
-            100.0 * f.relative_rmse,
-            m.rmse_mpa,
-            100.0 * f.scatter.relative_sd,
-            scatter_words(f.scatter.source),
-            f.chi_square,
-            f.dof,
-            f.p_value
-        ),
-        Rule::Column => {
-            let c = &j.columns[v.column.unwrap_or(0)];
-            let s = c.evaluated.score(j.quantity);
-            format!(
-                "unexplained structure in the {q} strength: {}; no effect in the catalogue explains it. A column term on `{}` takes the {q} RMSE from {:.3} to {:.3} MPa (cross-validated {:.3} -> {:.3}, AICc {:+.1}){}. Look for the mechanism behind this column, or add it as an effect (docs/extending-rom.md).",
-                column_size(j, c, cols),
-                cols[c.column].name,
-                m.rmse_mpa,
-                s.rmse_mpa,
-                m.cv_rmse_mpa,
-                s.cv_rmse_mpa,
-                c.delta_ic,
-                best_effect(j).map_or(String::new(), |e| format!(
-                    "; the best effect, `{}`, only reaches AICc {:+.1}",
-                    CATALOGUE[e.effect].name(),
-                    e.delta_ic
-                ))
-            )
-        }
-        Rule::Effect => {
-            let e = &j.effects[v.effect.unwrap_or(0)];
-            let s = e.evaluated.score(j.quantity);
-            let fx = CATALOGUE[e.effect];
-            format!(
-                "missing effect `{}` in the {q} strength: {}. Adding it takes the {q} RMSE from {:.3} to {:.3} MPa ({:+.0} %), cross-validated {:.3} -> {:.3} MPa, AICc {:+.1}.",
-                fx.name(),
-                fx.mechanism(),
-                m.rmse_mpa,
-                s.rmse_mpa,
-                pct_of(s.rmse_mpa, m.rmse_mpa),
-                m.cv_rmse_mpa,
-                s.cv_rmse_mpa,
-                e.delta_ic
-            )
-        }
-        Rule::Trend => {
-            let t = &j.trends[v.covariate.unwrap_or(0)];
-            format!(
-                "unexplained structure in the {q} strength: its residuals follow `{}` (slope {:+.4} MPa per unit, p = {:.1e}){}, and no effect in the catalogue explains it. Look for the mechanism behind this column, or add it as an effect (docs/extending-rom.md).",
-                t.name,
-                t.trend.slope,
-                t.trend.p_value,
-                if t.in_model { "" } else { ", a column the model does not use" }
-            )
-        }
-        Rule::Nothing => format!(
-            "no missing effect found in the {q} strength: no candidate acting on it lowers its AICc by more than {} with a lower cross-validated error and cuts its RMSE by {:.0} % or more, and its residuals follow no column; RMSE {:.3} MPa. But its misfit ({:.1} %) stands above the measurements' scatter ({:.1} %, {}; chi-square p = {:.1e}): something is missing that neither the catalogue, nor a column term, nor a linear trend in one column captures (too few distinct conditions to tell more?).",
-            diagnose::criteria::SIGNIFICANT_DELTA_IC,
-            100.0 * diagnose::criteria::MIN_ERROR_CUT,
-            m.rmse_mpa,
-            100.0 * f.relative_rmse,
-            100.0 * f.scatter.relative_sd,
-            scatter_words(f.scatter.source),
-            f.p_value
-        ),
-    };
-    let explanation = match v.rule {
-        Rule::NoiseFloor | Rule::Nothing => explanation,
-        _ => format!(
-            "{explanation} The current model's {q} misfit ({:.1} %) stands above the measurements' scatter ({:.1} %, {}; chi-square p = {:.1e}).",
-            100.0 * f.relative_rmse,
-            100.0 * f.scatter.relative_sd,
-            scatter_words(f.scatter.source),
-            f.p_value
-        ),
-    };
-    let covariate = match v.rule {
-        Rule::Column => v.column.map(|k| cols[j.columns[k].column].name.clone()),
-        Rule::Trend => v.covariate.map(|k| j.trends[k].name.clone()),
-        _ => None,
-    };
-    VerdictOut {
-        kind: v.kind.as_str().into(),
-        effect: v
-            .effect
-            .map(|k| CATALOGUE[j.effects[k].effect].name().into()),
-        covariate,
-        explanation,
-        quantity: Some(q.into()),
-        rule: Some(v.rule.as_str().into()),
-    }
-}
-
-fn scatter_words(s: rockjoint_core::diagnose::noise::Source) -> &'static str {
-    use rockjoint_core::diagnose::noise::Source;
-    match s {
-        Source::Given => "as given by --noise-pct",
-        Source::Replicates => "from replicate tests",
-        Source::Residuals => "robust scale of the best fit's residuals",
-    }
-}
-
-/// The best effect that passes on this quantity.
-fn best_effect(j: &quantity::Judged) -> Option<&quantity::EffectTried> {
-    j.effects
-        .iter()
-        .filter(|e| e.significant)
-        .min_by(|a, b| a.delta_ic.total_cmp(&b.delta_ic))
-}
-
-/// Three or four lines a lab engineer can follow: the floor test, what passed, the rule.
-fn decision_lines(j: &quantity::Judged, cols: &[columns::TableColumn]) -> Vec<String> {
-    use rockjoint_core::diagnose::verdict::Rule;
-    let q = j.quantity.as_str();
-    let m = j.model.score(j.quantity);
-    let f = &j.floor;
-    let mut out = vec![format!(
-        "{q} strength ({} points, fitted on {}{}): misfit {:.1} % (RMSE {:.3} MPa) against a scatter of {:.1} % ({}): chi-square {:.1} on {} dof, p = {:.2e} {} 0.01, so {}.",
-        m.points,
-        j.fitted_on,
-        j.added.map_or(String::new(), |e| format!(", with `{}` added for the peak", CATALOGUE[e].name())),
-        100.0 * f.relative_rmse,
-        m.rmse_mpa,
-        100.0 * f.scatter.relative_sd,
-        scatter_words(f.scatter.source),
-        f.chi_square,
-        f.dof,
-        f.p_value,
-        if f.at_floor { ">=" } else { "<" },
-        if f.at_floor { "at the noise floor" } else { "above the noise floor" }
-    )];
-    let passing = |names: Vec<String>| {
-        if names.is_empty() {
-            "none".to_string()
-        } else {
-            names.join(", ")
-        }
-    };
-    let effects = passing(
-        j.effects
-            .iter()
-            .filter(|e| e.significant)
-            .map(|e| format!("`{}` {:+.1}", CATALOGUE[e.effect].name(), e.delta_ic))
-            .collect(),
-    );
-    let columns = passing(
-        j.columns
-            .iter()
-            .filter(|c| c.significant)
-            .map(|c| format!("`{}` {:+.1}", cols[c.column].name, c.delta_ic))
-            .collect(),
-    );
-    let skipped: Vec<String> = j
-        .effects
-        .iter()
-        .filter(|e| !e.acts && e.delta_ic < -diagnose::criteria::SIGNIFICANT_DELTA_IC)
-        .map(|e| format!("`{}`", CATALOGUE[e.effect].name()))
-        .collect();
-    out.push(format!(
-        "  passing on the {q} points (AICc lower by more than {}, lower cross-validated error, RMSE cut by at least {:.0} %): effects {effects}; column terms {columns}{}.",
-        diagnose::criteria::SIGNIFICANT_DELTA_IC,
-        100.0 * diagnose::criteria::MIN_ERROR_CUT,
-        if skipped.is_empty() {
-            String::new()
-        } else {
-            format!(
-                " ({} also lower(s) it but act(s) on the other strength only: not credited)",
-                skipped.join(", ")
-            )
-        }
-    ));
-    out.push(format!(
-        "  rule: {}",
-        match j.verdict.rule {
-            Rule::NoiseFloor => "the misfit is within the scatter: no missing effect, whatever a flexible candidate gains.".to_string(),
-            Rule::Column => "a column term passes and beats every passing effect by more than 10 in AICc and in cross-validation: unexplained structure.".to_string(),
-            Rule::Effect => "the best passing effect is named; no column term beats it by more than 10.".to_string(),
-            Rule::Trend => "nothing passes, but the residuals follow a column (Bonferroni-corrected trend test, alpha 0.01).".to_string(),
-            Rule::Nothing => "nothing passes and the residuals follow no column: no missing effect.".to_string(),
-        }
-    ));
-    out
-}

@@ -10,18 +10,25 @@
 //!   the effects that act on the residual strength, and a column term on it per column.
 //!
 //! Each quantity's gains are its own points' AICc and cross-validated RMSE; the noise
-//! floor is tested on its own relative residuals.
+//! floor is tested on its own relative residuals ([`super::reference`]). Candidates are
+//! single effects, sets of effects added together ([`super::combinations`]) and column
+//! terms; the contenders the rules weigh are the best of each kind, the greedy path (the
+//! best single effect with its best companion), and the best candidate with some support
+//! that does not pass.
 
 use super::columns::TableColumn;
+use super::combinations::{self, CombinationTried};
+use super::reference::{self, Reference};
 use crate::error::InputError;
 use crate::measurements::Table;
 use crate::rom_model::{trends_of, CovariateTrend};
 use rockjoint_core::diagnose::column_term::ColumnTerm;
-use rockjoint_core::diagnose::noise::{self, FloorTest, Scatter, Source};
+use rockjoint_core::diagnose::criteria::{passes, supported};
+use rockjoint_core::diagnose::noise::{self, FloorTest};
 use rockjoint_core::diagnose::select::{
     self, diagnose_scoped, screen_scoped, with_cross_validation, Diagnosis, Evaluated,
 };
-use rockjoint_core::diagnose::verdict::{decide, Contender, QuantityVerdict};
+use rockjoint_core::diagnose::verdict::{decide, Contender, Pick, QuantityVerdict, Weighed};
 use rockjoint_core::rom::fit::Scope;
 use rockjoint_core::rom::{ModelSpec, Observation, Params, Quantity, RomError};
 
@@ -59,11 +66,15 @@ pub struct Judged {
     pub fitted_on: &'static str,
     /// The model judged (with the peak's effect added, for the residual, when there is one).
     pub model: Evaluated,
-    /// The effect added before judging (residual strength only).
-    pub added: Option<usize>,
+    /// The effects added before judging (residual strength only: the peak's finding).
+    pub added: Vec<usize>,
     pub effects: Vec<EffectTried>,
+    /// Sets of effects tried together, best first.
+    pub combinations: Vec<CombinationTried>,
     pub columns: Vec<ColumnTried>,
     pub floor: FloorTest,
+    /// The reference fit behind the floor (when neither given nor from replicates).
+    pub reference: Option<Reference>,
     pub trends: Vec<CovariateTrend>,
     pub verdict: QuantityVerdict,
 }
@@ -81,7 +92,7 @@ fn err(table: &Table) -> impl Fn(RomError) -> InputError + '_ {
 }
 
 /// Relative residuals `(y - f) / y` of quantity `q` (rows with `y > 0`).
-fn relative_residuals(
+pub(super) fn relative_residuals(
     spec: &ModelSpec,
     scope: &Scope,
     params: &Params,
@@ -121,7 +132,7 @@ pub fn judge(
     start: Option<&Params>,
     data: &[Observation],
     noise: &Noise,
-    added: Option<usize>,
+    added: Vec<usize>,
     joint: Option<&Diagnosis>,
 ) -> Result<Judged, InputError> {
     let table = noise.table;
@@ -137,7 +148,6 @@ pub fn judge(
     };
     let model = d.model;
     let ic0 = model.quantity_aicc(q);
-    let passes = rockjoint_core::diagnose::criteria::passes;
     let effects: Vec<EffectTried> = d
         .candidates
         .iter()
@@ -222,12 +232,19 @@ pub fn judge(
         });
     }
 
-    let scatter = scatter_of(q, spec, &scope, data, noise, &model, &effects, &columns)?;
-    let floor = noise::floor_test(
-        relative_residuals(spec, &scope, &model.fit.params, data, q).into_iter(),
-        model.fit.free_params,
-        scatter,
-    );
+    let combinations =
+        combinations::tried(q, spec, data, &scope, &model, &effects).map_err(err(table))?;
+    let (floor, reference) = reference::floor(
+        q,
+        spec,
+        &scope,
+        data,
+        noise,
+        &model,
+        &effects,
+        &combinations,
+        &columns,
+    )?;
     let residuals: Vec<f64> = data
         .iter()
         .enumerate()
@@ -254,12 +271,32 @@ pub fn judge(
             cv_rmse_mpa,
         })
     };
+    let cv = |e: &Evaluated| e.score(q).cv_rmse_mpa;
     let effect = best(
         &mut effects
             .iter()
             .enumerate()
             .filter(|(_, e)| e.significant)
-            .map(|(i, e)| (i, e.delta_ic, e.evaluated.score(q).cv_rmse_mpa)),
+            .map(|(i, e)| (i, e.delta_ic, cv(&e.evaluated))),
+    );
+    let single = effect.map(|c| effects[c.index].effect);
+    let passing_sets = || {
+        combinations
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.significant)
+    };
+    let greedy = single.and_then(|e| {
+        best(
+            &mut passing_sets()
+                .filter(|(_, c)| c.holds(e) && c.effects.len() == 2)
+                .map(|(i, c)| (i, c.delta_ic, cv(&c.evaluated))),
+        )
+    });
+    let combination = best(
+        &mut passing_sets()
+            .filter(|(_, c)| single.is_none_or(|e| !c.holds(e)))
+            .map(|(i, c)| (i, c.delta_ic, cv(&c.evaluated))),
     );
     let column = best(
         &mut columns
@@ -268,7 +305,21 @@ pub fn judge(
             .filter(|(_, c)| c.significant)
             .map(|(i, c)| (i, c.delta_ic, c.evaluated.score(q).cv_rmse_mpa)),
     );
-    let verdict = decide(floor.at_floor, effect, column, &core_trends);
+    let m = model.score(q);
+    let support = |e: &Evaluated, delta_ic: f64| {
+        let s = e.score(q);
+        supported(delta_ic, s.cv_rmse_mpa, m.cv_rmse_mpa, s.rmse_mpa, m.rmse_mpa)
+    };
+    let weak = weakest_link(&effects, &combinations, |e, d| support(e, d));
+    let verdict = decide(&Weighed {
+        at_floor: floor.at_floor,
+        effect,
+        greedy,
+        combination,
+        column,
+        weak,
+        trends: &core_trends,
+    });
     Ok(Judged {
         quantity: q,
         fitted_on: if scope.quantities[1] && has_residual {
@@ -279,94 +330,56 @@ pub fn judge(
         model,
         added,
         effects,
+        combinations,
         columns,
         floor,
+        reference,
         trends,
         verdict,
     })
 }
 
-/// The scatter of quantity `q`: given, from replicates, or the robust scale of the best
-/// explanation's relative residuals.
-#[allow(clippy::too_many_arguments)]
-fn scatter_of(
-    q: Quantity,
-    spec: &ModelSpec,
-    scope: &Scope,
-    data: &[Observation],
-    noise: &Noise,
-    model: &Evaluated,
+impl Judged {
+    /// The effects the verdict names as missing (catalogue indices, catalogue order): one,
+    /// a set, or none (weak evidence names none to add).
+    pub fn named_effects(&self) -> Vec<usize> {
+        if self.verdict.kind != rockjoint_core::diagnose::VerdictKind::MissingEffect {
+            return vec![];
+        }
+        self.pointed_effects()
+    }
+
+    /// The effects the verdict points to, whatever its strength of evidence.
+    pub fn pointed_effects(&self) -> Vec<usize> {
+        match (self.verdict.effect, self.verdict.combination) {
+            (Some(k), _) => vec![self.effects[k].effect],
+            (_, Some(k)) => self.combinations[k].effects.clone(),
+            _ => vec![],
+        }
+    }
+}
+
+/// The best explanation (single effect or set, lowest AICc) with some support that does
+/// not pass; effects acting on the other strength only are never pointed to.
+fn weakest_link(
     effects: &[EffectTried],
-    columns: &[ColumnTried],
-) -> Result<Scatter, InputError> {
-    if let Some(s) = noise.given {
-        return Ok(Scatter {
-            relative_sd: s,
-            dof: 0,
-            source: Source::Given,
-        });
-    }
-    let table = noise.table;
-    let same = |i: usize, j: usize| {
-        data[i].condition == data[j].condition
-            && table
-                .covariates
-                .iter()
-                .all(|c| c.values[i].to_bits() == c.values[j].to_bits())
-            && table.text_values.iter().all(|c| c[i] == c[j])
-    };
-    if let Some(s) = noise::replicate_scatter(data, q, same) {
-        return Ok(s);
-    }
-    // The best explanation found: the lowest residual sum of squares on this quantity.
-    let mut best = (model.score(q).rss, None, None);
-    for (i, e) in effects.iter().enumerate() {
-        if e.evaluated.score(q).rss < best.0 {
-            best = (e.evaluated.score(q).rss, Some(i), None);
-        }
-    }
-    for (i, c) in columns.iter().enumerate() {
-        if c.evaluated.score(q).rss < best.0 {
-            best = (c.evaluated.score(q).rss, None, Some(i));
-        }
-    }
-    let (mut r, free) = match best {
-        (_, Some(i), _) => {
-            let e = &effects[i].evaluated;
-            (
-                relative_residuals(&e.spec, scope, &e.fit.params, data, q),
-                e.fit.free_params,
-            )
-        }
-        (_, _, Some(i)) => {
-            let c = &columns[i];
-            let col = &noise.columns[c.column];
-            let term = ColumnTerm {
-                values: &col.values,
-                form: c.form,
-                quantity: q,
-            };
-            let s = Scope {
-                factor: Some(&term),
-                ..*scope
-            };
-            (
-                relative_residuals(spec, &s, &c.evaluated.fit.params, data, q),
-                c.evaluated.fit.free_params,
-            )
-        }
-        _ => (
-            relative_residuals(spec, scope, &model.fit.params, data, q),
-            model.fit.free_params,
-        ),
-    };
-    noise::robust_scatter(&mut r, free).ok_or_else(|| {
-        InputError(format!(
-            "{}: too few {} strengths to estimate their scatter",
-            table.path.display(),
-            q.as_str()
-        ))
-    })
+    combinations: &[CombinationTried],
+    support: impl Fn(&Evaluated, f64) -> bool,
+) -> Option<Pick> {
+    let singles = effects
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.acts && !e.significant && support(&e.evaluated, e.delta_ic))
+        .map(|(i, e)| (Pick::Effect(i), e.delta_ic));
+    let sets = combinations
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| !c.significant && support(&c.evaluated, c.delta_ic))
+        .map(|(i, c)| (Pick::Combination(i), c.delta_ic));
+    singles
+        .chain(sets)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(p, _)| p)
 }
 
 /// Both quantities (the residual only when the table measures it): the peak first, then
@@ -379,25 +392,27 @@ pub fn judge_all(
     noise: &Noise,
     joint: &Diagnosis,
 ) -> Result<Vec<Judged>, InputError> {
-    let peak = judge(Quantity::Peak, spec, start, data, noise, None, Some(joint))?;
+    let peak = judge(Quantity::Peak, spec, start, data, noise, vec![], Some(joint))?;
     let mut out = vec![];
     let residual_points = data.iter().filter(|o| o.residual_mpa.is_some()).count();
-    let peak_effect = peak.verdict.effect.map(|k| peak.effects[k].effect);
+    let peak_effects = peak.named_effects();
     if residual_points >= 3 {
-        let (spec_r, start_r) = match peak_effect.and_then(|e| spec.with(e).ok()) {
-            Some(wider) => {
-                let start_r = start.map(|p| select::extend(spec, p, &wider));
-                (wider, start_r)
-            }
+        let wider = peak_effects
+            .iter()
+            .try_fold(*spec, |s, &e| s.with(e).ok())
+            .filter(|w| w.is_complete());
+        let (spec_r, start_r) = match wider {
+            Some(wider) => (wider, start.map(|p| select::extend(spec, p, &wider))),
             None => (*spec, start.copied()),
         };
+        let added = if spec_r != *spec { peak_effects } else { vec![] };
         let residual = judge(
             Quantity::Residual,
             &spec_r,
             start_r.as_ref(),
             data,
             noise,
-            peak_effect.filter(|_| spec_r != *spec),
+            added,
             Some(joint),
         )?;
         out.push(peak);

@@ -56,33 +56,102 @@ pub struct FittedOut {
 #[derive(Serialize, Clone)]
 pub struct VerdictOut {
     pub kind: String,
+    /// The missing effect (the first of `effects` when several are missing together).
     pub effect: Option<String>,
+    /// Every effect the verdict names as missing, to be added together (one, or a pair
+    /// or triple that only together explain the misfit); empty when none.
+    pub effects: Vec<String>,
     pub covariate: Option<String>,
     /// The verdict in words.
     pub explanation: String,
     /// The strength the verdict is about (`peak`, `residual`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
-    /// The rule that decided (`noise_floor`, `column_term`, `effect`, `trend`,
-    /// `nothing_significant`).
+    /// The rule that decided (`noise_floor`, `column_term`, `effect`, `combination`,
+    /// `trend`, `small_gain`, `nothing_significant`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rule: Option<String>,
+    /// An explanation the table cannot tell from the named one, and where to test.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rival: Option<RivalOut>,
+    /// For weak evidence: the rows (in all) at which tests like these would settle it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rows_to_settle: Option<usize>,
+}
+
+/// A test condition.
+#[derive(Serialize, Clone, Copy, Debug)]
+pub struct ConditionOut {
+    pub angle_deg: f64,
+    pub normal_stress_mpa: f64,
+    pub amplitude: f64,
+    pub cycles: f64,
+}
+
+/// An explanation within the decision margin of the named one.
+#[derive(Serialize, Clone, Debug)]
+pub struct RivalOut {
+    pub effects: Vec<String>,
+    /// Its AICc on the quantity against the model.
+    pub delta_ic: f64,
+    /// What it was compared with (the named explanation's, or its greedy path's).
+    pub against_delta_ic: f64,
+    /// The condition of the table's ranges where the two differ most.
+    pub test_condition: Option<ConditionOut>,
+    /// The strength each predicts there (MPa).
+    pub named_mpa: Option<f64>,
+    pub rival_mpa: Option<f64>,
+    /// Their difference there in units of the measurements' scatter.
+    pub scatters: Option<f64>,
+    /// The condition column along which the difference changes most.
+    pub column: Option<String>,
 }
 
 /// The noise-floor test of one quantity.
 #[derive(Serialize)]
 pub struct NoiseOut {
-    /// `given` (--noise-pct), `replicates` or `residuals` (robust scale of the best fit's).
+    /// `given` (--noise-pct), `replicates`, `reference` (the over-flexible reference
+    /// fit) or `unavailable` (too few rows for one).
     pub source: String,
-    /// Scatter, % of the strength.
-    pub scatter_pct: f64,
+    /// Scatter, % of the strength (null when unavailable).
+    pub scatter_pct: Option<f64>,
     /// The model's root-mean-square relative residual, %.
     pub misfit_pct: f64,
-    pub chi_square: f64,
-    pub dof: usize,
-    pub p_value: f64,
+    /// `chi_square` (given or replicate scatter) or `lack_of_fit_f` (the reference).
+    pub test: String,
+    /// The test's statistic (null when unavailable).
+    pub statistic: Option<f64>,
+    /// Degrees of freedom: the model's residuals' (chi-square) or the F test's pair.
+    pub dof: Vec<usize>,
+    /// Null when unavailable.
+    pub p_value: Option<f64>,
     /// The misfit is consistent with the scatter (p >= 0.01).
     pub at_floor: bool,
+    /// The reference fit: the effects and column terms it holds, and its parameters.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceOut>,
+}
+
+/// The over-flexible reference fit behind a floor.
+#[derive(Serialize)]
+pub struct ReferenceOut {
+    pub effects: Vec<String>,
+    pub columns: Vec<String>,
+    pub params: usize,
+    /// Additions left out for want of rows.
+    pub left_out: usize,
+}
+
+/// A set of effects tried together on one quantity.
+#[derive(Serialize)]
+pub struct CombinationOut {
+    pub effects: Vec<String>,
+    pub rmse_mpa: f64,
+    /// Null when not cross-validated: the set already fails the AICc or error-cut test.
+    pub cv_rmse_mpa: Option<f64>,
+    /// AICc over the quantity's points minus the model's.
+    pub delta_ic: f64,
+    pub significant: bool,
 }
 
 /// An effect as tried on one quantity.
@@ -104,13 +173,15 @@ pub struct QuantityOut {
     pub quantity: String,
     /// What the judged fit used.
     pub fitted_on: String,
-    /// The effect named for the peak, added before the residual is judged.
-    pub added_effect: Option<String>,
+    /// The effects named for the peak, added before the residual is judged.
+    pub added_effects: Vec<String>,
     pub points: usize,
     pub rmse_mpa: f64,
     pub cv_rmse_mpa: f64,
     pub noise: NoiseOut,
     pub candidates: Vec<QuantityCandidateOut>,
+    /// Sets of effects tried together, best first.
+    pub combinations: Vec<CombinationOut>,
     pub verdict: VerdictOut,
 }
 
