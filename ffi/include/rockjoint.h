@@ -29,6 +29,17 @@
 #define RJ_VERDICT_UNEXPLAINED_STRUCTURE 2
 
 /**
+ * A candidate points the way, but the table cannot settle it (`rows_to_settle`).
+ */
+#define RJ_VERDICT_WEAK_EVIDENCE 3
+
+/**
+ * Most effects one verdict names ([`rj_diagnosis`]`.effects`): a single effect, a pair
+ * or a triple missing together.
+ */
+#define RJ_MAX_NAMED_EFFECTS 3
+
+/**
  * The strengths a verdict may be about ([`rj_diagnosis`]`.quantity`).
  */
 #define RJ_QUANTITY_PEAK 0
@@ -38,7 +49,9 @@
 /**
  * The rules that decide a verdict ([`rj_diagnosis`]`.rule`; `docs/diagnosis.md`): the
  * misfit is within the measurements' scatter; a column term beat every effect; an effect
- * passed; the residuals follow a column; nothing passed.
+ * passed; the residuals follow a column; nothing passed; effects together passed and beat
+ * the best single effect with its best companion; nothing passed but the best candidate
+ * has some support (weak evidence).
  */
 #define RJ_RULE_NOISE_FLOOR 0
 
@@ -49,6 +62,10 @@
 #define RJ_RULE_TREND 3
 
 #define RJ_RULE_NOTHING_SIGNIFICANT 4
+
+#define RJ_RULE_COMBINATION 5
+
+#define RJ_RULE_SMALL_GAIN 6
 
 /**
  * Resolutions of docs/design.md (`specimen.radius_factor` of each).
@@ -262,7 +279,8 @@ typedef struct rj_diagnosis {
    */
   uint32_t verdict;
   /**
-   * The missing effect (`RJ_VERDICT_MISSING_EFFECT`), else empty.
+   * The missing effect (`RJ_VERDICT_MISSING_EFFECT`; the first of `effects`) or the
+   * effect weak evidence points to (`RJ_VERDICT_WEAK_EVIDENCE`), else empty.
    */
   char effect[RJ_NAME_LEN];
   /**
@@ -288,6 +306,17 @@ typedef struct rj_diagnosis {
    * The rule that decided it (`RJ_RULE_*`).
    */
   uint32_t rule;
+  /**
+   * Every effect the verdict names (missing together) or points to (weak evidence);
+   * the first `effect_count` are set, the first is `effect`.
+   */
+  char effects[RJ_MAX_NAMED_EFFECTS][RJ_NAME_LEN];
+  size_t effect_count;
+  /**
+   * Weak evidence: the rows in all at which tests like these would settle it; 0 when
+   * none would (or the verdict is not weak).
+   */
+  size_t rows_to_settle;
 } rj_diagnosis;
 
 /**

@@ -65,6 +65,12 @@ pub struct rj_candidate {
 pub const RJ_VERDICT_MISSING_EFFECT: u32 = 0;
 pub const RJ_VERDICT_NO_MISSING_EFFECT: u32 = 1;
 pub const RJ_VERDICT_UNEXPLAINED_STRUCTURE: u32 = 2;
+/// A candidate points the way, but the table cannot settle it (`rows_to_settle`).
+pub const RJ_VERDICT_WEAK_EVIDENCE: u32 = 3;
+
+/// Most effects one verdict names ([`rj_diagnosis`]`.effects`): a single effect, a pair
+/// or a triple missing together.
+pub const RJ_MAX_NAMED_EFFECTS: usize = 3;
 
 /// The strengths a verdict may be about ([`rj_diagnosis`]`.quantity`).
 pub const RJ_QUANTITY_PEAK: u32 = 0;
@@ -72,12 +78,16 @@ pub const RJ_QUANTITY_RESIDUAL: u32 = 1;
 
 /// The rules that decide a verdict ([`rj_diagnosis`]`.rule`; `docs/diagnosis.md`): the
 /// misfit is within the measurements' scatter; a column term beat every effect; an effect
-/// passed; the residuals follow a column; nothing passed.
+/// passed; the residuals follow a column; nothing passed; effects together passed and beat
+/// the best single effect with its best companion; nothing passed but the best candidate
+/// has some support (weak evidence).
 pub const RJ_RULE_NOISE_FLOOR: u32 = 0;
 pub const RJ_RULE_COLUMN_TERM: u32 = 1;
 pub const RJ_RULE_EFFECT: u32 = 2;
 pub const RJ_RULE_TREND: u32 = 3;
 pub const RJ_RULE_NOTHING_SIGNIFICANT: u32 = 4;
+pub const RJ_RULE_COMBINATION: u32 = 5;
+pub const RJ_RULE_SMALL_GAIN: u32 = 6;
 
 /// The outcome of a diagnosis.
 #[repr(C)]
@@ -85,7 +95,8 @@ pub const RJ_RULE_NOTHING_SIGNIFICANT: u32 = 4;
 pub struct rj_diagnosis {
     /// `RJ_VERDICT_*`.
     pub verdict: u32,
-    /// The missing effect (`RJ_VERDICT_MISSING_EFFECT`), else empty.
+    /// The missing effect (`RJ_VERDICT_MISSING_EFFECT`; the first of `effects`) or the
+    /// effect weak evidence points to (`RJ_VERDICT_WEAK_EVIDENCE`), else empty.
     pub effect: [c_char; RJ_NAME_LEN],
     /// The column the residuals follow (`RJ_VERDICT_UNEXPLAINED_STRUCTURE`), else empty.
     pub covariate: [c_char; RJ_NAME_LEN],
@@ -100,6 +111,13 @@ pub struct rj_diagnosis {
     pub quantity: u32,
     /// The rule that decided it (`RJ_RULE_*`).
     pub rule: u32,
+    /// Every effect the verdict names (missing together) or points to (weak evidence);
+    /// the first `effect_count` are set, the first is `effect`.
+    pub effects: [[c_char; RJ_NAME_LEN]; RJ_MAX_NAMED_EFFECTS],
+    pub effect_count: usize,
+    /// Weak evidence: the rows in all at which tests like these would settle it; 0 when
+    /// none would (or the verdict is not weak).
+    pub rows_to_settle: usize,
 }
 
 fn name(s: &str) -> [c_char; RJ_NAME_LEN] {
@@ -262,6 +280,7 @@ pub unsafe extern "C" fn rj_rom_diagnose(
             verdict: match v.kind.as_str() {
                 "missing_effect" => RJ_VERDICT_MISSING_EFFECT,
                 "no_missing_effect" => RJ_VERDICT_NO_MISSING_EFFECT,
+                "weak_evidence" => RJ_VERDICT_WEAK_EVIDENCE,
                 _ => RJ_VERDICT_UNEXPLAINED_STRUCTURE,
             },
             effect: name(v.effect.as_deref().unwrap_or("")),
@@ -278,8 +297,13 @@ pub unsafe extern "C" fn rj_rom_diagnose(
                 Some("column_term") => RJ_RULE_COLUMN_TERM,
                 Some("effect") => RJ_RULE_EFFECT,
                 Some("trend") => RJ_RULE_TREND,
+                Some("combination") => RJ_RULE_COMBINATION,
+                Some("small_gain") => RJ_RULE_SMALL_GAIN,
                 _ => RJ_RULE_NOTHING_SIGNIFICANT,
             },
+            effects: core::array::from_fn(|k| name(v.effects.get(k).map_or("", |e| e.as_str()))),
+            effect_count: v.effects.len().min(RJ_MAX_NAMED_EFFECTS),
+            rows_to_settle: v.rows_to_settle.unwrap_or(0),
         };
         if !explanation.is_null() && explanation_len > 0 {
             let text = v.explanation.as_bytes();

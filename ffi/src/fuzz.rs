@@ -410,7 +410,8 @@ proptest! {
         if s == rj_status::Ok {
             // SAFETY: written on success.
             let d = unsafe { d.assume_init() };
-            prop_assert!(d.verdict <= RJ_VERDICT_UNEXPLAINED_STRUCTURE);
+            prop_assert!(d.verdict <= RJ_VERDICT_WEAK_EVIDENCE);
+            prop_assert!(d.effect_count <= RJ_MAX_NAMED_EFFECTS);
             prop_assert!(d.effect.contains(&0) && d.covariate.contains(&0));
             if explanation_len > 0 {
                 prop_assert!(why[..explanation_len].contains(&0));

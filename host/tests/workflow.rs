@@ -142,8 +142,12 @@ fn table2_shear_through_is_found_and_the_ledger_shows_the_error_falling() {
         "90",
         "--json",
     ]));
-    assert_eq!(wild["verdict"]["kind"], "no_missing_effect");
+    // The effect that passes is only pointed to, with the rows that would settle it.
+    assert_eq!(wild["verdict"]["kind"], "weak_evidence");
     assert_eq!(wild["verdict"]["rule"], "noise_floor");
+    assert_eq!(wild["verdict"]["effect"], "shear_through");
+    let settle = wild["verdict"]["rows_to_settle"].as_u64().unwrap();
+    assert!(settle > 15, "{settle} rows would settle it");
 
     let out = dir.join("cmp");
     let with = json(&ok(&[

@@ -460,7 +460,12 @@ def diagnose(table: Union[pd.DataFrame, str, os.PathLike],
              noise_pct: Optional[float] = None) -> dict:
     """Which physical effect is the model (the baseline plus ``effects``, calibrated to the
     table) missing? The report as ``rockjoint diagnose --json`` gives it: ``model``,
-    ``candidates``, ``verdict`` (``kind``, ``effect``, ``explanation``), ``decision``..."""
+    ``candidates``, ``verdict`` (``kind``: ``missing_effect``, ``weak_evidence``,
+    ``unexplained_structure`` or ``no_missing_effect``; ``effects``, every effect to add
+    together, ``effect`` the first; ``rival`` when another explanation is as good, with the
+    test condition that would tell them apart; ``rows_to_settle`` for weak evidence;
+    ``explanation``), ``quantities`` (peak and residual strength judged apart, with their
+    ``combinations``), ``decision``..."""
     data, name = _table_csv(table)
     if effects is not None and not isinstance(effects, str):
         effects = ",".join(effects)

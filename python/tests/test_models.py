@@ -92,6 +92,42 @@ def test_diagnose_on_a_hidden_effect_table_gives_the_cli_report(cli, tmp_path):
     assert from_frame["candidates"] == cli_report["candidates"]
 
 
+def two_missing_table(path, seed=5):
+    """Two effects hidden at once, in forms unlike the ROM's: a primary angle sheared
+    through as exp(-sigma / 7 MPa) and asperities surviving exp(-(N / 700)^0.9)."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for k in range(60):
+        angle = (15.0, 30.0, 45.0)[k % 3]
+        sigma = 1.0 + 3.0 * rng.uniform()
+        n = (0, 10, 20, 50, 100, 200, 500)[k % 7]
+        amp = 0.0 if n == 0 else (0.3, 0.5, 0.8)[k % 3]
+        i = angle * np.exp(-sigma / 7.0) * np.exp(-((n / 700.0) ** 0.9))
+        peak = sigma * np.tan(np.radians(26.0 + i)) * (1 + 0.03 * rng.standard_normal())
+        rows.append(dict(test_id=f"D{k:02d}", angle_deg=angle, normal_stress_mpa=round(sigma, 4),
+                         amplitude=amp, cycles=n, peak_mpa=round(peak, 4)))
+    pd.DataFrame(rows).to_csv(path, index=False)
+    return path
+
+
+def test_two_missing_effects_are_named_together_as_the_cli_names_them(cli, tmp_path):
+    path = two_missing_table(tmp_path / "two.csv")
+    cli_report = json.loads(cli("diagnose", "--measurements", path, "--json").stdout)
+    py_report = rockjoint.diagnose(str(path))
+    assert py_report == cli_report
+    v = py_report["verdict"]
+    assert v["kind"] == "missing_effect" and v["rule"] == "combination", v["explanation"]
+    assert v["effects"] == ["asperity_degradation", "shear_through"]
+    # Adding both, the loop ends: nothing more is missing, and the error fell.
+    book = tmp_path / "ledger.csv"
+    before = rockjoint.compare(str(path), ledger=book)
+    after = rockjoint.compare(str(path), effects=v["effects"], ledger=book)
+    assert after["rmse_mpa"] < 0.3 * before["rmse_mpa"]
+    again = rockjoint.diagnose(str(path), effects=v["effects"])["verdict"]
+    assert again["kind"] in ("no_missing_effect", "weak_evidence"), again["explanation"]
+    assert rockjoint.ledger(book)["rmse_mpa"].is_monotonic_decreasing
+
+
 def test_compare_gives_the_cli_report_and_the_ledger_the_cli_line(cli, table2_path, tmp_path):
     table = tmp_path / "lab.csv"
     table.write_bytes(table2_path.read_bytes())

@@ -1,8 +1,8 @@
 //! A ROM fitted to a strength table: with the effects named, or those forward selection
-//! chooses. Forward selection starts from the baseline (Patton's law) and adds the effect
-//! [`crate::diagnosis`] finds missing, again and again, until none is (peak and residual
-//! strength judged apart); every parameter is then fitted by least squares
-//! ([`crate::rom_model::calibrate`]).
+//! chooses. Forward selection starts from the baseline (Patton's law) and adds the effect,
+//! or the set of effects, [`crate::diagnosis`] finds missing, again and again, until none
+//! is (peak and residual strength judged apart; weak evidence adds nothing); every
+//! parameter is then fitted by least squares ([`crate::rom_model::calibrate`]).
 
 use crate::diagnosis;
 use crate::error::InputError;
@@ -27,21 +27,28 @@ pub fn select(table: &Table) -> Result<(ModelSpec, Vec<Added>), InputError> {
     let mut added = Vec::new();
     loop {
         let r = diagnosis::report_with(&spec, None, "forward selection", table)?;
-        let found = (r.verdict.kind == VerdictKind::MissingEffect.as_str())
-            .then_some(r.verdict.effect.as_deref())
-            .flatten()
-            .and_then(|name| spec.index_of(name));
-        match found {
-            Some(i) => {
-                added.push(Added {
-                    effect: CATALOGUE[i].name(),
-                    explanation: r.verdict.explanation.clone(),
-                });
-                spec = spec
-                    .with(i)
-                    .map_err(|e| InputError(format!("{}: {e}", table.path.display())))?;
-            }
-            None => return Ok((spec, added)),
+        let found: Vec<usize> = if r.verdict.kind == VerdictKind::MissingEffect.as_str() {
+            r.verdict
+                .effects
+                .iter()
+                .filter_map(|name| spec.index_of(name))
+                .filter(|&i| !spec.contains(i))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if found.is_empty() {
+            return Ok((spec, added));
+        }
+        // A set named together is added together.
+        for i in found {
+            added.push(Added {
+                effect: CATALOGUE[i].name(),
+                explanation: r.verdict.explanation.clone(),
+            });
+            spec = spec
+                .with(i)
+                .map_err(|e| InputError(format!("{}: {e}", table.path.display())))?;
         }
     }
 }

@@ -447,6 +447,30 @@ static void test_compare_and_diagnose(const char *rom_path) {
         printf("diagnosed missing effect %s (RMSE %.3f -> %.3f MPa)\n", d.effect, d.model_rmse_mpa,
                best[0].rmse_mpa);
     }
+    /* Two effects hidden at once, in forms unlike the ROM's (Patton with basic friction 26 deg, a
+     * primary angle that shears through as exp(-sigma / 7 MPa), asperities surviving
+     * exp(-(N / 700)^0.9)): the verdict names the pair, rule RJ_RULE_COMBINATION. */
+    {
+        for (int k = 0; k < ROWS; k++) {
+            const rj_condition *c = &rows[k].condition;
+            double survive = exp(-pow(c->cycles / 700.0, 0.9));
+            double angle = c->angle_deg * exp(-c->normal_stress_mpa / 7.0) * survive;
+            rows[k].peak_mpa = c->normal_stress_mpa * tan((26.0 + angle) * 3.14159265358979323846 / 180.0) *
+                               (1.0 + 0.01 * ((k * 7) % 5 - 2));
+        }
+        s = rj_rom_diagnose(current, rows, ROWS, best, 4, why, sizeof why, &d);
+        CHECK(s == RJ_STATUS_OK, "diagnose the pair: %s", last_error());
+        if (s == RJ_STATUS_OK) {
+            CHECK(d.verdict == RJ_VERDICT_MISSING_EFFECT, "verdict %u: %s", d.verdict, why);
+            CHECK(d.rule == RJ_RULE_COMBINATION, "rule %u: %s", d.rule, why);
+            CHECK(d.effect_count == 2, "%zu effects: %s", d.effect_count, why);
+            CHECK(strcmp(d.effects[0], "asperity_degradation") == 0 && strcmp(d.effects[1], "shear_through") == 0,
+                  "named %s and %s: %s", d.effects[0], d.effects[1], why);
+            CHECK(strcmp(d.effect, d.effects[0]) == 0, "effect %s, effects[0] %s", d.effect, d.effects[0]);
+            CHECK(d.rows_to_settle == 0, "rows to settle %zu for a missing effect", d.rows_to_settle);
+            printf("diagnosed missing effects %s and %s, together\n", d.effects[0], d.effects[1]);
+        }
+    }
     CHECK(rj_rom_diagnose(current, rows, ROWS, NULL, 4, NULL, 0, &d) == RJ_STATUS_NULL_ARGUMENT, "NULL candidates");
     CHECK(rj_rom_diagnose(current, rows, ROWS, NULL, 0, NULL, 0, NULL) == RJ_STATUS_NULL_ARGUMENT, "NULL diagnosis");
     CHECK(rj_rom_diagnose(current, rows, 2, NULL, 0, NULL, 0, &d) == RJ_STATUS_INVALID_ARGUMENT, "two rows");

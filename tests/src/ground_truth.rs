@@ -208,13 +208,12 @@ pub fn table_of(setup: &Setup, seed: u64) -> Vec<Row> {
                 cycles,
             };
             let moisture = rng.uniform();
-            let (mut t, mut res) =
-                strengths(
-                    &[setup.hidden, setup.also, setup.known],
-                    &c,
-                    moisture,
-                    setup.residual,
-                );
+            let (mut t, mut res) = strengths(
+                &[setup.hidden, setup.also, setup.known],
+                &c,
+                moisture,
+                setup.residual,
+            );
             let column = match setup.column {
                 HiddenColumn::None => f64::NAN,
                 HiddenColumn::Saturated(f) => {

@@ -92,8 +92,16 @@ proptest! {
             Ok(r) => {
                 prop_assert!(!r.quantities.is_empty());
                 for q in &r.quantities {
-                    prop_assert!(["missing_effect", "no_missing_effect", "unexplained_structure"].contains(&q.verdict.kind.as_str()));
-                    prop_assert!(q.noise.p_value.is_finite() || q.noise.p_value.is_nan());
+                    prop_assert!(["missing_effect", "no_missing_effect", "unexplained_structure", "weak_evidence"].contains(&q.verdict.kind.as_str()));
+                    match q.noise.p_value {
+                        Some(p) => prop_assert!((0.0..=1.0).contains(&p) && q.noise.at_floor == (p >= 0.01), "{p}"),
+                        None => prop_assert!(!q.noise.at_floor && q.noise.source == "unavailable"),
+                    }
+                    // Every effect a verdict names is one of the catalogue's, listed once.
+                    let mut names = q.verdict.effects.clone();
+                    names.dedup();
+                    prop_assert_eq!(names.len(), q.verdict.effects.len());
+                    prop_assert_eq!(q.verdict.effect.as_ref(), q.verdict.effects.first());
                 }
             }
             Err(e) => prop_assert!(e.0.starts_with("arbitrary.csv"), "{}", e.0),

@@ -69,7 +69,7 @@ pub fn points_for_margin(
     max_points: usize,
 ) -> Option<usize> {
     use super::select::aicc_of;
-    if !(rss_candidate < rss_model) || points == 0 {
+    if rss_candidate.partial_cmp(&rss_model) != Some(core::cmp::Ordering::Less) || points == 0 {
         return None;
     }
     let per_point = |rss: f64, n: usize| rss / points as f64 * n as f64;

@@ -369,6 +369,9 @@ mod tests {
         assert_eq!(v.effect, Some(0));
         // No single effect passes (one needs the other): the pair.
         let v = decide(&w(None, None, c(4, -40.0, 0.2)));
-        assert_eq!((v.kind, v.combination), (VerdictKind::MissingEffect, Some(4)));
+        assert_eq!(
+            (v.kind, v.combination),
+            (VerdictKind::MissingEffect, Some(4))
+        );
     }
 }

@@ -85,16 +85,23 @@ fn fit_set(
         return Ok(None);
     }
     // The warm start: the best-fitting part already fitted.
-    let mut from: (&ModelSpec, &Params, f64) =
-        (&model.spec, &model.fit.params, model.score(q).rss);
+    let mut from: (&ModelSpec, &Params, f64) = (&model.spec, &model.fit.params, model.score(q).rss);
     for s in singles.iter().filter(|s| set.contains(&s.effect)) {
         if s.evaluated.score(q).rss < from.2 {
-            from = (&s.evaluated.spec, &s.evaluated.fit.params, s.evaluated.score(q).rss);
+            from = (
+                &s.evaluated.spec,
+                &s.evaluated.fit.params,
+                s.evaluated.score(q).rss,
+            );
         }
     }
     if let Some(c) = also {
         if c.evaluated.score(q).rss < from.2 {
-            from = (&c.evaluated.spec, &c.evaluated.fit.params, c.evaluated.score(q).rss);
+            from = (
+                &c.evaluated.spec,
+                &c.evaluated.fit.params,
+                c.evaluated.score(q).rss,
+            );
         }
     }
     let (from_spec, from_params, _) = from;
@@ -134,7 +141,13 @@ fn scored(
         evaluated,
         delta_ic,
         significant: could_pass
-            && passes(delta_ic, s.cv_rmse_mpa, m.cv_rmse_mpa, s.rmse_mpa, m.rmse_mpa),
+            && passes(
+                delta_ic,
+                s.cv_rmse_mpa,
+                m.cv_rmse_mpa,
+                s.rmse_mpa,
+                m.rmse_mpa,
+            ),
     })
 }
 
@@ -204,7 +217,12 @@ fn every_member_pays(
     use rockjoint_core::diagnose::criteria::{MIN_ERROR_CUT, SIGNIFICANT_DELTA_IC};
     let own = set.evaluated.score(q);
     set.effects.iter().all(|&member| {
-        let rest: Vec<usize> = set.effects.iter().copied().filter(|&e| e != member).collect();
+        let rest: Vec<usize> = set
+            .effects
+            .iter()
+            .copied()
+            .filter(|&e| e != member)
+            .collect();
         let smaller = if rest.len() == 1 {
             singles
                 .iter()

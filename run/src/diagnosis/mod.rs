@@ -152,7 +152,11 @@ pub fn report_full(
         quantities.push(QuantityOut {
             quantity: q.into(),
             fitted_on: j.fitted_on.into(),
-            added_effects: j.added.iter().map(|&e| CATALOGUE[e].name().into()).collect(),
+            added_effects: j
+                .added
+                .iter()
+                .map(|&e| CATALOGUE[e].name().into())
+                .collect(),
             points: j.model.score(j.quantity).points,
             rmse_mpa: j.model.score(j.quantity).rmse_mpa,
             cv_rmse_mpa: j.model.score(j.quantity).cv_rmse_mpa,
@@ -176,7 +180,11 @@ pub fn report_full(
                 p_value: finite(f.p_value),
                 at_floor: f.at_floor,
                 reference: j.reference.as_ref().map(|r| ReferenceOut {
-                    effects: r.effects.iter().map(|&e| CATALOGUE[e].name().into()).collect(),
+                    effects: r
+                        .effects
+                        .iter()
+                        .map(|&e| CATALOGUE[e].name().into())
+                        .collect(),
                     columns: r.columns.iter().map(|&c| cols[c].name.clone()).collect(),
                     params: r.params,
                     left_out: r.left_out,
@@ -198,7 +206,11 @@ pub fn report_full(
                 .combinations
                 .iter()
                 .map(|c| CombinationOut {
-                    effects: c.effects.iter().map(|&e| CATALOGUE[e].name().into()).collect(),
+                    effects: c
+                        .effects
+                        .iter()
+                        .map(|&e| CATALOGUE[e].name().into())
+                        .collect(),
                     rmse_mpa: c.evaluated.score(j.quantity).rmse_mpa,
                     cv_rmse_mpa: finite(c.evaluated.score(j.quantity).cv_rmse_mpa),
                     delta_ic: c.delta_ic,
@@ -233,4 +245,3 @@ pub fn report_full(
         decision,
     })
 }
-

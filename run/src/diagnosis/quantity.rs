@@ -308,7 +308,13 @@ pub fn judge(
     let m = model.score(q);
     let support = |e: &Evaluated, delta_ic: f64| {
         let s = e.score(q);
-        supported(delta_ic, s.cv_rmse_mpa, m.cv_rmse_mpa, s.rmse_mpa, m.rmse_mpa)
+        supported(
+            delta_ic,
+            s.cv_rmse_mpa,
+            m.cv_rmse_mpa,
+            s.rmse_mpa,
+            m.rmse_mpa,
+        )
     };
     let weak = weakest_link(&effects, &combinations, |e, d| support(e, d));
     let verdict = decide(&Weighed {
@@ -392,7 +398,15 @@ pub fn judge_all(
     noise: &Noise,
     joint: &Diagnosis,
 ) -> Result<Vec<Judged>, InputError> {
-    let peak = judge(Quantity::Peak, spec, start, data, noise, vec![], Some(joint))?;
+    let peak = judge(
+        Quantity::Peak,
+        spec,
+        start,
+        data,
+        noise,
+        vec![],
+        Some(joint),
+    )?;
     let mut out = vec![];
     let residual_points = data.iter().filter(|o| o.residual_mpa.is_some()).count();
     let peak_effects = peak.named_effects();
@@ -405,7 +419,11 @@ pub fn judge_all(
             Some(wider) => (wider, start.map(|p| select::extend(spec, p, &wider))),
             None => (*spec, start.copied()),
         };
-        let added = if spec_r != *spec { peak_effects } else { vec![] };
+        let added = if spec_r != *spec {
+            peak_effects
+        } else {
+            vec![]
+        };
         let residual = judge(
             Quantity::Residual,
             &spec_r,

@@ -63,7 +63,10 @@ pub fn floor(
             dof: 0,
             source: Source::Given,
         };
-        return Ok((floor_test(r0.into_iter(), model.fit.free_params, given), None));
+        return Ok((
+            floor_test(r0.into_iter(), model.fit.free_params, given),
+            None,
+        ));
     }
     let table = noise.table;
     let same = |i: usize, j: usize| {
@@ -78,15 +81,21 @@ pub fn floor(
         return Ok((floor_test(r0.into_iter(), model.fit.free_params, s), None));
     }
     let err = |e: RomError| InputError(format!("{}: {e}", table.path.display()));
-    let (reference, fitted) =
-        reference_fit(q, spec, scope, data, noise.columns, model, effects, combinations, columns)
-            .map_err(err)?;
+    let (reference, fitted) = reference_fit(
+        q,
+        spec,
+        scope,
+        data,
+        noise.columns,
+        model,
+        effects,
+        combinations,
+        columns,
+    )
+    .map_err(err)?;
     let test = match &fitted {
         Some((terms_spec, params, terms)) => {
-            let factor = ColumnTerms {
-                terms,
-                quantity: q,
-            };
+            let factor = ColumnTerms { terms, quantity: q };
             let s = Scope {
                 factor: (!terms.is_empty()).then_some(&factor as _),
                 ..*scope

@@ -55,48 +55,47 @@ pub fn rival(j: &Judged, data: &[Observation]) -> Option<Rival> {
         return None;
     }
     let credible = |significant: bool| significant || v.rule == Rule::SmallGain;
-    let (named, pick): (&Evaluated, Option<(Pick, f64)>) =
-        match (v.effect, v.combination) {
-            (Some(i), _) => {
-                let e = &j.effects[i];
-                let greedy = j
-                    .combinations
-                    .iter()
-                    .filter(|c| c.significant && c.effects.len() == 2 && c.holds(e.effect))
-                    .map(|c| c.delta_ic)
-                    .fold(e.delta_ic, f64::min);
-                let single = j
-                    .effects
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, o)| *k != i && o.acts && credible(o.significant))
-                    .filter(|(_, o)| o.delta_ic < e.delta_ic + SIGNIFICANT_DELTA_IC)
-                    .map(|(k, o)| (Pick::Effect(k), o.delta_ic, e.delta_ic));
-                let set = j
-                    .combinations
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, c)| credible(c.significant) && !c.holds(e.effect))
-                    .filter(|(_, c)| c.delta_ic < greedy + SIGNIFICANT_DELTA_IC)
-                    .map(|(k, c)| (Pick::Combination(k), c.delta_ic, greedy));
-                let best = single.chain(set).min_by(|a, b| a.1.total_cmp(&b.1));
-                (&e.evaluated, best.map(|(p, d, against)| (p, d - against)))
-            }
-            (_, Some(i)) => {
-                let c = &j.combinations[i];
-                let best = j
-                    .combinations
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, o)| *k != i && credible(o.significant))
-                    .filter(|(_, o)| !c.effects.iter().all(|e| o.holds(*e)))
-                    .filter(|(_, o)| o.delta_ic < c.delta_ic + SIGNIFICANT_DELTA_IC)
-                    .min_by(|a, b| a.1.delta_ic.total_cmp(&b.1.delta_ic))
-                    .map(|(k, o)| (Pick::Combination(k), o.delta_ic - c.delta_ic));
-                (&c.evaluated, best)
-            }
-            _ => return None,
-        };
+    let (named, pick): (&Evaluated, Option<(Pick, f64)>) = match (v.effect, v.combination) {
+        (Some(i), _) => {
+            let e = &j.effects[i];
+            let greedy = j
+                .combinations
+                .iter()
+                .filter(|c| c.significant && c.effects.len() == 2 && c.holds(e.effect))
+                .map(|c| c.delta_ic)
+                .fold(e.delta_ic, f64::min);
+            let single = j
+                .effects
+                .iter()
+                .enumerate()
+                .filter(|(k, o)| *k != i && o.acts && credible(o.significant))
+                .filter(|(_, o)| o.delta_ic < e.delta_ic + SIGNIFICANT_DELTA_IC)
+                .map(|(k, o)| (Pick::Effect(k), o.delta_ic, e.delta_ic));
+            let set = j
+                .combinations
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| credible(c.significant) && !c.holds(e.effect))
+                .filter(|(_, c)| c.delta_ic < greedy + SIGNIFICANT_DELTA_IC)
+                .map(|(k, c)| (Pick::Combination(k), c.delta_ic, greedy));
+            let best = single.chain(set).min_by(|a, b| a.1.total_cmp(&b.1));
+            (&e.evaluated, best.map(|(p, d, against)| (p, d - against)))
+        }
+        (_, Some(i)) => {
+            let c = &j.combinations[i];
+            let best = j
+                .combinations
+                .iter()
+                .enumerate()
+                .filter(|(k, o)| *k != i && credible(o.significant))
+                .filter(|(_, o)| !c.effects.iter().all(|e| o.holds(*e)))
+                .filter(|(_, o)| o.delta_ic < c.delta_ic + SIGNIFICANT_DELTA_IC)
+                .min_by(|a, b| a.1.delta_ic.total_cmp(&b.1.delta_ic))
+                .map(|(k, o)| (Pick::Combination(k), o.delta_ic - c.delta_ic));
+            (&c.evaluated, best)
+        }
+        _ => return None,
+    };
     let (pick, gap) = pick?;
     let other = match pick {
         Pick::Effect(k) => &j.effects[k].evaluated,
@@ -199,7 +198,13 @@ fn apart(
     let columns: [(&'static str, f64); 3] = [
         (
             "angle_deg",
-            spread(&|x| Condition { angle_deg: x, ..condition }, &angles),
+            spread(
+                &|x| Condition {
+                    angle_deg: x,
+                    ..condition
+                },
+                &angles,
+            ),
         ),
         (
             "normal_stress_mpa",

@@ -13,7 +13,6 @@ use rockjoint_core::diagnose::noise::{FloorKind, Source, FLOOR_ALPHA};
 use rockjoint_core::diagnose::select::Evaluated;
 use rockjoint_core::diagnose::verdict::{Pick, Rule};
 use rockjoint_core::rom::effects::CATALOGUE;
-use rockjoint_core::rom::Quantity;
 
 /// Most rows a projection looks at, as a multiple of the table's.
 const MAX_ROWS_FACTOR: usize = 20;
@@ -208,8 +207,9 @@ fn rows_to_settle(j: &Judged, p: Pick) -> Option<usize> {
 fn rival_words(j: &Judged, r: &Rival) -> String {
     let q = j.quantity.as_str();
     let mut s = format!(
-        " But {} explains it about as well (AICc {:+.1} against {:+.1}, within the margin of {SIGNIFICANT_DELTA_IC}): the table cannot tell them apart.",
+        " But {} {} it about as well (AICc {:+.1} against {:+.1}, within the margin of {SIGNIFICANT_DELTA_IC}): the table cannot tell them apart.",
         listed(&effects_of(j, r.pick)),
+        if effects_of(j, r.pick).len() > 1 { "explain" } else { "explains" },
         r.delta_ic,
         r.against_delta_ic
     );
@@ -264,7 +264,7 @@ fn why_none_along(j: &Judged, column: &str) -> String {
                     if t.delta_ic >= -SIGNIFICANT_DELTA_IC {
                         why.push(format!("AICc only {:+.1}", t.delta_ic));
                     }
-                    if !(s.cv_rmse_mpa < m.cv_rmse_mpa) {
+                    if s.cv_rmse_mpa.partial_cmp(&m.cv_rmse_mpa) != Some(std::cmp::Ordering::Less) {
                         why.push("no lower cross-validated error".to_string());
                     }
                     if cut < MIN_ERROR_CUT {
@@ -475,11 +475,23 @@ pub fn decision_lines(j: &Judged, cols: &[TableColumn]) -> Vec<String> {
     let m = j.model.score(j.quantity);
     let f = &j.floor;
     let reference = j.reference.as_ref().map_or(String::new(), |r| {
-        let mut parts: Vec<String> = r.effects.iter().map(|&e| format!("`{}`", name(e))).collect();
-        parts.extend(r.columns.iter().map(|&c| format!("a `{}` term", cols[c].name)));
+        let mut parts: Vec<String> = r
+            .effects
+            .iter()
+            .map(|&e| format!("`{}`", name(e)))
+            .collect();
+        parts.extend(
+            r.columns
+                .iter()
+                .map(|&c| format!("a `{}` term", cols[c].name)),
+        );
         format!(
             " (the reference: the model with {}, {} parameters{})",
-            if parts.is_empty() { "nothing added".to_string() } else { parts.join(", ") },
+            if parts.is_empty() {
+                "nothing added".to_string()
+            } else {
+                parts.join(", ")
+            },
             r.params,
             if r.left_out > 0 {
                 format!("; {} addition(s) left out for want of rows", r.left_out)
@@ -571,6 +583,5 @@ pub fn decision_lines(j: &Judged, cols: &[TableColumn]) -> Vec<String> {
             Rule::Nothing => "nothing passes and the residuals follow no column: no missing effect.",
         }
     ));
-    let _ = Quantity::Peak;
     out
 }
