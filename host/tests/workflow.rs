@@ -142,11 +142,27 @@ fn table2_shear_through_is_found_and_the_ledger_shows_the_error_falling() {
         "90",
         "--json",
     ]));
-    // The effect that passes is only pointed to, with the rows that would settle it.
+    // The effect that passes is only pointed to; with a scatter above the misfit no
+    // number of rows like these would settle it, and the verdict says so.
     assert_eq!(wild["verdict"]["kind"], "weak_evidence");
     assert_eq!(wild["verdict"]["rule"], "noise_floor");
     assert_eq!(wild["verdict"]["effect"], "shear_through");
-    let settle = wild["verdict"]["rows_to_settle"].as_u64().unwrap();
+    assert!(wild["verdict"]["rows_to_settle"].is_null());
+    assert!(wild["verdict"]["explanation"]
+        .as_str()
+        .unwrap()
+        .contains("No count of rows"));
+    // A scatter a little below the misfit: the rows that would settle it are counted.
+    let near = json(&ok(&[
+        "diagnose",
+        "--measurements",
+        d,
+        "--noise-pct",
+        "40",
+        "--json",
+    ]));
+    assert_eq!(near["verdict"]["kind"], "weak_evidence", "{}", near["verdict"]);
+    let settle = near["verdict"]["rows_to_settle"].as_u64().unwrap();
     assert!(settle > 15, "{settle} rows would settle it");
 
     let out = dir.join("cmp");
