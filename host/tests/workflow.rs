@@ -161,7 +161,11 @@ fn table2_shear_through_is_found_and_the_ledger_shows_the_error_falling() {
         "40",
         "--json",
     ]));
-    assert_eq!(near["verdict"]["kind"], "weak_evidence", "{}", near["verdict"]);
+    assert_eq!(
+        near["verdict"]["kind"], "weak_evidence",
+        "{}",
+        near["verdict"]
+    );
     let settle = near["verdict"]["rows_to_settle"].as_u64().unwrap();
     assert!(settle > 15, "{settle} rows would settle it");
 
