@@ -71,10 +71,20 @@ pub fn report_noise(
 
 /// Diagnoses `table` with the DEM (`--model dem`, [`rockjoint_run::dem_model::search`]).
 pub fn dem_report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
+    dem_report_noise(args, None, table)
+}
+
+/// [`dem_report`] with a known scatter (`--noise-pct`).
+pub fn dem_report_noise(
+    args: &ModelArgs,
+    noise_pct: Option<f64>,
+    table: &Table,
+) -> anyhow::Result<Report> {
+    rockjoint_run::diagnosis::noise_fraction(noise_pct)?;
     let names = rockjoint_run::rom_model::effect_names(args.effects.as_deref());
     let model = args.dem.model(&names)?;
     let bar = crate::progress::SimulationBar::new("diagnose --model dem");
-    let r = rockjoint_run::dem_model::search::report(&model, table, &bar)?;
+    let r = rockjoint_run::dem_model::search::report(&model, table, noise_pct, &bar)?;
     bar.0.finish_and_clear();
     Ok(r)
 }
@@ -83,7 +93,7 @@ pub fn dem_report(args: &ModelArgs, table: &Table) -> anyhow::Result<Report> {
 pub fn run(args: &DiagnoseArgs) -> anyhow::Result<()> {
     let table = args.model.table()?;
     let r = if args.model.is_dem() {
-        dem_report(&args.model, &table)?
+        dem_report_noise(&args.model, args.noise_pct, &table)?
     } else {
         args.model.refuse_dem_options()?;
         report_noise(&args.model, args.noise_pct, &table)?

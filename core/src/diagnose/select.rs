@@ -98,6 +98,30 @@ pub fn aicc_of(points: usize, free_params: usize, rss: f64) -> f64 {
     n * libm::log(rss / n) + 2.0 * k + correction
 }
 
+/// The number of points at which a candidate would pass the AICc margin if more points
+/// behaved like these: its residual sum of squares per point (`rss_candidate` against the
+/// model's `rss_model` over `points`) kept, the penalties of `model_params` and
+/// `candidate_params` charged at the new count ([`aicc_of`]). `None` when
+/// the candidate does not lower the error, or not before `max_points`.
+pub fn points_for_margin(
+    points: usize,
+    rss_model: f64,
+    model_params: usize,
+    rss_candidate: f64,
+    candidate_params: usize,
+    max_points: usize,
+) -> Option<usize> {
+    if rss_candidate.partial_cmp(&rss_model) != Some(core::cmp::Ordering::Less) || points == 0 {
+        return None;
+    }
+    let per_point = |rss: f64, n: usize| rss / points as f64 * n as f64;
+    (points..=max_points).find(|&n| {
+        aicc_of(n, candidate_params, per_point(rss_candidate, n))
+            - aicc_of(n, model_params, per_point(rss_model, n))
+            < -super::criteria::SIGNIFICANT_DELTA_IC
+    })
+}
+
 /// K-fold cross-validated RMSE of `spec`, each fold refitted from `params`.
 pub fn cross_validate(
     spec: &ModelSpec,
@@ -324,4 +348,23 @@ pub fn diagnose_scoped(
             .then(a.effect.cmp(&b.effect))
     });
     Ok(Diagnosis { model, candidates })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_points_for_the_margin_grow_as_the_gain_shrinks() {
+        // A 20 % lower RSS with one more parameter: n ln(0.8) + 2 + ... < -10 near n = 55.
+        let n = points_for_margin(20, 1.0, 2, 0.8, 3, 1000).unwrap();
+        assert!((50..=60).contains(&n), "{n}");
+        // Already passing: the count itself.
+        assert_eq!(points_for_margin(60, 1.0, 2, 0.5, 3, 1000), Some(60));
+        // Half the gain: more than twice the points.
+        assert!(points_for_margin(20, 1.0, 2, 0.9, 3, 1000).unwrap() > 2 * n);
+        // No gain, or not within reach.
+        assert_eq!(points_for_margin(20, 1.0, 2, 1.0, 3, 1000), None);
+        assert_eq!(points_for_margin(20, 1.0, 2, 0.999, 3, 100), None);
+    }
 }

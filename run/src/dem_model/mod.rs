@@ -13,6 +13,7 @@
 //! their parameters from the configuration; [`search`] is what `diagnose --model dem`
 //! does with the ones not switched on.
 
+pub mod judge;
 pub mod search;
 
 use crate::config::apply_effects;

@@ -7,21 +7,20 @@
 //! `strength_scatter`, each distribution other than the current one. All simulations of a
 //! stage run side by side.
 //!
-//! Scores as for the ROM ([`rockjoint_core::diagnose`]): the residual sum of squares over
-//! the peak strengths and the residual strengths where the table has them; AICc with
-//! `k = fitted parameters + 1` (the current DEM: 0); cross-validated RMSE over
-//! `K = min(rows, 10)` folds (row `i` in fold `i mod K`), where each fold takes the
-//! searched value that fits the other folds best. The verdict follows the same rules:
-//! `missing_effect` when the best candidate lowers AICc by more than 10 and lowers the
-//! cross-validated error, otherwise `unexplained_structure` when the current residuals
-//! follow a column, otherwise `no_missing_effect`.
+//! The ranking (`candidates`): the residual sum of squares over the peak strengths and
+//! the residual strengths where the table has them; AICc with `k = fitted parameters + 1`
+//! (the current DEM: 0); cross-validated RMSE over `K = min(rows, 10)` folds (row `i` in
+//! fold `i mod K`), where each fold takes the searched value that fits the other folds
+//! best. The verdict is the ROM's ([`super::judge`]): each strength judged apart, against
+//! the noise floor, with column terms and weak evidence.
 //!
 //! The search's phases (grid, refinement, each candidate's best, ranking, verdict) are
 //! one function each, in one file because they share `Setting` and `Searched`.
 
-use super::{predict, tests_of, DemModel, Outcome, Progress};
+use super::{judge, predict, tests_of, DemModel, Outcome, Progress};
 use crate::diagnosis::{
-    replicate_scatter, trend_outs, CandidateOut, FittedOut, ModelOut, Report, Tried, VerdictOut,
+    replicate_scatter, trend_outs, CandidateOut, ColumnTermOut, FittedOut, ModelOut, Report, Tried,
+    VerdictOut,
 };
 use crate::error::{InputError, RunError};
 use crate::measurements::Table;
@@ -31,6 +30,7 @@ use rockjoint_core::diagnose::select::{aicc_of, CV_FOLDS};
 use rockjoint_core::diagnose::verdict::strongest_trend;
 use rockjoint_core::micro_effects::{MicroEffect, Search, SearchValues, CATALOGUE};
 use rockjoint_core::params::RunParams;
+use rockjoint_core::rom::Quantity;
 use std::sync::LazyLock;
 
 /// A candidate micro-effect ([`CATALOGUE`]) and the parameter its search fits.
@@ -176,6 +176,7 @@ type RowErrors = Option<Vec<(f64, usize)>>;
 pub fn report(
     model: &DemModel,
     table: &Table,
+    noise_pct: Option<f64>,
     progress: &dyn Progress,
 ) -> Result<Report, RunError> {
     let tests = tests_of(table)?;
@@ -224,6 +225,73 @@ pub fn report(
         .collect();
     // The DEM reads all four condition columns.
     let trends = trends_of(&residuals, |_| true, table);
+
+    // Each strength judged by the ROM's rules.
+    let per_knob: Vec<judge::Searched> = candidates
+        .iter()
+        .map(|&k| judge::Searched {
+            name: KNOBS[k].effect.name(),
+            mechanism: KNOBS[k].effect.mechanism(),
+            values: (0..settings.len())
+                .filter(|&i| settings[i].knob == k)
+                .map(|i| (settings[i].label.clone(), outcomes[i].as_slice()))
+                .collect(),
+        })
+        .collect();
+    let (cols, columns_skipped) = crate::diagnosis::columns::candidates(table, |c| {
+        rockjoint_core::rom::CONDITION_COLUMNS.contains(&c)
+    });
+    let residual_points = table
+        .rows
+        .iter()
+        .filter(|r| r.observation.residual_mpa.is_some())
+        .count();
+    let mut quantities = Vec::new();
+    let mut decision = Vec::new();
+    let mut column_terms = Vec::new();
+    for q in [Quantity::Peak, Quantity::Residual] {
+        if q == Quantity::Residual && residual_points < 3 {
+            continue;
+        }
+        let Some(j) = judge::judge(q, table, &current, &per_knob, noise_pct) else {
+            continue;
+        };
+        let mechanism = |name: &str| {
+            per_knob
+                .iter()
+                .find(|s| s.name == name)
+                .map_or(String::new(), |s| s.mechanism.to_string())
+        };
+        let (v, lines) = judge::words(&j, &cols, mechanism);
+        decision.extend(lines);
+        for c in &j.columns {
+            column_terms.push(ColumnTermOut {
+                column: cols[c.column].name.clone(),
+                quantity: q.as_str().into(),
+                rmse_mpa: c.rmse_mpa,
+                cv_rmse_mpa: Some(c.cv_rmse_mpa),
+                delta_ic: c.delta_ic,
+                form: c.form.as_str().into(),
+                size: format!("factor parameters {:?}", c.params),
+                significant: c.significant,
+            });
+        }
+        quantities.push(judge::out(&j, v));
+    }
+    // The verdict: the first strength with a finding (peak first), else the peak's.
+    let pick = quantities
+        .iter()
+        .position(|q| q.verdict.kind != "no_missing_effect")
+        .unwrap_or(0);
+    let mut verdict = match quantities.get(pick) {
+        Some(q) => q.verdict.clone(),
+        None => verdict(cands.first(), &trends, rmse0),
+    };
+    for (_, other) in quantities.iter().enumerate().filter(|(k, _)| *k != pick) {
+        verdict
+            .explanation
+            .push_str(&format!(" Meanwhile, {}", other.verdict.explanation));
+    }
     Ok(Report {
         data_file: table.path.display().to_string(),
         rows: table.rows.len(),
@@ -240,13 +308,13 @@ pub fn report(
                 table.rows.len()
             ),
         },
-        verdict: verdict(cands.first(), &trends, rmse0),
+        verdict,
         candidates: cands,
         trends: trend_outs(&trends),
-        quantities: vec![],
-        column_terms: vec![],
-        columns_skipped: vec![],
-        decision: vec![],
+        quantities,
+        column_terms,
+        columns_skipped,
+        decision,
     })
 }
 

@@ -21,9 +21,9 @@
 //!
 //! A set is fitted from the member whose single fit is best (its parameters kept, the
 //! others' listed starts explored), and cross-validated only when its fit could pass, as
-//! the column terms are ([`super::quantity`]).
+//! the column terms of [`super::quantity`] are.
 
-use super::quantity::EffectTried;
+use super::tried::EffectTried;
 use rockjoint_core::diagnose::criteria::passes;
 use rockjoint_core::diagnose::select::{extend, screen_scoped, with_cross_validation, Evaluated};
 use rockjoint_core::rom::fit::Scope;

@@ -21,6 +21,7 @@ pub mod quantity;
 pub mod reference;
 pub mod report;
 pub mod rival;
+pub mod tried;
 pub mod words;
 
 pub use report::*;
@@ -51,7 +52,7 @@ pub fn report_with(
 }
 
 /// The checked `--noise-pct`, as a fraction.
-fn noise_fraction(noise_pct: Option<f64>) -> Result<Option<f64>, InputError> {
+pub fn noise_fraction(noise_pct: Option<f64>) -> Result<Option<f64>, InputError> {
     match noise_pct {
         Some(p) if !(p.is_finite() && p > 0.0 && p < 100.0) => Err(InputError(format!(
             "--noise-pct {p}: must be a percentage in (0, 100)"

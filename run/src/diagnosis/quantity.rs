@@ -16,47 +16,21 @@
 //! best single effect with its best companion), and the best candidate with some support
 //! that does not pass.
 
-use super::columns::TableColumn;
 use super::combinations::{self, CombinationTried};
 use super::reference::{self, Reference};
+pub use super::tried::{relative_residuals, ColumnTried, EffectTried, Noise};
 use crate::error::InputError;
 use crate::measurements::Table;
 use crate::rom_model::{trends_of, CovariateTrend};
 use rockjoint_core::diagnose::column_term::ColumnTerm;
 use rockjoint_core::diagnose::criteria::{passes, supported};
-use rockjoint_core::diagnose::noise::{self, FloorTest};
+use rockjoint_core::diagnose::noise::FloorTest;
 use rockjoint_core::diagnose::select::{
     self, diagnose_scoped, screen_scoped, with_cross_validation, Diagnosis, Evaluated,
 };
 use rockjoint_core::diagnose::verdict::{decide, Contender, Pick, QuantityVerdict, Weighed};
 use rockjoint_core::rom::fit::Scope;
 use rockjoint_core::rom::{ModelSpec, Observation, Params, Quantity, RomError};
-
-/// An effect tried on one quantity.
-#[derive(Clone, Debug)]
-pub struct EffectTried {
-    /// Catalogue index.
-    pub effect: usize,
-    pub evaluated: Evaluated,
-    /// AICc on this quantity's points minus the model's.
-    pub delta_ic: f64,
-    /// The effect acts on this quantity (else it is never credited here).
-    pub acts: bool,
-    /// Acts, and passes rule 1 on this quantity.
-    pub significant: bool,
-}
-
-/// A column term tried on one quantity.
-#[derive(Clone, Debug)]
-pub struct ColumnTried {
-    /// Index into the column candidates.
-    pub column: usize,
-    /// The better of the column's forms.
-    pub form: rockjoint_core::diagnose::column_term::ColumnForm,
-    pub evaluated: Evaluated,
-    pub delta_ic: f64,
-    pub significant: bool,
-}
 
 /// The judgement of one quantity.
 #[derive(Clone, Debug)]
@@ -79,38 +53,8 @@ pub struct Judged {
     pub verdict: QuantityVerdict,
 }
 
-/// Where the scatter comes from when the user gives none.
-pub struct Noise<'a> {
-    /// `--noise-pct`, as a fraction.
-    pub given: Option<f64>,
-    pub columns: &'a [TableColumn],
-    pub table: &'a Table,
-}
-
 fn err(table: &Table) -> impl Fn(RomError) -> InputError + '_ {
     move |e| InputError(format!("{}: {e}", table.path.display()))
-}
-
-/// Relative residuals `(y - f) / y` of quantity `q` (rows with `y > 0`).
-pub(super) fn relative_residuals(
-    spec: &ModelSpec,
-    scope: &Scope,
-    params: &Params,
-    data: &[Observation],
-    q: Quantity,
-) -> Vec<f64> {
-    data.iter()
-        .enumerate()
-        .filter_map(|(i, o)| {
-            let y = noise::measured(o, q).filter(|y| *y > 0.0)?;
-            let p = scope.predict(spec, params, i, o);
-            let f = match q {
-                Quantity::Peak => p.peak_mpa,
-                Quantity::Residual => p.residual_mpa,
-            };
-            Some((y - f) / y)
-        })
-        .collect()
 }
 
 /// The scope of quantity `q`'s judgement.

@@ -13,7 +13,7 @@
 
 use super::columns::TableColumn;
 use super::combinations::CombinationTried;
-use super::quantity::{relative_residuals, ColumnTried, EffectTried, Noise};
+use super::tried::{relative_residuals, ColumnTried, EffectTried, Noise};
 use crate::error::InputError;
 use rockjoint_core::diagnose::column_term::{ColumnTerm, ColumnTerms};
 use rockjoint_core::diagnose::noise::{

@@ -6,11 +6,9 @@ use super::columns::TableColumn;
 use super::quantity::Judged;
 use super::report::VerdictOut;
 use super::rival::Rival;
-use rockjoint_core::diagnose::criteria::{
-    points_for_margin, MIN_ERROR_CUT, SIGNIFICANT_DELTA_IC, SUPPORT_DELTA_IC,
-};
+use rockjoint_core::diagnose::criteria::{MIN_ERROR_CUT, SIGNIFICANT_DELTA_IC, SUPPORT_DELTA_IC};
 use rockjoint_core::diagnose::noise::{FloorKind, Source, FLOOR_ALPHA};
-use rockjoint_core::diagnose::select::Evaluated;
+use rockjoint_core::diagnose::select::{points_for_margin, Evaluated};
 use rockjoint_core::diagnose::verdict::{Pick, Rule};
 use rockjoint_core::rom::effects::CATALOGUE;
 
