@@ -5,7 +5,7 @@
 //! The reference is the current model with, at once, every catalogue effect that acts on
 //! the quantity and every column term the table offers (each column in the form it fits
 //! best alone), as far as the points allow: it must leave
-//! [`MIN_REFERENCE_DOF`](rockjoint_core::diagnose::noise::MIN_REFERENCE_DOF) degrees of
+//! [`MIN_REFERENCE_DOF`] degrees of
 //! freedom, and when it cannot, the additions that gained least alone are left out first.
 //! It starts from the best of the candidates' fits (extended with neutral parameters), so
 //! that it fits at least as well as any of them: a reference the optimiser left worse than

@@ -1,6 +1,6 @@
 //! Two explanations the table cannot tell apart: the named one and a rival whose AICc on
 //! the quantity lies within the decision margin
-//! ([`SIGNIFICANT_DELTA_IC`](rockjoint_core::diagnose::criteria::SIGNIFICANT_DELTA_IC)),
+//! ([`SIGNIFICANT_DELTA_IC`]),
 //! and the test that would tell them apart.
 //!
 //! The rival of a single effect is another single effect within the margin, or a set
