@@ -1,7 +1,9 @@
 //! The reduced-order model: one prediction (every effect on), the fit of a 63-row table,
 //! a diagnosis over the whole catalogue, and the command's whole diagnosis (peak and
 //! residual judged apart, column terms for `amplitude`, `cycles`, `moisture` and a
-//! hidden `saturated` column, noise floor) of a 60-row table with residual strengths.
+//! hidden `saturated` column, pairs and triples of effects, the reference fit of the noise
+//! floor) of a 60-row table with residual strengths, and of a 60-row table with two effects
+//! missing at once (the bare model: the pair is what is named).
 //! Tables from the tests' independent ground truth (`rockjoint_tests::ground_truth`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -70,6 +72,27 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap();
     g.bench_function("report_with_columns_60_rows", |b| {
+        b.iter(|| {
+            rockjoint_run::diagnosis::report_with(
+                &ModelSpec::BASELINE,
+                None,
+                "bench",
+                black_box(&lab),
+            )
+            .unwrap()
+        })
+    });
+    let two = Setup {
+        also: Hidden::Degradation,
+        ..Setup::new(Hidden::ShearThrough, 60)
+    };
+    let text = csv_with(&table_of(&two, 1), None);
+    let lab = rockjoint_run::measurements::Table::parse(
+        std::path::Path::new("bench-two.csv"),
+        text.as_bytes(),
+    )
+    .unwrap();
+    g.bench_function("report_two_missing_60_rows", |b| {
         b.iter(|| {
             rockjoint_run::diagnosis::report_with(
                 &ModelSpec::BASELINE,

@@ -137,8 +137,13 @@ fn diagnose_finds_hidden_bond_fatigue_and_its_rate_halves_the_error() {
     // Judged as the ROM is: each strength apart, against its floor, with its own rule.
     assert_eq!(d.verdict.effects, vec!["bond_fatigue".to_string()]);
     assert_eq!(d.quantities.len(), 2, "peak and residual strength");
-    assert!(d.quantities.iter().all(|q| q.noise.p_value.is_some()));
-    assert!(d.decision.len() >= 6, "{:?}", d.decision);
+    // Five tests at one condition leave no degrees of freedom for a reference fit: no
+    // floor, said so, and the other rules decide.
+    for q in &d.quantities {
+        assert_eq!(q.noise.source, "unavailable", "{}", q.verdict.explanation);
+        assert!(!q.noise.at_floor);
+    }
+    assert_eq!(d.decision.len(), 6, "{:?}", d.decision);
     let fitted = first.fitted.as_ref().expect("fitted rate");
     assert!(
         fitted.value > HIDDEN_RATE / 4.0 && fitted.value < HIDDEN_RATE * 4.0,

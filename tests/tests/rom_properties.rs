@@ -39,7 +39,7 @@ proptest! {
     #[test]
     fn fitting_arbitrary_finite_tables_never_panics(rows in prop::collection::vec(observation(), 1..40), effects in 0u32..256) {
         let spec = (0..CATALOGUE.len()).filter(|i| effects & (1 << i) != 0).fold(ModelSpec::BASELINE, |s, i| s.with(i).unwrap());
-        let options = FitOptions { max_iterations: 30, explore: ModelSpec::BASELINE };
+        let options = FitOptions { max_iterations: 30, explore: ModelSpec::BASELINE, ..FitOptions::default() };
         match fit(&spec, &rows, &Params::defaults(&spec), &options) {
             Ok(r) => {
                 prop_assert!(r.rss.is_finite() && r.rss >= 0.0);

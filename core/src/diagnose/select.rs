@@ -16,7 +16,7 @@
 //! AICc formula over that quantity's points ([`Evaluated::quantity_aicc`]), so that a
 //! diagnosis can tell which strength a candidate improves.
 
-use crate::rom::fit::{fit_scoped, FitOptions, FitReport, Scope};
+use crate::rom::fit::{fit_scoped, FitOptions, FitReport, Scope, SCORING_TOLERANCE};
 use crate::rom::model::MAX_PARAMS;
 use crate::rom::{ModelSpec, Observation, Params, Quantity, RomError};
 
@@ -149,6 +149,7 @@ pub fn cross_validate_scoped(
     let options = FitOptions {
         max_iterations: 100,
         explore: spec.baseline(),
+        tolerance: SCORING_TOLERANCE,
     };
     let mut sq = [0.0; 2];
     let mut points = [0usize; 2];
@@ -218,6 +219,7 @@ pub fn screen_scoped(
 ) -> Result<Evaluated, RomError> {
     let options = FitOptions {
         explore,
+        tolerance: SCORING_TOLERANCE,
         ..FitOptions::default()
     };
     let fitted = fit_scoped(spec, data, scope, start, &options)?;

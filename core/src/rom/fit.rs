@@ -36,13 +36,25 @@ pub struct FitOptions {
     pub max_iterations: u32,
     /// Effects whose listed starting values are tried as extra starts.
     pub explore: ModelSpec,
+    /// A step that lowers the cost by less than this fraction ends the descent.
+    pub tolerance: f64,
 }
+
+/// [`FitOptions::tolerance`] of a fit whose parameters are the product (`rockjoint fit`,
+/// calibration): to the last digits the descent can resolve.
+pub const FINE_TOLERANCE: f64 = 1e-12;
+
+/// [`FitOptions::tolerance`] of the many fits a diagnosis scores: AICc reads
+/// `n ln(S/n)`, which a relative change of `1e-9` in `S` moves by `n 1e-9`, far below any
+/// margin it is compared with.
+pub const SCORING_TOLERANCE: f64 = 1e-9;
 
 impl Default for FitOptions {
     fn default() -> Self {
         FitOptions {
             max_iterations: 200,
             explore: ModelSpec::BASELINE,
+            tolerance: FINE_TOLERANCE,
         }
     }
 }
@@ -234,7 +246,7 @@ pub fn fit_scoped(
         free,
         bounds,
     };
-    let mut best = problem.descend(start, options.max_iterations);
+    let mut best = problem.descend(start, options.max_iterations, options.tolerance);
     // Extra starts: each explored effect's listed values, one effect at a time.
     let mut at = BASELINE.len();
     for i in spec.effects() {
@@ -256,7 +268,7 @@ pub fn fit_scoped(
                 if p == start {
                     continue;
                 }
-                let trial = problem.descend(p, options.max_iterations);
+                let trial = problem.descend(p, options.max_iterations, options.tolerance);
                 if trial.1 < best.1 {
                     best = trial;
                 }
@@ -392,7 +404,7 @@ impl Problem<'_> {
     }
 
     /// One Levenberg-Marquardt descent from `p`: (params, cost, iterations).
-    fn descend(&self, mut p: Params, max_iterations: u32) -> (Params, f64, u32) {
+    fn descend(&self, mut p: Params, max_iterations: u32, tolerance: f64) -> (Params, f64, u32) {
         let n = p.len;
         let mut cost = self.cost(&p);
         if !cost.is_finite() {
@@ -461,7 +473,7 @@ impl Problem<'_> {
                 cost = trial_cost;
                 fresh = true;
                 lambda = (lambda / 3.0).max(1e-12);
-                if gain < 1e-12 || moved < 1e-12 {
+                if gain < tolerance || moved < 1e-12 {
                     break;
                 }
             } else {

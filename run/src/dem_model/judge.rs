@@ -493,6 +493,39 @@ pub fn judge(
     })
 }
 
+/// A column term's fitted factor in words: "x 0.85 where `saturated` = 1", or its values
+/// at the ends of the column's range.
+pub fn column_size(c: &ColumnTried, col: &TableColumn, q: Quantity) -> String {
+    let what = format!("the DEM's {} strength", q.as_str());
+    match c.form {
+        ColumnForm::Levels { .. } => {
+            let parts: Vec<String> = col
+                .labels
+                .iter()
+                .skip(1)
+                .zip(&c.params)
+                .map(|(l, f)| format!("x {f:.2} where `{}` = {l}", col.name))
+                .collect();
+            format!("{what} {}", parts.join(", "))
+        }
+        form => {
+            let term = ColumnTerm {
+                values: &col.values,
+                form,
+                quantity: q,
+            };
+            let (lo, hi) = col.range();
+            format!(
+                "{what} x {:.2} at `{}` = {lo} to x {:.2} at {hi} ({})",
+                term.factor_at(&c.params, lo),
+                col.name,
+                term.factor_at(&c.params, hi),
+                form.as_str()
+            )
+        }
+    }
+}
+
 /// The rows at which the named candidate would settle, if new rows behave like these.
 fn rows_to_settle(j: &Judged, e: &Tried) -> Option<usize> {
     let max = MAX_ROWS_FACTOR * j.points.max(1);
@@ -596,10 +629,9 @@ pub fn words(
         (Rule::Column, _) | (Rule::NoiseFloor, None) if v.column.is_some() => {
             let c = &j.columns[v.column.unwrap_or(0)];
             format!(
-                "{}unexplained structure in the {q} strength: a factor on `{}` ({}) takes the DEM's {q} RMSE from {:.3} to {:.3} MPa (cross-validated {:.3}, AICc {:+.1}); no micro-effect in the search explains it. The DEM's {floor}.",
+                "{}unexplained structure in the {q} strength: {} takes the DEM's {q} RMSE from {:.3} to {:.3} MPa (cross-validated {:.3}, AICc {:+.1}); no micro-effect in the search explains it. The DEM's {floor}.",
                 if v.rule == Rule::NoiseFloor { "weak evidence of " } else { "" },
-                cols[c.column].name,
-                c.form.as_str(),
+                column_size(c, &cols[c.column], j.quantity),
                 j.rmse_mpa,
                 c.rmse_mpa,
                 c.cv_rmse_mpa,
@@ -855,5 +887,13 @@ mod tests {
         assert_eq!(j.verdict.rule, Rule::Column, "{:?}", j.columns);
         let c = &j.columns[j.verdict.column.unwrap()];
         assert!((c.params[0] - 0.85).abs() < 0.02, "{:?}", c.params);
+        let (cols, _) = column_candidates(&t, |c| CONDITION_COLUMNS.contains(&c));
+        let (v, _) = words(&j, &cols, |_| String::new());
+        assert_eq!(v.covariate.as_deref(), Some("saturated"));
+        assert!(
+            v.explanation.contains("x 0.85 where `saturated` = 1"),
+            "{}",
+            v.explanation
+        );
     }
 }

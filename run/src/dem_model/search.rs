@@ -272,7 +272,7 @@ pub fn report(
                 cv_rmse_mpa: Some(c.cv_rmse_mpa),
                 delta_ic: c.delta_ic,
                 form: c.form.as_str().into(),
-                size: format!("factor parameters {:?}", c.params),
+                size: judge::column_size(c, &cols[c.column], q),
                 significant: c.significant,
             });
         }

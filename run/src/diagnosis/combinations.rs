@@ -19,15 +19,15 @@
 //! the others' gain. A member the
 //! others cannot do without (one an effect requires) is not asked to.
 //!
-//! A set is fitted from the member whose single fit is best (its parameters kept, the
-//! others' listed starts explored), and cross-validated only when its fit could pass, as
-//! the column terms of [`super::quantity`] are.
+//! A set is fitted from the best two of its parts already fitted (its members alone, the
+//! pair a triple grows from), and cross-validated only where the verdict could read it
+//! ([`tried`]).
 
 use super::tried::EffectTried;
 use rockjoint_core::diagnose::criteria::passes;
 use rockjoint_core::diagnose::select::{extend, screen_scoped, with_cross_validation, Evaluated};
 use rockjoint_core::rom::fit::Scope;
-use rockjoint_core::rom::{ModelSpec, Observation, Params, Quantity, RomError};
+use rockjoint_core::rom::{ModelSpec, Observation, Quantity, RomError};
 
 /// Pairs extended to triples.
 pub const TRIPLE_BEAM: usize = 3;
@@ -84,75 +84,71 @@ fn fit_set(
     if !wider.is_complete() {
         return Ok(None);
     }
-    // The warm start: the best-fitting part already fitted.
-    let mut from: (&ModelSpec, &Params, f64) = (&model.spec, &model.fit.params, model.score(q).rss);
-    for s in singles.iter().filter(|s| set.contains(&s.effect)) {
-        if s.evaluated.score(q).rss < from.2 {
-            from = (
-                &s.evaluated.spec,
-                &s.evaluated.fit.params,
-                s.evaluated.score(q).rss,
-            );
+    // Warm starts: the parts of the set already fitted (its members alone, the pair a
+    // triple grows from), best first. Two parts: a descent from each, each part's own
+    // starts having been explored when it was fitted. One part (a member that needs the
+    // other has no fit alone): from it, exploring the starts of the members it lacks.
+    let mut parts: Vec<&Evaluated> = singles
+        .iter()
+        .filter(|s| set.contains(&s.effect))
+        .map(|s| &s.evaluated)
+        .chain(also.map(|c| &c.evaluated))
+        .collect();
+    parts.sort_by(|a, b| a.score(q).rss.total_cmp(&b.score(q).rss));
+    let mut runs: Vec<(&Evaluated, ModelSpec)> = Vec::new();
+    if parts.len() >= 2 {
+        runs.extend(parts.iter().take(2).map(|p| (*p, spec.baseline())));
+    } else {
+        let from = parts.first().copied().unwrap_or(model);
+        let mut explore = spec.baseline();
+        for &e in set.iter().filter(|&&e| !from.spec.contains(e)) {
+            explore = explore.with(e)?;
+        }
+        runs.push((from, explore));
+    }
+    let mut best: Option<Evaluated> = None;
+    for (from, explore) in runs {
+        let start = extend(&from.spec, &from.fit.params, &wider);
+        match screen_scoped(&wider, data, scope, &start, explore) {
+            Ok(e) if best.as_ref().is_none_or(|b| e.fit.rss < b.fit.rss) => best = Some(e),
+            // Not enough data for this many parameters: not a candidate here.
+            Ok(_) | Err(RomError::TooFewData { .. }) => {}
+            Err(e) => return Err(e),
         }
     }
-    if let Some(c) = also {
-        if c.evaluated.score(q).rss < from.2 {
-            from = (
-                &c.evaluated.spec,
-                &c.evaluated.fit.params,
-                c.evaluated.score(q).rss,
-            );
-        }
-    }
-    let (from_spec, from_params, _) = from;
-    let start = extend(from_spec, from_params, &wider);
-    let mut explore = spec.baseline();
-    for &e in set.iter().filter(|&&e| !from_spec.contains(e)) {
-        explore = explore.with(e)?;
-    }
-    match screen_scoped(&wider, data, scope, &start, explore) {
-        Ok(e) => Ok(Some(e)),
-        // Not enough data for this many parameters: not a candidate here.
-        Err(RomError::TooFewData { .. }) => Ok(None),
-        Err(e) => Err(e),
-    }
+    Ok(best)
 }
 
-/// Scores a fitted set against the model, cross-validating it when it could pass.
-fn scored(
+/// Scores a fitted set against the model, without its cross-validation (NaN): the folds
+/// are paid for only where the verdict could read them ([`tried`]).
+fn screened(
     q: Quantity,
     effects: Vec<usize>,
     screened: Evaluated,
-    data: &[Observation],
-    scope: &Scope,
     model: &Evaluated,
-) -> Result<CombinationTried, RomError> {
-    let delta_ic = screened.quantity_aicc(q) - model.quantity_aicc(q);
-    let (c, m) = (screened.score(q), model.score(q));
-    let could_pass = passes(delta_ic, f64::NEG_INFINITY, 0.0, c.rmse_mpa, m.rmse_mpa);
-    let evaluated = if could_pass {
-        with_cross_validation(screened, data, scope)?
-    } else {
-        screened
-    };
-    let s = evaluated.score(q);
-    Ok(CombinationTried {
+) -> CombinationTried {
+    CombinationTried {
         effects,
-        evaluated,
-        delta_ic,
-        significant: could_pass
-            && passes(
-                delta_ic,
-                s.cv_rmse_mpa,
-                m.cv_rmse_mpa,
-                s.rmse_mpa,
-                m.rmse_mpa,
-            ),
-    })
+        delta_ic: screened.quantity_aicc(q) - model.quantity_aicc(q),
+        evaluated: screened,
+        significant: false,
+    }
+}
+
+/// The fit could pass against the model (AICc and error cut; the folds not yet paid).
+fn could_pass(q: Quantity, c: &CombinationTried, model: &Evaluated) -> bool {
+    let (s, m) = (c.evaluated.score(q), model.score(q));
+    passes(c.delta_ic, f64::NEG_INFINITY, 0.0, s.rmse_mpa, m.rmse_mpa)
 }
 
 /// Every pair, then the triples of the beam, each fitted and scored on quantity `q`;
 /// sorted best first (lowest AICc, then catalogue order).
+///
+/// Cross-validation, most of the cost, goes down the sets that could pass in order of
+/// AICc and stops past the margin above the first set that passes: that set beats every
+/// later one in AICc by the margin, whether or not it holds the best single effect, and
+/// none of them is its rival. A set not cross-validated is not significant; its
+/// `cv_rmse_mpa` is NaN.
 pub fn tried(
     q: Quantity,
     spec: &ModelSpec,
@@ -166,7 +162,7 @@ pub fn tried(
     for (k, &a) in pool.iter().enumerate() {
         for &b in &pool[k + 1..] {
             if let Some(e) = fit_set(q, spec, &[a, b], data, scope, model, singles, None)? {
-                out.push(scored(q, vec![a, b], e, data, scope, model)?);
+                out.push(screened(q, vec![a, b], e, model));
             }
         }
     }
@@ -191,17 +187,41 @@ pub fn tried(
                 continue;
             }
             if let Some(e) = fit_set(q, spec, &set, data, scope, model, singles, Some(pair))? {
-                out.push(scored(q, set, e, data, scope, model)?);
+                out.push(screened(q, set, e, model));
             }
         }
     }
     out.sort_by(order);
-    let pays: Vec<bool> = out
-        .iter()
-        .map(|c| every_member_pays(q, c, singles, &out))
-        .collect();
-    for (c, pays) in out.iter_mut().zip(pays) {
-        c.significant &= pays;
+    let margin = rockjoint_core::diagnose::criteria::SIGNIFICANT_DELTA_IC;
+    // The first set that passes. A set more than the margin above it cannot change the
+    // verdict (the anchor beats it), nor be its rival; one holding it is the anchor with a
+    // passenger.
+    let mut anchor: Option<usize> = None;
+    for k in 0..out.len() {
+        if let Some(a) = anchor {
+            if out[k].delta_ic >= out[a].delta_ic + margin {
+                break;
+            }
+            if out[a].effects.iter().all(|&e| out[k].holds(e)) {
+                continue;
+            }
+        }
+        if !could_pass(q, &out[k], model) {
+            continue;
+        }
+        out[k].evaluated = with_cross_validation(out[k].evaluated, data, scope)?;
+        let s = out[k].evaluated.score(q);
+        let m = model.score(q);
+        out[k].significant = passes(
+            out[k].delta_ic,
+            s.cv_rmse_mpa,
+            m.cv_rmse_mpa,
+            s.rmse_mpa,
+            m.rmse_mpa,
+        ) && every_member_pays(q, &out[k], singles, &out);
+        if out[k].significant {
+            anchor = anchor.or(Some(k));
+        }
     }
     Ok(out)
 }
