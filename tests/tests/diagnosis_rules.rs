@@ -182,7 +182,9 @@ fn power(noise: f64, rows: usize) {
                 "peak"
             };
             let judged = on(&r, q);
-            let hit = judged.verdict.effect.as_deref() == Some(effect);
+            // Named as missing: weak evidence pointing to it is no hit here.
+            let hit = judged.verdict.kind == "missing_effect"
+                && judged.verdict.effect.as_deref() == Some(effect);
             let cut = judged
                 .candidates
                 .iter()
