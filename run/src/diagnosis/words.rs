@@ -291,8 +291,8 @@ pub fn quantity_verdict(j: &Judged, cols: &[TableColumn], rival: Option<&Rival>)
     let m = j.model.score(j.quantity);
     let v = j.verdict;
     let f = &j.floor;
-    let floor_words = format!(
-        "The current model's {q} misfit ({:.1} %) {} the measurements' scatter ({}; {}).",
+    let floor_body = format!(
+        "current model's {q} misfit ({:.1} %) {} the measurements' scatter ({}; {}).",
         100.0 * f.relative_rmse,
         if f.at_floor {
             "is within"
@@ -304,6 +304,7 @@ pub fn quantity_verdict(j: &Judged, cols: &[TableColumn], rival: Option<&Rival>)
         scatter_clause(j),
         floor_clause(j)
     );
+    let floor_words = format!("The {floor_body}");
     let gain = |p: Pick| {
         let (e, d) = evaluated_of(j, p);
         let s = e.score(j.quantity);
@@ -418,7 +419,7 @@ pub fn quantity_verdict(j: &Judged, cols: &[TableColumn], rival: Option<&Rival>)
             if f.at_floor || f.p_value.is_nan() {
                 floor_words
             } else {
-                format!("But {} Something is missing that neither the catalogue, nor a column term, nor a linear trend in one column captures (too few distinct conditions to tell more?).", floor_words.trim_start_matches("The ").replacen("current", "the current", 1))
+                format!("But the {floor_body} Something is missing that neither the catalogue, nor a column term, nor a linear trend in one column captures (too few distinct conditions to tell more?).")
             }
         ),
     };
