@@ -424,3 +424,43 @@ const POWER: [(&str, Hidden, ResidualLaw, &[&str]); 8] = [
         &[],
     ),
 ];
+
+/// Structure along a column the model reads, that no effect takes (the strength 10 %
+/// lower above 2.5 MPa, a step no catalogue law has), with the scatter known: the verdict
+/// names the column and says, effect by effect, why none of those acting along it passed.
+#[test]
+fn structure_along_a_model_column_says_why_no_effect_along_it_passed() {
+    let mut csv = String::from("test_id,angle_deg,normal_stress_mpa,amplitude,cycles,peak_mpa\n");
+    for k in 0..60usize {
+        let a = [15.0, 30.0, 45.0][k % 3];
+        let s = 1.0 + 3.0 * ((k * 37) % 60) as f64 / 59.0;
+        let wobble = 1.0 + 0.02 * (((k * 7) % 5) as f64 - 2.0);
+        let step = if s > 2.5 { 0.9 } else { 1.0 };
+        let y = s * (26.0f64 + a).to_radians().tan() * step * wobble;
+        csv.push_str(&format!("T{k},{a},{s:.4},0,0,{y:.5}\n"));
+    }
+    let table = Table::parse(std::path::Path::new("step.csv"), csv.as_bytes()).unwrap();
+    let spec = spec_from_names([], "--effects").unwrap();
+    let r = report_full(&spec, None, "calibrated", &table, Some(2.0)).unwrap();
+    println!("{} | {:?}", r.verdict.explanation, r.decision);
+    assert_eq!(
+        r.verdict.rule.as_deref(),
+        Some("trend"),
+        "{}",
+        r.verdict.explanation
+    );
+    assert_eq!(r.verdict.covariate.as_deref(), Some("normal_stress_mpa"));
+    for e in ["shear_through", "unevenness", "normal_stress_sensitivity"] {
+        assert!(
+            r.verdict.explanation.contains(&format!("`{e}`")),
+            "{e}: {}",
+            r.verdict.explanation
+        );
+    }
+    assert!(r
+        .verdict
+        .explanation
+        .contains("needs `asperity_degradation` first"));
+    // Each reason is a criterion with its number.
+    assert!(r.verdict.explanation.contains("cuts the RMSE by"));
+}
