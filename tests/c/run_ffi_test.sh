@@ -18,7 +18,8 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 rm -rf "$out" && mkdir -p "$out"
 
-cargo build --release -p rockjoint-ffi -p rockjoint
+# The workspace's feature set, as `cargo test --workspace --release` built it: nothing rebuilt.
+cargo build --release --workspace
 libs=$(cargo rustc --release -p rockjoint-ffi --lib --crate-type staticlib -- --print native-static-libs 2>&1 \
     | sed -n 's/.*native-static-libs: //p' | tail -1)
 cc -std=c11 -Wall -Wextra -Werror -O1 -g -I ffi/include tests/c/ffi_test.c \
@@ -53,11 +54,12 @@ same "cyclic shear" "$cyclic_c" "$(hash_of "$out/cli-cyclic")"
 # valgrind, where Miri cannot be installed: an invalid read or write fails. Not the
 # constructor property, which builds and steps specimens (4 min under valgrind; the C test
 # above covers those paths).
-fuzz_bin=$(cargo test --release -p rockjoint-ffi --no-run --message-format=json 2>/dev/null \
+fuzz_bin=$(cargo test --release --workspace --no-run --message-format=json 2>/dev/null \
     | python3 -c 'import sys, json
 for line in sys.stdin:
     m = json.loads(line)
-    if m.get("reason") == "compiler-artifact" and m.get("executable") and m["target"]["name"] == "rockjoint":
+    if (m.get("reason") == "compiler-artifact" and m.get("executable")
+            and "rockjoint-ffi" in m["package_id"] and m["target"]["name"] == "rockjoint"):
         print(m["executable"])')
 valgrind --quiet --error-exitcode=3 "$fuzz_bin" fuzz --skip test_constructors >"$out/fuzz.log" 2>&1 \
     || { cat "$out/fuzz.log" >&2; echo "the fuzz properties failed under valgrind" >&2; exit 1; }
