@@ -182,9 +182,11 @@ pub fn run(args: &DiagnoseArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    if let Some(e) = &r.verdict.effect {
+    // What to type next: the model with every effect named (a set is added together);
+    // weak evidence names what to measure, not what to add.
+    if r.verdict.kind == "missing_effect" && !r.verdict.effects.is_empty() {
         let mut list = r.model.effects.clone();
-        list.push(e.clone());
+        list.extend(r.verdict.effects.iter().cloned());
         println!(
             "next: rockjoint compare --measurements {} --effects {}",
             args.model.measurements.display(),

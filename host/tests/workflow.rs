@@ -142,6 +142,16 @@ fn table2_shear_through_is_found_and_the_ledger_shows_the_error_falling() {
         "90",
         "--json",
     ]));
+    // The text output ends with the command to type next; weak evidence adds nothing.
+    let text = ok(&["diagnose", "--measurements", d]);
+    assert!(
+        text.contains(&format!(
+            "next: rockjoint compare --measurements {d} --effects shear_through"
+        )),
+        "{text}"
+    );
+    let text = ok(&["diagnose", "--measurements", d, "--noise-pct", "90"]);
+    assert!(!text.contains("next: "), "{text}");
     // The effect that passes is only pointed to; with a scatter above the misfit no
     // number of rows like these would settle it, and the verdict says so.
     assert_eq!(wild["verdict"]["kind"], "weak_evidence");
