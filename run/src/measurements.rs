@@ -61,6 +61,17 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 impl Table {
+    /// True when rows `i` and `j` are replicate tests: the same condition and the same
+    /// cells in every extra column (what a noise floor pools as replicates).
+    pub fn replicates(&self, i: usize, j: usize) -> bool {
+        self.rows[i].observation.condition == self.rows[j].observation.condition
+            && self
+                .covariates
+                .iter()
+                .all(|c| c.values[i].to_bits() == c.values[j].to_bits())
+            && self.text_values.iter().all(|c| c[i] == c[j])
+    }
+
     pub fn observations(&self) -> Vec<Observation> {
         self.rows.iter().map(|r| r.observation).collect()
     }

@@ -109,6 +109,24 @@ pub struct Contender {
     pub cv_rmse_mpa: f64,
 }
 
+impl Contender {
+    /// The best of `(index, delta_ic, cv_rmse_mpa)` candidates: the lowest AICc, then the
+    /// lowest cross-validated error, then the lowest index (a fixed order, same bits).
+    pub fn best(candidates: impl Iterator<Item = (usize, f64, f64)>) -> Option<Contender> {
+        candidates
+            .min_by(|a, b| {
+                a.1.total_cmp(&b.1)
+                    .then(a.2.total_cmp(&b.2))
+                    .then(a.0.cmp(&b.0))
+            })
+            .map(|(index, delta_ic, cv_rmse_mpa)| Contender {
+                index,
+                delta_ic,
+                cv_rmse_mpa,
+            })
+    }
+}
+
 /// An explanation made of effects: one ([`Pick::Effect`], index into the caller's
 /// effects) or several together ([`Pick::Combination`], index into its combinations).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

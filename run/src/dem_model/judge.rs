@@ -402,15 +402,10 @@ pub fn judge(
     }
 
     let r0: Vec<f64> = yp.iter().flatten().map(|(y, p)| (y - p) / y).collect();
-    let same = |i: usize, j: usize| {
-        data[i].condition == data[j].condition
-            && table
-                .covariates
-                .iter()
-                .all(|c| c.values[i].to_bits() == c.values[j].to_bits())
-            && table.text_values.iter().all(|c| c[i] == c[j])
-    };
-    let floor = match (noise_pct, replicate_scatter(&data, q, same)) {
+    let floor = match (
+        noise_pct,
+        replicate_scatter(&data, q, |i, j| table.replicates(i, j)),
+    ) {
         (Some(pct), _) => floor_test(
             r0.into_iter(),
             0,
@@ -433,27 +428,15 @@ pub fn judge(
         .collect();
     let trends = trends_of(&residuals, |_| true, table);
     let core_trends: Vec<_> = trends.iter().map(|t| t.trend).collect();
-    let best = |it: &mut dyn Iterator<Item = (usize, f64, f64)>| {
-        it.min_by(|a, b| {
-            a.1.total_cmp(&b.1)
-                .then(a.2.total_cmp(&b.2))
-                .then(a.0.cmp(&b.0))
-        })
-        .map(|(index, delta_ic, cv_rmse_mpa)| Contender {
-            index,
-            delta_ic,
-            cv_rmse_mpa,
-        })
-    };
-    let effect = best(
-        &mut effects
+    let effect = Contender::best(
+        effects
             .iter()
             .enumerate()
             .filter(|(_, e)| e.significant)
             .map(|(i, e)| (i, e.delta_ic, e.cv_rmse_mpa)),
     );
-    let column = best(
-        &mut columns
+    let column = Contender::best(
+        columns
             .iter()
             .enumerate()
             .filter(|(_, c)| c.significant)
@@ -712,7 +695,6 @@ pub fn words(
 /// The quantity as the report gives it.
 pub fn out(j: &Judged, verdict: VerdictOut) -> QuantityOut {
     let f = &j.floor;
-    let finite = |v: f64| Some(v).filter(|v| v.is_finite());
     QuantityOut {
         quantity: j.quantity.as_str().into(),
         fitted_on: "nothing: the DEM as configured".into(),
@@ -720,27 +702,7 @@ pub fn out(j: &Judged, verdict: VerdictOut) -> QuantityOut {
         points: j.points,
         rmse_mpa: j.rmse_mpa,
         cv_rmse_mpa: j.rmse_mpa,
-        noise: NoiseOut {
-            source: f.scatter.source.as_str().into(),
-            scatter_pct: finite(100.0 * f.scatter.relative_sd),
-            misfit_pct: 100.0 * f.relative_rmse,
-            test: match f.kind {
-                FloorKind::ChiSquare => "chi_square",
-                FloorKind::LackOfFit { .. } => "lack_of_fit_f",
-            }
-            .into(),
-            statistic: finite(f.statistic),
-            dof: match f.kind {
-                FloorKind::ChiSquare => vec![f.dof],
-                FloorKind::LackOfFit {
-                    dof_numerator,
-                    dof_denominator,
-                } => vec![dof_numerator, dof_denominator],
-            },
-            p_value: finite(f.p_value),
-            at_floor: f.at_floor,
-            reference: None,
-        },
+        noise: NoiseOut::of(f, None),
         candidates: j
             .effects
             .iter()

@@ -30,7 +30,6 @@ use crate::error::InputError;
 use crate::measurements::Table;
 use crate::rom_file;
 use crate::rom_model::{describe, trends};
-use rockjoint_core::diagnose::noise::FloorKind;
 use rockjoint_core::diagnose::{self, VerdictKind};
 use rockjoint_core::rom::effects::CATALOGUE;
 use rockjoint_core::rom::{ModelSpec, Params};
@@ -161,26 +160,9 @@ pub fn report_full(
             points: j.model.score(j.quantity).points,
             rmse_mpa: j.model.score(j.quantity).rmse_mpa,
             cv_rmse_mpa: j.model.score(j.quantity).cv_rmse_mpa,
-            noise: NoiseOut {
-                source: f.scatter.source.as_str().into(),
-                scatter_pct: finite(100.0 * f.scatter.relative_sd),
-                misfit_pct: 100.0 * f.relative_rmse,
-                test: match f.kind {
-                    FloorKind::ChiSquare => "chi_square",
-                    FloorKind::LackOfFit { .. } => "lack_of_fit_f",
-                }
-                .into(),
-                statistic: finite(f.statistic),
-                dof: match f.kind {
-                    FloorKind::ChiSquare => vec![f.dof],
-                    FloorKind::LackOfFit {
-                        dof_numerator,
-                        dof_denominator,
-                    } => vec![dof_numerator, dof_denominator],
-                },
-                p_value: finite(f.p_value),
-                at_floor: f.at_floor,
-                reference: j.reference.as_ref().map(|r| ReferenceOut {
+            noise: NoiseOut::of(
+                f,
+                j.reference.as_ref().map(|r| ReferenceOut {
                     effects: r
                         .effects
                         .iter()
@@ -190,7 +172,7 @@ pub fn report_full(
                     params: r.params,
                     left_out: r.left_out,
                 }),
-            },
+            ),
             candidates: j
                 .effects
                 .iter()

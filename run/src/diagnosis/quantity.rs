@@ -203,21 +203,9 @@ pub fn judge(
     let reads = |c: &str| crate::rom_model::reads(spec, c);
     let trends = trends_of(&residuals, reads, table);
     let core_trends: Vec<_> = trends.iter().map(|t| t.trend).collect();
-    let best = |it: &mut dyn Iterator<Item = (usize, f64, f64)>| {
-        it.min_by(|a, b| {
-            a.1.total_cmp(&b.1)
-                .then(a.2.total_cmp(&b.2))
-                .then(a.0.cmp(&b.0))
-        })
-        .map(|(index, delta_ic, cv_rmse_mpa)| Contender {
-            index,
-            delta_ic,
-            cv_rmse_mpa,
-        })
-    };
     let cv = |e: &Evaluated| e.score(q).cv_rmse_mpa;
-    let effect = best(
-        &mut effects
+    let effect = Contender::best(
+        effects
             .iter()
             .enumerate()
             .filter(|(_, e)| e.significant)
@@ -231,19 +219,19 @@ pub fn judge(
             .filter(|(_, c)| c.significant)
     };
     let greedy = single.and_then(|e| {
-        best(
-            &mut passing_sets()
+        Contender::best(
+            passing_sets()
                 .filter(|(_, c)| c.holds(e) && c.effects.len() == 2)
                 .map(|(i, c)| (i, c.delta_ic, cv(&c.evaluated))),
         )
     });
-    let combination = best(
-        &mut passing_sets()
+    let combination = Contender::best(
+        passing_sets()
             .filter(|(_, c)| single.is_none_or(|e| !c.holds(e)))
             .map(|(i, c)| (i, c.delta_ic, cv(&c.evaluated))),
     );
-    let column = best(
-        &mut columns
+    let column = Contender::best(
+        columns
             .iter()
             .enumerate()
             .filter(|(_, c)| c.significant)

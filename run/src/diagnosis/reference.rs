@@ -69,15 +69,7 @@ pub fn floor(
         ));
     }
     let table = noise.table;
-    let same = |i: usize, j: usize| {
-        data[i].condition == data[j].condition
-            && table
-                .covariates
-                .iter()
-                .all(|c| c.values[i].to_bits() == c.values[j].to_bits())
-            && table.text_values.iter().all(|c| c[i] == c[j])
-    };
-    if let Some(s) = noise::replicate_scatter(data, q, same) {
+    if let Some(s) = noise::replicate_scatter(data, q, |i, j| table.replicates(i, j)) {
         return Ok((floor_test(r0.into_iter(), model.fit.free_params, s), None));
     }
     let err = |e: RomError| InputError(format!("{}: {e}", table.path.display()));

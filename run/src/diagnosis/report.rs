@@ -132,6 +132,38 @@ pub struct NoiseOut {
     pub reference: Option<ReferenceOut>,
 }
 
+impl NoiseOut {
+    /// The floor test `f` as reported, with the reference fit behind it if any.
+    pub fn of(
+        f: &rockjoint_core::diagnose::noise::FloorTest,
+        reference: Option<ReferenceOut>,
+    ) -> NoiseOut {
+        use rockjoint_core::diagnose::noise::FloorKind;
+        let finite = |v: f64| Some(v).filter(|v| v.is_finite());
+        NoiseOut {
+            source: f.scatter.source.as_str().into(),
+            scatter_pct: finite(100.0 * f.scatter.relative_sd),
+            misfit_pct: 100.0 * f.relative_rmse,
+            test: match f.kind {
+                FloorKind::ChiSquare => "chi_square",
+                FloorKind::LackOfFit { .. } => "lack_of_fit_f",
+            }
+            .into(),
+            statistic: finite(f.statistic),
+            dof: match f.kind {
+                FloorKind::ChiSquare => vec![f.dof],
+                FloorKind::LackOfFit {
+                    dof_numerator,
+                    dof_denominator,
+                } => vec![dof_numerator, dof_denominator],
+            },
+            p_value: finite(f.p_value),
+            at_floor: f.at_floor,
+            reference,
+        }
+    }
+}
+
 /// The over-flexible reference fit behind a floor.
 #[derive(Serialize)]
 pub struct ReferenceOut {
