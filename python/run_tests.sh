@@ -12,7 +12,9 @@ rm -rf "$venv" "$wheels"
 "$python" -m venv "$venv"
 "$venv/bin/pip" install --quiet --upgrade pip
 "$venv/bin/pip" install --quiet "maturin>=1.5,<2" "pytest>=7" numpy pandas
-cargo build --release -p rockjoint
+# The CLI the tests compare with, as the test suite built it (every target: the same
+# feature set, nothing rebuilt).
+cargo build --release --workspace --all-targets
 (cd python && "$root/$venv/bin/maturin" build --release --quiet -o "$root/$wheels")
 "$venv/bin/pip" install --quiet "$wheels"/rockjoint-*.whl
 # From outside python/, so that the installed package is imported, not the source folder.

@@ -30,6 +30,14 @@ fn paper(threads: &str, out: &str, extra: &[&str]) -> (Option<i32>, String, Stri
     )
 }
 
+/// A config of an 80 x 60 mm specimen (two primary wavelengths, a quarter of the discs):
+/// for the tests of the job's bookkeeping, which does not depend on the specimen's size.
+fn small_specimen() -> String {
+    let path = Path::new(TMP).join("paper-small-specimen.toml");
+    std::fs::write(&path, "[specimen]\nwidth_m = 0.080\nheight_m = 0.060\n").unwrap();
+    path.to_str().unwrap().to_string()
+}
+
 fn without_elapsed(mut v: serde_json::Value) -> serde_json::Value {
     v.as_object_mut().unwrap().remove("elapsed_s");
     v.as_object_mut().unwrap().remove("cost");
@@ -38,7 +46,16 @@ fn without_elapsed(mut v: serde_json::Value) -> serde_json::Value {
 
 #[test]
 fn json_report_has_every_case_and_does_not_depend_on_threads() {
-    let short = ["--max-disp-mm", "0.6", "--cycles", "2,1", "--json"];
+    let config = small_specimen();
+    let short = [
+        "--max-disp-mm",
+        "0.6",
+        "--cycles",
+        "2,1",
+        "--json",
+        "--config",
+        &config,
+    ];
     let (code, one, err) = paper("1", "paper-1t", &short);
     assert_eq!(code, Some(0), "{err}");
     let (code, two, err) = paper("2", "paper-2t", &short);
@@ -269,9 +286,14 @@ fn packings_average_the_direct_cases_over_seeds() {
 /// cycling by kind and by region.
 #[test]
 fn cyclic_series_run_on_several_packings_with_the_chosen_protocol() {
+    let config = small_specimen();
     let args = [
+        "--config",
+        &config,
+        // The small specimen's 30 deg / 2 MPa on packing 1 reaches half the lab's peak
+        // only past 0.8 mm.
         "--max-disp-mm",
-        "0.8",
+        "1.0",
         "--cycles",
         "1",
         "--packings",

@@ -18,8 +18,10 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 rm -rf "$out" && mkdir -p "$out"
 
-# The workspace's feature set, as `cargo test --workspace --release` built it: nothing rebuilt.
-cargo build --release --workspace
+# Every target, so the feature set is the one `cargo test --workspace --release` built with
+# (dev-dependencies unify features too): nothing of it rebuilt. The native libraries come
+# from the library alone (`cargo rustc` takes one package), a build of its own.
+cargo build --release --workspace --all-targets
 libs=$(cargo rustc --release -p rockjoint-ffi --lib --crate-type staticlib -- --print native-static-libs 2>&1 \
     | sed -n 's/.*native-static-libs: //p' | tail -1)
 cc -std=c11 -Wall -Wextra -Werror -O1 -g -I ffi/include tests/c/ffi_test.c \

@@ -159,7 +159,7 @@ fn more_cracks_at_higher_normal_stress() {
 fn bond_fatigue_makes_cracks_multiply_with_cycles() {
     // Figs. 11-13: cracks keep forming from cycle to cycle. At 80 %, where the first loading
     // leaves bonds loaded near their strength; one packing (the growth is not subtle).
-    let counts = [5, 15];
+    let counts = [2, 6];
     let fatigued = summed(
         &SEEDS[..1],
         |seed| {
@@ -184,6 +184,8 @@ fn bond_fatigue_makes_cracks_multiply_with_cycles() {
     );
 }
 
-/// bond_fatigue parameters of the growth test (not fitted to anything).
+/// bond_fatigue parameters of the growth test (not fitted to anything; a rate at which a
+/// bond at full over-stress loses half its strength a cycle, so the growth shows within
+/// a few cycles: each cycle at 80 % costs ~35,000 steps).
 const FATIGUE_THRESHOLD: f64 = 0.3;
-const FATIGUE_RATE: f64 = 0.2;
+const FATIGUE_RATE: f64 = 1.0;

@@ -4,9 +4,13 @@
 //! hidden effect is ranked first, its rate found by search) and `compare` with the effect
 //! switched on at the fitted rate (the error falls by at least half).
 //!
-//! Coarse resolution, one specimen (30 deg / 2 MPa), N = 0..8 cycles at A = 0.5, tests
-//! sheared to 0.6 mm (past the peak at ~0.4 mm): about two minutes on two cores. Its own
-//! test binary, so it does not share the cores with other tests.
+//! Coarse resolution, one specimen (30 deg / 2 MPa) of 80 x 60 mm (two primary
+//! wavelengths: a quarter of the paper's 160 x 120 mm, so a quarter of its discs), N = 0..4
+//! cycles at A = 0.5, tests sheared to 0.6 mm (past the peak at ~0.4 mm). The workflow does
+//! not depend on the specimen's size; the fatigue's mark on it does not fade with it (the
+//! hidden rate is recovered within 25 %, the error falls twentyfold), and with the fatigue's
+//! loss forced to zero in the core the first assertion fails. Its own test binary, so it
+//! does not share the cores with other tests.
 
 use rockjoint_cli::compare::dem_scored;
 use rockjoint_cli::dem_model::DemArgs;
@@ -28,7 +32,9 @@ const MAX_DISP_MM: f64 = 0.6;
 /// joint smooths the teeth over ~4 contact radii, the same fatigue moves the peak after
 /// 8 cycles by 0.08 MPa only.
 const MATERIAL: &str = include_str!("../../data/targets/paper-start.toml");
-const CYCLES: [u32; 5] = [0, 2, 4, 6, 8];
+const WIDTH_M: f64 = 0.08;
+const HEIGHT_M: f64 = 0.06;
+const CYCLES: [u32; 5] = [0, 1, 2, 3, 4];
 
 fn dir() -> PathBuf {
     let d = Path::new(TMP).join("dem-hidden-effect");
@@ -59,6 +65,8 @@ fn measurements() -> PathBuf {
         ..RunParams::default()
     };
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    p.specimen.width_m = WIDTH_M;
+    p.specimen.height_m = HEIGHT_M;
     p.loading.max_disp_m = MAX_DISP_MM * 1e-3;
     p.effects.bond_fatigue.enabled = true;
     p.effects.bond_fatigue.threshold = HIDDEN_THRESHOLD;
@@ -90,7 +98,10 @@ fn measurements() -> PathBuf {
 }
 
 fn config(file: &str, rate: Option<&str>) -> PathBuf {
-    let mut text = format!("{MATERIAL}\n[effects.bond_fatigue]\nthreshold = {HIDDEN_THRESHOLD}\n");
+    let mut text = format!(
+        "{MATERIAL}\n[specimen]\nwidth_m = {WIDTH_M}\nheight_m = {HEIGHT_M}\n\
+         [effects.bond_fatigue]\nthreshold = {HIDDEN_THRESHOLD}\n"
+    );
     if let Some(r) = rate {
         text.push_str(&format!("rate = {r}\n"));
     }
@@ -157,6 +168,10 @@ fn diagnose_finds_hidden_bond_fatigue_and_its_rate_halves_the_error() {
         dem_scored(&args(&lab, &fitted_config, Some("bond_fatigue")), &table)
             .expect("DEM with fatigue"),
         &table,
+    );
+    eprintln!(
+        "misfit by cycles {misfit:?}; fitted rate {} (hidden {HIDDEN_RATE}); RMSE {:.4} -> {:.4} MPa",
+        fitted.label, base.rmse_mpa, with.rmse_mpa
     );
     assert!(
         with.rmse_mpa <= 0.5 * base.rmse_mpa,

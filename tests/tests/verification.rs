@@ -46,6 +46,11 @@ fn sawtooth_follows_patton() {
         // measured over half a millimetre wobbles by +-10 % as joint contacts change
         // partners (0.5-1.0 mm: 0.400 for tan 20 deg = 0.364; 0.5-2.0 mm: 0.377).
         let mut p = verification_params(i_deg, 1.0, 2.0);
+        // Three wavelengths (120 x 60 mm, 3/8 of the discs): Patton's law does not depend
+        // on the number of teeth, and fewer teeth only make the means noisier (with two,
+        // 80 x 60 mm, the 20 deg dilation rate is 4.5 % low).
+        p.specimen.width_m = 0.120;
+        p.specimen.height_m = 0.060;
         // At the paper's 0.2 m/s the onset of climbing overshoots by ~15 % at coarse
         // resolution (the upper block bounces on the joint before it settles into climbing):
         // not quasi-static. A quarter of the rate removes the overshoot.
@@ -70,6 +75,11 @@ fn sawtooth_follows_patton() {
             .map(|r| (r.0, r.2))
             .collect();
         let rate = slope(&dil);
+        eprintln!(
+            "i = {i_deg}: tau/sigma {ratio:.4}, peak {peak:.4}, Patton {patton:.4}; \
+             dilation rate {rate:.4}, tan i {:.4}",
+            i.tan()
+        );
         assert!(
             (rate - i.tan()).abs() / i.tan() < 0.05,
             "i = {i_deg}: dilation rate {rate:.4}, tan i = {:.4}",
@@ -106,8 +116,40 @@ fn the_paper_shear_rate_is_quasi_static_for_table_3_material() {
     let default = rockjoint_core::RunParams::default()
         .loading
         .shear_velocity_m_s;
-    let mean = |v: f64| (1..=5).map(|s| peak(s, v)).sum::<f64>() / 5.0;
-    let (fast, slow) = (mean(default), mean(default / 2.0));
+    let rates = [default, default / 2.0];
+    // The ten runs on two threads, one run per thread at a time; the halved rate takes
+    // twice the steps, so its runs go first and the two threads end together.
+    let jobs: Vec<(u64, usize)> = [1, 0]
+        .into_iter()
+        .flat_map(|rate| (1..=5).map(move |seed| (seed, rate)))
+        .collect();
+    let peaks: Vec<(usize, f64)> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..2)
+            .map(|k| {
+                let (jobs, peak) = (&jobs, &peak);
+                s.spawn(move || {
+                    jobs.iter()
+                        .skip(k)
+                        .step_by(2)
+                        .map(|&(seed, rate)| (rate, peak(seed, rates[rate])))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a run panicked"))
+            .collect()
+    });
+    let mean = |rate: usize| {
+        peaks
+            .iter()
+            .filter(|p| p.0 == rate)
+            .map(|p| p.1)
+            .sum::<f64>()
+            / 5.0
+    };
+    let (fast, slow) = (mean(0), mean(1));
     println!("mean peak {fast:.3} MPa at {default} m/s, {slow:.3} MPa at half the rate");
     assert!(
         (fast - slow).abs() / slow < 0.02,

@@ -530,7 +530,7 @@ fn floor_words(f: &FloorTest) -> String {
     };
     match f.kind {
         _ if f.p_value.is_nan() => format!(
-            "the misfit ({:.1} %) cannot be judged against the scatter: too few rows for a reference fit",
+            "misfit ({:.1} %) cannot be judged against the scatter: too few rows for a reference fit",
             100.0 * f.relative_rmse
         ),
         FloorKind::ChiSquare => format!(
