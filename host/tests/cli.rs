@@ -12,7 +12,9 @@ const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 fn rockjoint(args: &[&str]) -> Output {
     Command::new(BIN)
         .args(args)
-        .env("ROCKJOINT_CACHE", Path::new(TMP).join("cli-cache"))
+        // The packing cache of every test of the build (`rockjoint_tests::cache`'s): each
+        // packing is made once.
+        .env("ROCKJOINT_CACHE", Path::new(TMP).join("packings"))
         .output()
         .expect("run rockjoint")
 }

@@ -20,7 +20,9 @@ fn paper(threads: &str, out: &str, extra: &[&str]) -> (Option<i32>, String, Stri
             threads,
         ])
         .args(extra)
-        .env("ROCKJOINT_CACHE", Path::new(TMP).join("cli-cache"))
+        // The packing cache of every test of the build (`rockjoint_tests::cache`'s): each
+        // packing is made once.
+        .env("ROCKJOINT_CACHE", Path::new(TMP).join("packings"))
         .output()
         .expect("run rockjoint");
     (

@@ -21,7 +21,9 @@ fn dir(name: &str) -> PathBuf {
 fn rockjoint(args: &[&str]) -> Output {
     Command::new(BIN)
         .args(args)
-        .env("ROCKJOINT_CACHE", Path::new(TMP).join("cli-cache"))
+        // The packing cache of every test of the build (`rockjoint_tests::cache`'s): each
+        // packing is made once.
+        .env("ROCKJOINT_CACHE", Path::new(TMP).join("packings"))
         .output()
         .expect("run rockjoint")
 }

@@ -557,7 +557,7 @@ fn dem_model_runs_the_table_and_refuses_rows_it_cannot_run() {
     // A direct and two one-cycle tests (two chains of one specimen), sheared 0.3 mm: the
     // DEM's own numbers, in the ledger.
     let ledger = dir.join("ledger.csv");
-    let cache = Path::new(TMP).join("cli-cache").display().to_string();
+    let cache = Path::new(TMP).join("packings").display().to_string();
     let run = |threads: &str| {
         json(&ok(&[
             "compare",

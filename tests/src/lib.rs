@@ -29,7 +29,8 @@ pub fn verification_params(angle_deg: f64, normal_stress_mpa: f64, max_disp_mm: 
     p
 }
 
-/// A packing cache shared by the tests of one build (`target/tmp`).
+/// The packing cache shared by the tests of one build (`target/tmp/packings`; the CLI
+/// tests point `ROCKJOINT_CACHE` there too).
 pub fn cache(tmp: &str) -> PackingCache {
     PackingCache::new(PathBuf::from(tmp).join("packings"))
 }
