@@ -179,11 +179,13 @@ static uint64_t finish(rj_test *t, tally *n) {
     return hash;
 }
 
-/* Writes the configuration text of a coarse test to `path` (for the CLI) and `config`. */
+/* Writes the configuration text of a coarse test to `path` (for the CLI) and `config`: an
+ * 80 x 60 mm specimen (a quarter of the paper's discs), as the runs go under valgrind. */
 static int write_config(const char *path, char *config, size_t size, const char *joint) {
     double factor = 0.0;
     rj_resolution_radius_factor(RJ_RESOLUTION_COARSE, &factor);
-    snprintf(config, size, "[specimen]\nradius_factor = %.17g\n%s", factor, joint);
+    snprintf(config, size, "[specimen]\nradius_factor = %.17g\nwidth_m = 0.08\nheight_m = 0.06\n%s", factor,
+             joint);
     FILE *f = fopen(path, "w");
     CHECK(f != NULL, "cannot write %s", path);
     if (f == NULL) {
@@ -272,7 +274,8 @@ static void test_direct_run(const char *dir) {
     }
 }
 
-/* Two cycles of a coarse 30 deg / 2 MPa joint at A = 0.5 of 3.4 MPa, then 0.2 mm. */
+/* Two cycles of a coarse 30 deg / 2 MPa joint at A = 0.5 of 2.4 MPa (the small specimen's
+ * peak is ~1.8 MPa), then 0.2 mm. */
 static void test_cyclic_run(const char *dir) {
     char path[512], config[512];
     snprintf(path, sizeof path, "%s/cyclic.toml", dir);
@@ -280,7 +283,7 @@ static void test_cyclic_run(const char *dir) {
                       "angle_deg = 30.0\n[loading]\nnormal_stress_pa = 2.0e6\nmax_disp_m = 2.0e-4\n")) {
         return;
     }
-    rj_cyclic_spec spec = {.amplitude = 0.5, .direct_peak_mpa = 3.4, .cycles = 2, .lower_bound = RJ_LOWER_BOUND_ZERO};
+    rj_cyclic_spec spec = {.amplitude = 0.5, .direct_peak_mpa = 2.4, .cycles = 2, .lower_bound = RJ_LOWER_BOUND_ZERO};
     rj_test *t = NULL;
     rj_status s = rj_test_new_cyclic(config, strlen(config), &spec, 2, &t);
     CHECK(s == RJ_STATUS_OK && t != NULL, "rj_test_new_cyclic: %d %s", (int)s, last_error());

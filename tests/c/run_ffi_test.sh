@@ -48,7 +48,7 @@ target/release/rockjoint shear --resume "$out/direct.rjck" --threads 1 \
     --out "$out/cli-resumed" >/dev/null 2>&1
 same "direct shear resumed by the CLI from C's checkpoint" "$direct_c" "$(hash_of "$out/cli-resumed")"
 cyclic_c=$(sed -n 's/^cyclic_state_hash //p' "$out/stdout")
-target/release/rockjoint cyclic --config "$out/cyclic.toml" --peak-mpa 3.4 --amplitude 0.5 \
+target/release/rockjoint cyclic --config "$out/cyclic.toml" --peak-mpa 2.4 --amplitude 0.5 \
     --cycles 2 --threads 1 --no-cache --out "$out/cli-cyclic" >/dev/null 2>&1
 same "cyclic shear" "$cyclic_c" "$(hash_of "$out/cli-cyclic")"
 
