@@ -180,7 +180,7 @@ static uint64_t finish(rj_test *t, tally *n) {
 }
 
 /* Writes the configuration text of a coarse test to `path` (for the CLI) and `config`: an
- * 80 x 60 mm specimen (a quarter of the paper's discs), as the runs go under valgrind. */
+ * 80 x 60 mm specimen (a quarter of the full specimen's discs), as the runs go under valgrind. */
 static int write_config(const char *path, char *config, size_t size, const char *joint) {
     double factor = 0.0;
     rj_resolution_radius_factor(RJ_RESOLUTION_COARSE, &factor);

@@ -44,7 +44,8 @@ fn sawtooth_follows_patton() {
     for i_deg in [10.0f64, 20.0] {
         // 2 mm of shear: at coarse resolution a disc is ~4 mm across, and the dilation
         // measured over half a millimetre wobbles by +-10 % as joint contacts change
-        // partners (0.5-1.0 mm: 0.400 for tan 20 deg = 0.364; 0.5-2.0 mm: 0.377).
+        // partners (160 x 120 mm, 0.5-1.0 mm: 0.400 for tan 20 deg = 0.364; 0.5-2.0 mm:
+        // 0.377).
         let mut p = verification_params(i_deg, 1.0, 2.0);
         // Three wavelengths (120 x 60 mm, 3/8 of the discs): Patton's law does not depend
         // on the number of teeth, and fewer teeth only make the means noisier (with two,
