@@ -34,8 +34,10 @@ fn paper(threads: &str, out: &str, extra: &[&str]) -> (Option<i32>, String, Stri
 
 /// A config of an 80 x 60 mm specimen (two primary wavelengths, a quarter of the discs):
 /// for the tests of the job's bookkeeping, which does not depend on the specimen's size.
-fn small_specimen() -> String {
-    let path = Path::new(TMP).join("paper-small-specimen.toml");
+/// A file per test (`name`): tests run at once, and one's write must not truncate the file
+/// another's run is reading.
+fn small_specimen(name: &str) -> String {
+    let path = Path::new(TMP).join(format!("{name}-small-specimen.toml"));
     std::fs::write(&path, "[specimen]\nwidth_m = 0.080\nheight_m = 0.060\n").unwrap();
     path.to_str().unwrap().to_string()
 }
@@ -48,7 +50,7 @@ fn without_elapsed(mut v: serde_json::Value) -> serde_json::Value {
 
 #[test]
 fn json_report_has_every_case_and_does_not_depend_on_threads() {
-    let config = small_specimen();
+    let config = small_specimen("paper-json");
     let short = [
         "--max-disp-mm",
         "0.6",
@@ -288,7 +290,7 @@ fn packings_average_the_direct_cases_over_seeds() {
 /// cycling by kind and by region.
 #[test]
 fn cyclic_series_run_on_several_packings_with_the_chosen_protocol() {
-    let config = small_specimen();
+    let config = small_specimen("paper-cyc-pk");
     let args = [
         "--config",
         &config,
