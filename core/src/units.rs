@@ -42,6 +42,9 @@ pub const MOMENT_SHIFT: u32 = 40;
 /// Shift that turns a length times a force (`r F`, `d x F`, formed in `i128`) into moment
 /// units: `2^-56 m * 2^-24 N = 2^-80 N m`, moments are `2^-40 N m`.
 pub const LENGTH_FORCE_TO_MOMENT_SHIFT: u32 = LENGTH_SHIFT + FORCE_SHIFT - MOMENT_SHIFT;
+/// Binary scale of energies (frictional work): 1 unit = 2^-40 J. A sliding joint contact
+/// dissipates ~1e-7 J a step (100 N over 1 nm), 10^5 units; a u64 sum holds 1.7e7 J.
+pub const ENERGY_SHIFT: u32 = 40;
 /// Binary scale of rotational stiffness: 1 unit = 2^-16 N m/rad.
 pub const ROT_STIFFNESS_SHIFT: u32 = 16;
 /// Binary scale of unit-vector components: 1.0 = 2^30.
@@ -318,6 +321,10 @@ pub mod convert {
     /// Moment units to N m.
     pub fn moment_nm(raw: i64) -> f64 {
         raw as f64 / libm::ldexp(1.0, MOMENT_SHIFT as i32)
+    }
+    /// Energy units to joules.
+    pub fn energy_j(raw: u64) -> f64 {
+        raw as f64 / libm::ldexp(1.0, ENERGY_SHIFT as i32)
     }
     /// A fraction (0..=1 typically) to its fixed form.
     pub fn fraction(x: f64) -> Option<i64> {

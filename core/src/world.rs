@@ -38,8 +38,13 @@ pub struct Constants {
     pub joint_plane_window: i64,
     /// The joint force acts at the contact point (`material.joint_contact_moment`).
     pub joint_contact_moment: bool,
+    /// Only contacts touching across the profile at assembly are smooth joints, while
+    /// they touch (`material.joint_installed_only`).
+    pub joint_installed_only: bool,
     /// Local damping coefficient (2^16 fraction).
     pub damping: i64,
+    /// Damping acts on the absolute velocity (`material.damping_absolute`).
+    pub damping_absolute: bool,
     /// Neighbour-search margin (length units).
     pub skin: i64,
     /// Largest particle radius (length units).
@@ -75,6 +80,9 @@ pub struct WorldState {
     pub pending_cracks: u32,
     /// Particles that left the box ([`crate::particle::Role::Escaped`]).
     pub escaped: u32,
+    /// Frictional work dissipated at the smooth joint's contacts since assembly (energy
+    /// units, [`crate::units::ENERGY_SHIFT`]; saturating). A measurement: not hashed.
+    pub joint_work: u64,
 }
 
 /// A world over a store.
@@ -105,6 +113,7 @@ impl<S: Store> World<S> {
                 cracks: CrackTally::default(),
                 pending_cracks: 0,
                 escaped: 0,
+                joint_work: 0,
             },
         }
     }

@@ -394,6 +394,11 @@ typedef struct rj_cycle {
   double stress_min_mpa;
   uint64_t cracks_tensile;
   uint64_t cracks_shear;
+  /**
+   * Frictional work dissipated at the smooth joint's contacts during the cycle (J, for
+   * the specimen's thickness).
+   */
+  double joint_work_j;
 } rj_cycle;
 
 /**

@@ -107,6 +107,9 @@ pub struct rj_cycle {
     pub stress_min_mpa: f64,
     pub cracks_tensile: u64,
     pub cracks_shear: u64,
+    /// Frictional work dissipated at the smooth joint's contacts during the cycle (J, for
+    /// the specimen's thickness).
+    pub joint_work_j: f64,
 }
 
 /// An event of [`rj_test_advance`].
@@ -399,6 +402,7 @@ fn cycle_of(c: &CycleRecord, width_m: f64, thickness_m: f64) -> rj_cycle {
         stress_min_mpa: mpa(c.force_min, width_m, thickness_m),
         cracks_tensile: c.cracks_tensile,
         cracks_shear: c.cracks_shear,
+        joint_work_j: rockjoint_core::units::convert::energy_j(c.joint_work),
     }
 }
 

@@ -451,10 +451,15 @@ fn resumed_mid_cycle(reversal: &str) {
     let cycles = std::fs::read_to_string(whole.join("cycles.csv")).unwrap();
     assert_eq!(cycles.lines().count(), 3, "two cycles: {cycles}");
     // The step column: a single checkpoint, half way through the second cycle.
+    let header: Vec<&str> = cycles.lines().next().unwrap().split(',').collect();
+    let step = header
+        .iter()
+        .position(|c| *c == "step")
+        .expect("a step column");
     let ends: Vec<u64> = cycles
         .lines()
         .skip(1)
-        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .map(|l| l.split(',').nth(step).unwrap().parse().unwrap())
         .collect();
     let every = ((ends[0] + ends[1]) / 2).to_string();
     let mut with_ck = case.to_vec();

@@ -89,6 +89,10 @@ impl Test {
                 d.set_item("stress_min_mpa", mpa(c.force_min))?;
                 d.set_item("cracks_tensile", c.cracks_tensile)?;
                 d.set_item("cracks_shear", c.cracks_shear)?;
+                d.set_item(
+                    "joint_work_j",
+                    rockjoint_core::units::convert::energy_j(c.joint_work),
+                )?;
             }
             TestEvent::CyclingDone => d.set_item("kind", "cycling_done")?,
             TestEvent::Finished => d.set_item("kind", "finished")?,

@@ -69,6 +69,8 @@ def test_cyclic_events_report_each_cycle(cache_dir):
     for c in cycles:
         assert c["stress_max_mpa"] == pytest.approx(0.5 * 2.5, rel=0.1)
         assert c["disp_max_mm"] > c["disp_min_mm"]
+        # The joint's contacts slip to and fro in every cycle (docs/cyclic-damage.md).
+        assert c["joint_work_j"] > 0
     whole = rockjoint.cyclic(**COARSE, amplitude=0.5, cycles=2, peak_mpa=2.5, cache=cache_dir)
     assert t.result().state_hash == whole.state_hash
 

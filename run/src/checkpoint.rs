@@ -36,8 +36,9 @@ const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// joint dilation state; 3: the bonds' fatigue cycle counters; 4: the bond moment factor in
 /// the parameters; 5: direct shear tests as well as cyclic ones; 6: `specimen.intact`;
 /// 7: `material.joint_contact_moment`; 8: the loads of each crack event; 9:
-/// `loading.reversal` and the cyclic protocol's approach flag).
-pub const FORMAT_VERSION: u32 = 9;
+/// `loading.reversal` and the cyclic protocol's approach flag; 10: the joint's frictional
+/// work, `material.joint_installed_only` and `material.damping_absolute`).
+pub const FORMAT_VERSION: u32 = 10;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 /// Versions count up from 1 by one per format change: a larger value is no version.
 const MAX_FORMAT_VERSION: u32 = 0xFFFF;

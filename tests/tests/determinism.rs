@@ -196,6 +196,106 @@ fn joint_contact_moment_turns_the_discs_on_the_joint() {
     assert_eq!(run(true, 2).0, on_hash, "two threads");
 }
 
+/// `material.joint_installed_only` is PFC's assignment of the smooth joint: the pairs
+/// touching across the profile at assembly are joints while they touch, every other
+/// contact across it is a grain contact. Checked on the contact list at the end of the
+/// run; without the option records out of touch stay joints. Same bits on one and two
+/// threads.
+#[test]
+fn joint_installed_only_keeps_the_joint_on_the_contacts_of_its_installation() {
+    use rockjoint_core::contact::Model;
+    use std::collections::BTreeSet;
+    let touching = |w: &mut TestWorld, a: u32, b: u32| {
+        let s = w.store.slices();
+        let (pa, pb) = (&s.particles[a as usize], &s.particles[b as usize]);
+        let d = [
+            (pb.pos[0] - pa.pos[0]) as i128,
+            (pb.pos[1] - pa.pos[1]) as i128,
+        ];
+        let r = (pa.radius + pb.radius) as i128;
+        d[0] * d[0] + d[1] * d[1] < r * r
+    };
+    let run = |on: bool, threads: usize| {
+        let mut p = params();
+        p.material.joint_installed_only = on;
+        let mut installed = BTreeSet::new();
+        let mut world = sheared(&p, &Rayon::new(threads).expect("pool"), |w| {
+            let k = w.state.contacts as usize;
+            let pairs: Vec<(u32, u32)> = w.store.slices().contacts[..k]
+                .iter()
+                .filter(|c| matches!(c.model, Model::Joint(_)))
+                .map(|c| (c.a, c.b))
+                .collect();
+            for (a, b) in pairs {
+                if touching(w, a, b) {
+                    installed.insert((a, b));
+                }
+            }
+        });
+        let k = world.state.contacts as usize;
+        let records: Vec<(u32, u32, bool, bool)> = {
+            let s = world.store.slices();
+            s.contacts[..k]
+                .iter()
+                .map(|c| {
+                    let across = s.particles[c.a as usize].side != s.particles[c.b as usize].side;
+                    (c.a, c.b, across, matches!(c.model, Model::Joint(_)))
+                })
+                .collect()
+        };
+        let mut apart_joints = 0;
+        let mut grain_across = 0;
+        for &(a, b, across, joint) in &records {
+            if joint {
+                assert!(across);
+                if on {
+                    assert!(
+                        installed.contains(&(a, b)),
+                        "joint ({a}, {b}) not installed"
+                    );
+                }
+                if !touching(&mut world, a, b) {
+                    apart_joints += 1;
+                }
+            } else if across {
+                grain_across += 1;
+            }
+        }
+        (
+            world.state_hash(),
+            apart_joints,
+            grain_across,
+            installed.len(),
+        )
+    };
+    let (off_hash, off_apart, off_grain, installed) = run(false, 1);
+    let (on_hash, on_apart, on_grain, _) = run(true, 1);
+    println!(
+        "{installed} joints installed; off: {off_apart} joint records apart, {off_grain} \
+         grain contacts across; on: {on_apart}, {on_grain}"
+    );
+    assert_eq!(off_hash, GOLDEN);
+    assert!(installed > 0);
+    assert!(off_apart > 0 && off_grain == 0);
+    assert!(on_apart == 0 && on_grain > 0);
+    assert_ne!(on_hash, GOLDEN);
+    assert_eq!(run(true, 2).0, on_hash, "two threads");
+}
+
+/// `material.damping_absolute` reaches the particle pass: the run leaves the golden bits,
+/// with the same bits on one and two threads.
+#[test]
+fn damping_absolute_changes_the_run_and_keeps_its_bits_across_threads() {
+    let run = |threads: usize| {
+        let mut p = params();
+        p.material.damping_absolute = true;
+        run_with(&p, &Rayon::new(threads).expect("pool")).0
+    };
+    let one = run(1);
+    assert_ne!(one, GOLDEN);
+    assert_eq!(run(2), one, "two threads");
+}
+
 /// Golden hash of two pre-peak cycles with the paper's instant reversal
 /// ([`Reversal::Instant`]): its velocity jumps are as reproducible as the smooth swing.
 const INSTANT_REVERSAL: u64 = 0x6b47_1294_2908_d3c6;

@@ -61,7 +61,9 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
         joint_plane_window: 0,
         // The joint's force at the contact point: its moments go through the same checks.
         joint_contact_moment: true,
+        joint_installed_only: false,
         damping: 0,
+        damping_absolute: false,
         skin: convert::length(0.1 * MM).unwrap(),
         max_radius: convert::length(1.5 * MM).unwrap(),
         periodic: None,

@@ -35,6 +35,26 @@ fn planar_joint_slides_at_the_joint_friction_at_two_normal_stresses() {
             .collect();
         assert!(slope(&dil).abs() < 0.01, "dilation rate {}", slope(&dil));
         assert!(r.consolidation_converged);
+        // Energy: the frame's work on the specimen, the integral of tau A over the shear
+        // displacement, is what the sliding joint dissipates, less the bulk's elastic
+        // energy and what damping takes (the bonds never break here).
+        let area_m2 = p.specimen.width_m * p.specimen.thickness_m;
+        let mut frame_work_j = 0.0;
+        let mut last_mm = 0.0;
+        for row in &rows {
+            frame_work_j += row.1 * p.loading.normal_stress_pa * area_m2 * (row.0 - last_mm) * 1e-3;
+            last_mm = row.0;
+        }
+        let share = r.joint_work_j / frame_work_j;
+        println!(
+            "sigma_n = {sigma} MPa: joint work {:.3} J of the frame's {frame_work_j:.3} J ({share:.3})",
+            r.joint_work_j
+        );
+        assert!(
+            (0.95..=1.0).contains(&share),
+            "the joint dissipated {:.3} J of the frame's {frame_work_j:.3} J",
+            r.joint_work_j
+        );
     }
 }
 

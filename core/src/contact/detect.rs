@@ -245,6 +245,8 @@ pub fn rebuild(
         }
     }
     let particles = &s.particles[..n];
+    // The first search of a specimen is the joint's installation.
+    let installing = st.rebuilds == 0;
     let grid = Grid::of(particles, k)?;
     let n_cells = grid.cells();
     if n_cells + 1 > s.cell_start.len() as u128 {
@@ -295,7 +297,7 @@ pub fn rebuild(
                 }
                 (_, j) => {
                     ci += 1;
-                    j.map(|j| new_contact(i as u32, j, particles, k, profile))
+                    j.map(|j| new_contact(i as u32, j, particles, k, profile, installing))
                 }
             };
             if let Some(c) = next {
@@ -342,17 +344,20 @@ pub fn rebuild(
     Ok(())
 }
 
-/// A contact between two particles that just came within reach.
+/// A contact between two particles that just came within reach. Across the profile it
+/// is a smooth joint, unless the joint lives only on the contacts of its installation
+/// (`joint_installed_only`) and this search is not it (`installing`).
 pub fn new_contact(
     a: u32,
     b: u32,
     particles: &[crate::particle::Particle],
     k: &Constants,
     profile: Option<&JointProfile>,
+    installing: bool,
 ) -> Contact {
     let (pa, pb) = (&particles[a as usize], &particles[b as usize]);
     let model = match profile {
-        Some(_) if pa.side != pb.side => {
+        Some(_) if pa.side != pb.side && (installing || !k.joint_installed_only) => {
             let r_min = pa.radius.min(pb.radius) as i128;
             let kn = ((k.joint_normal_coef as i128 * r_min) >> crate::units::LENGTH_SHIFT) as i64;
             let ks = ((k.joint_shear_coef as i128 * r_min) >> crate::units::LENGTH_SHIFT) as i64;
@@ -481,7 +486,9 @@ mod search_tests {
             joint_shear_coef: 0,
             joint_plane_window: 0,
             joint_contact_moment: false,
+            joint_installed_only: false,
             damping: 0,
+            damping_absolute: false,
             skin: 300,
             max_radius: 1_000,
             periodic,
@@ -555,6 +562,7 @@ mod search_tests {
             cracks: Default::default(),
             pending_cracks: 0,
             escaped: 0,
+            joint_work: 0,
         }
     }
 

@@ -17,8 +17,16 @@ use crate::units::{
 };
 use crate::world::Constants;
 
+/// What one contact's step did besides its force.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StepOutcome {
+    /// A bond broke.
+    pub broke: bool,
+    /// Frictional work of a sliding smooth joint (energy units; `smooth_joint` docs).
+    pub joint_work: u64,
+}
+
 /// One contact, one step: kinematics, model update, force and moments.
-/// Returns `true` when a bond broke.
 #[inline]
 pub fn contact_step(
     c: &mut Contact,
@@ -26,7 +34,7 @@ pub fn contact_step(
     particles: &[Particle],
     k: &Constants,
     profile: Option<&JointProfile>,
-) -> Result<bool, Overflow> {
+) -> Result<StepOutcome, Overflow> {
     let pa = &particles[c.a as usize];
     let pb = &particles[c.b as usize];
     let ovf = |q| Overflow(q);
@@ -51,13 +59,18 @@ pub fn contact_step(
         c.shear_force = 0;
         c.reciprocal_distance = 0;
         if let Model::Joint(j) = &mut c.model {
-            j.normal_disp = 0;
-            j.shear_force = 0;
-            j.dilation = 0;
-            j.normal = smooth_joint::UNASSIGNED;
+            if k.joint_installed_only {
+                // PFC's assignment: once apart, the pair meets again as grains.
+                c.model = Model::Linear;
+            } else {
+                j.normal_disp = 0;
+                j.shear_force = 0;
+                j.dilation = 0;
+                j.normal = smooth_joint::UNASSIGNED;
+            }
         }
         *out = ContactForce::default();
-        return Ok(false);
+        return Ok(StepOutcome::default());
     }
     let rel_velocity = [
         sub(pb.vel[0], pa.vel[0], Quantity::Velocity)?,
@@ -85,14 +98,17 @@ pub fn contact_step(
             ],
             ..Kinematics::default()
         };
-        let f = j.update(&kin, k.joint_friction, k.joint_dilation)?;
+        let (f, joint_work) = j.step(&kin, k.joint_friction, k.joint_dilation)?;
         let moment = if k.joint_contact_moment {
             smooth_joint::contact_point_moments(d, f, pa.radius, pb.radius)?
         } else {
             [0, 0]
         };
         *out = ContactForce { force: f, moment };
-        return Ok(false);
+        return Ok(StepOutcome {
+            broke: false,
+            joint_work,
+        });
     }
     let (dist, recip) = distance_and_reciprocal(dist2, c.reciprocal_distance);
     c.reciprocal_distance = recip;
@@ -119,7 +135,7 @@ pub fn contact_step(
     if let Model::Bonded(b) = &c.model {
         stiffnesses |= (b.normal_stiffness | b.shear_stiffness | b.rotational_stiffness) as u64;
     }
-    if proven_range(
+    let broke = if proven_range(
         rel_velocity,
         [pa.spin, pb.spin],
         [pa.radius, pb.radius],
@@ -128,7 +144,11 @@ pub fn contact_step(
         touching::<Proven>(c, out, pa, pb, &touch, k)
     } else {
         touching::<Checked>(c, out, pa, pb, &touch, k)
-    }
+    }?;
+    Ok(StepOutcome {
+        broke,
+        joint_work: 0,
+    })
 }
 
 /// Geometry of a touching (or bonded) contact, from [`contact_step`].

@@ -23,7 +23,9 @@
 //!
 //! with `A = 2 R t` (eq. 7), `R = lambda min(R_A, R_B)`, `k_nj = k_sj = 100 GPa/m`,
 //! `mu_j = 0.3`, no tensile strength, cohesion or dilation (Table 4). The joint is active
-//! while the discs overlap; when they separate its history is cleared, plane included.
+//! while the discs overlap; when they separate its history is cleared, plane included
+//! (with `material.joint_installed_only`, PFC's assignment, the contact becomes a grain
+//! contact instead, `contact::kernel`).
 //! The plane is chosen at the first step of touch, as the profile segment nearest to the
 //! midpoint of the centres ([`plane_normal`]); choosing it when the neighbour search first
 //! lists the pair would make the physics depend on when searches happen. The joint carries
@@ -55,11 +57,17 @@
 //! stress stays at `mu_j sigma` while the block rises (tested); the strength changes where
 //! the rise is resisted (interlocked asperities, constant normal stiffness). `D` is part of
 //! the joint's history: cleared when the discs separate. `tan psi = 0` is the base model.
+//!
+//! Frictional work. A step that ends at the Coulomb limit returns the trial force's
+//! excess over it as slip, `dU_s^p = (|F_s'| - |F_s|) / (k_sj A)`, and dissipates
+//! `dW = |F_s| dU_s^p` (the plastic tangential work of Plesha 1987; `W / mu_j` is Archard's
+//! normal force times slip). [`JointState::step`] returns it (energy units, truncated), and
+//! the contact pass sums it over the joint: an integer sum, the same in any order.
 
 use super::{compose, coulomb, dot_unit, Kinematics, CONTACT_LIMIT_LOG2};
 use crate::geometry::JointProfile;
 use crate::units::{
-    abs_below, mul_shift, Overflow, Quantity, FORCE_SHIFT, FRACTION_SHIFT,
+    abs_below, mul_shift, Overflow, Quantity, ENERGY_SHIFT, FORCE_SHIFT, FRACTION_SHIFT,
     LENGTH_FORCE_TO_MOMENT_SHIFT, LENGTH_SHIFT,
 };
 
@@ -125,11 +133,23 @@ impl JointState {
         friction: i64,
         tan_dilation: i64,
     ) -> Result<[i64; 2], Overflow> {
+        self.step(kin, friction, tan_dilation).map(|(f, _)| f)
+    }
+
+    /// [`Self::update`], also returning the frictional work of the step (energy units,
+    /// [`crate::units::ENERGY_SHIFT`]; module docs).
+    #[inline]
+    pub fn step(
+        &mut self,
+        kin: &Kinematics,
+        friction: i64,
+        tan_dilation: i64,
+    ) -> Result<([i64; 2], u64), Overflow> {
         if kin.overlap <= 0 {
             self.normal_disp = 0;
             self.shear_force = 0;
             self.dilation = 0;
-            return Ok([0, 0]);
+            return Ok(([0, 0], 0));
         }
         let flip = |v: [i64; 2]| if self.upper_is_b { v } else { [-v[0], -v[1]] };
         let du = flip(kin.rel_velocity);
@@ -143,7 +163,7 @@ impl JointState {
             .ok_or(Overflow(Quantity::Length))?;
         if closing <= 0 {
             self.shear_force = 0;
-            return Ok([0, 0]);
+            return Ok(([0, 0], 0));
         }
         let f_n = mul_shift(self.normal_stiffness, closing, K_SHIFT, Quantity::Force)?;
         let d_fs = mul_shift(self.shear_stiffness, d_us, K_SHIFT, Quantity::Force)?;
@@ -153,6 +173,11 @@ impl JointState {
             .ok_or(Overflow(Quantity::Force))?;
         let (f_s, sliding) = coulomb(trial, f_n, friction);
         self.shear_force = f_s;
+        let work = if sliding {
+            slip_work(trial, f_s, self.shear_stiffness)
+        } else {
+            0
+        };
         if sliding && tan_dilation != 0 {
             let rise = mul_shift(
                 d_us.checked_abs().ok_or(Overflow(Quantity::Length))?,
@@ -166,12 +191,30 @@ impl JointState {
                 .ok_or(Overflow(Quantity::Length))?;
         }
         let on_upper = compose(self.normal, f_n, f_s)?;
-        Ok(if self.upper_is_b {
+        let on_b = if self.upper_is_b {
             on_upper
         } else {
             [-on_upper[0], -on_upper[1]]
-        })
+        };
+        Ok((on_b, work))
     }
+}
+
+/// Work dissipated by returning the trial shear force `trial` to the limit `f_s` (force
+/// units) on a spring of stiffness `k` (N/m): `|f_s| (|trial| - |f_s|) / k`, in energy
+/// units (module docs). 0 for a non-positive stiffness (no slip can be defined).
+#[inline]
+pub fn slip_work(trial: i64, f_s: i64, k: i64) -> u64 {
+    if k <= 0 {
+        return 0;
+    }
+    // F (N) = f / 2^24, slip (m) = excess / (2^24 k): W (J) = f excess / (2^48 k), and
+    // 2^40 energy units per joule leave a divisor of 2^8 k. |f|, |excess| < 2^64: the
+    // product fits u128; k < 2^63, so k << 8 fits too.
+    const DIVISOR_SHIFT: u32 = 2 * FORCE_SHIFT - ENERGY_SHIFT;
+    let excess = trial.unsigned_abs().saturating_sub(f_s.unsigned_abs()) as u128;
+    let w = f_s.unsigned_abs() as u128 * excess / ((k as u128) << DIVISOR_SHIFT);
+    w.min(u64::MAX as u128) as u64
 }
 
 /// Moments on `a` and `b` (moment units) of the joint force `force` on `b` (`-force` on
@@ -309,6 +352,51 @@ mod tests {
         let f = j.update(&open, 0, 0).unwrap();
         assert_eq!(f, [0, 0]);
         assert!(j.normal_disp <= 0);
+    }
+
+    #[test]
+    fn sliding_dissipates_the_friction_force_times_the_slip() {
+        // Flat joint, k A = 1e8 N/m, pressed 1 um in (F_n = 100 N, mu 0.3: limit 30 N),
+        // then slid 100 x 1 um. The first step's spring takes 0.3 um, so the slip is
+        // 99.7 um and the work 30 N x 99.7 um; an elastic step dissipates nothing.
+        let mut j = JointState::new([0, UNIT_ONE], true, 100e9, 100e9, 1e-3);
+        let mu = fraction(0.3).unwrap();
+        let u_n = length(1e-6).unwrap();
+        let press = Kinematics {
+            overlap: 1,
+            rel_displacement: [0, -u_n],
+            ..Default::default()
+        };
+        assert_eq!(j.step(&press, mu, 0).unwrap().1, 0);
+        let step = length(1e-6).unwrap();
+        let (mut x, mut work) = (0, 0u64);
+        for _ in 0..100 {
+            x += step;
+            let kin = Kinematics {
+                overlap: 1,
+                rel_velocity: [-step, 0],
+                rel_displacement: [-x, -u_n],
+                ..Default::default()
+            };
+            work += j.step(&kin, mu, 0).unwrap().1;
+        }
+        let limit_n = force_n(j.shear_force).abs();
+        let expected = limit_n * 99.7e-6;
+        let got = convert::energy_j(work);
+        assert!((limit_n - 30.0).abs() < 1e-3, "{limit_n} N");
+        assert!(
+            (got - expected).abs() < 1e-6 * expected,
+            "{got} J vs {expected}"
+        );
+        // A tiny elastic step back: no slip, no work.
+        let back = Kinematics {
+            overlap: 1,
+            rel_velocity: [length(1e-8).unwrap(), 0],
+            rel_displacement: [-x, -u_n],
+            ..Default::default()
+        };
+        assert_eq!(j.step(&back, mu, 0).unwrap().1, 0);
+        assert_eq!(slip_work(1 << 30, 1 << 29, 0), 0);
     }
 
     #[test]

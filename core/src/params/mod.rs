@@ -88,8 +88,20 @@ pub struct MaterialParams {
     /// `false` (default): it acts through the centres, the model the calibration was made
     /// with.
     pub joint_contact_moment: bool,
+    /// The smooth joint is assigned as PFC assigns it: to the contacts across the profile
+    /// that touch when the specimen is assembled (the bonds the joint replaces, paper
+    /// section 4.2), for as long as their discs touch. A contact that forms across the
+    /// profile later, or again after its discs parted, is an ordinary grain contact
+    /// (linear, particle friction), so the blocks can interlock at the particle scale
+    /// (Bahaaddini et al. 2013). `false` (default): every contact across the profile is a
+    /// smooth joint whenever it touches.
+    pub joint_installed_only: bool,
     /// Local non-viscous damping coefficient (PFC default 0.7; docs/design.md).
     pub damping: f64,
+    /// Local damping acts on each disc's absolute velocity, as PFC's does. `false`
+    /// (default): on its velocity relative to its block's rigid motion
+    /// (`dynamics::integrate`), so that the shearing upper block is not dragged.
+    pub damping_absolute: bool,
 }
 
 impl MaterialParams {
@@ -120,7 +132,9 @@ impl MaterialParams {
             joint_friction: 0.3,
             joint_plane_window: 0.0,
             joint_contact_moment: false,
+            joint_installed_only: false,
             damping: 0.7,
+            damping_absolute: false,
         }
     }
 }

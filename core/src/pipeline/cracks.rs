@@ -90,6 +90,7 @@ mod tests {
             cracks: CrackTally::default(),
             pending_cracks: 0,
             escaped: 0,
+            joint_work: 0,
         }
     }
 

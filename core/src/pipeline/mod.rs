@@ -28,6 +28,9 @@ use crate::world::World;
 #[derive(Clone, Copy, Debug, Default)]
 struct ContactOutcome {
     breaks: u32,
+    /// Frictional work of the smooth joint (energy units): a saturating sum of
+    /// non-negative terms, the same in any order.
+    joint_work: u64,
     error: Option<(u32, Quantity)>,
 }
 
@@ -76,8 +79,10 @@ impl<S: Store> World<S> {
                 let mut out = ContactOutcome::default();
                 for (j, (c, f)) in chunk.iter_mut().zip(forces.iter_mut()).enumerate() {
                     match kernel::contact_step(c, f, particles, &k, profile) {
-                        Ok(true) => out.breaks += 1,
-                        Ok(false) => {}
+                        Ok(o) => {
+                            out.breaks += o.broke as u32;
+                            out.joint_work = out.joint_work.saturating_add(o.joint_work);
+                        }
                         Err(Overflow(q)) => {
                             out.error = first_error(out.error, Some(((offset + j) as u32, q)))
                         }
@@ -87,6 +92,7 @@ impl<S: Store> World<S> {
             },
             |x, y| ContactOutcome {
                 breaks: x.breaks + y.breaks,
+                joint_work: x.joint_work.saturating_add(y.joint_work),
                 error: first_error(x.error, y.error),
             },
             ContactOutcome::default(),
@@ -99,6 +105,8 @@ impl<S: Store> World<S> {
                 at: Site::Contact,
             });
         }
+
+        self.state.joint_work = self.state.joint_work.saturating_add(outcome.joint_work);
 
         // 3. Crack events, in contact order.
         if outcome.breaks > 0 {
@@ -119,11 +127,15 @@ impl<S: Store> World<S> {
         let containment = k.containment;
         let frame_offset = self.state.frame.offset;
         // Damping reference of the upper block: the frame's shear velocity and its steady
-        // (smoothed) climbing rate; see dynamics::integrate.
-        let upper_reference = [
-            self.state.frame.velocity[0],
-            self.state.frame.smoothed_vertical_velocity,
-        ];
+        // (smoothed) climbing rate; see dynamics::integrate. PFC's damping: none.
+        let upper_reference = if k.damping_absolute {
+            [0, 0]
+        } else {
+            [
+                self.state.frame.velocity[0],
+                self.state.frame.smoothed_vertical_velocity,
+            ]
+        };
         let outcome = exec.map_reduce(
             &mut s.particles[..n_free],
             |offset, chunk| {

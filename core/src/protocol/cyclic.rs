@@ -141,6 +141,9 @@ pub struct CycleRecord {
     pub force_min: i64,
     pub cracks_tensile: u64,
     pub cracks_shear: u64,
+    /// Frictional work dissipated at the smooth joint's contacts during the cycle (energy
+    /// units, [`crate::units::ENERGY_SHIFT`]): zero when the cycle's loop is elastic.
+    pub joint_work: u64,
 }
 
 /// Stage of a cyclic test.
@@ -204,6 +207,8 @@ pub struct CyclicShear {
     cycle_max: i64,
     cycle_force_min: i64,
     cycle_force_max: i64,
+    /// The world's joint work when the current cycle began.
+    cycle_work_start: u64,
     /// Cycles completed.
     completed: u32,
     /// Steps taken in the monotonic stage.
@@ -270,6 +275,7 @@ impl CyclicShear {
             cycle_max: 0,
             cycle_force_min: 0,
             cycle_force_max: 0,
+            cycle_work_start: 0,
             completed: 0,
             monotonic_steps: 0,
         })
@@ -304,7 +310,10 @@ impl CyclicShear {
             });
         }
         self.cycles = total;
-        self.start_cycle(world.state.frame.offset[0] - self.origin[0]);
+        self.start_cycle(
+            world.state.frame.offset[0] - self.origin[0],
+            world.state.joint_work,
+        );
         self.stage = Stage::Cycling {
             cycle: self.completed + 1,
             loading: true,
@@ -323,7 +332,7 @@ impl CyclicShear {
                 DirectEvent::Consolidated { steps, converged } => {
                     self.origin = world.state.frame.offset;
                     self.stage = if self.cycles > 0 {
-                        self.start_cycle(0);
+                        self.start_cycle(0, world.state.joint_work);
                         Stage::Cycling {
                             cycle: 1,
                             loading: true,
@@ -348,8 +357,9 @@ impl CyclicShear {
         }
     }
 
-    fn start_cycle(&mut self, at: i64) {
+    fn start_cycle(&mut self, at: i64, joint_work: u64) {
         self.half_start = at;
+        self.cycle_work_start = joint_work;
         self.cycle_min = at;
         self.cycle_max = at;
         self.cycle_force_min = i64::MAX;
@@ -432,10 +442,11 @@ impl CyclicShear {
                     force_min: self.cycle_force_min,
                     cracks_tensile: world.state.cracks.tensile,
                     cracks_shear: world.state.cracks.shear,
+                    joint_work: world.state.joint_work.saturating_sub(self.cycle_work_start),
                 };
                 self.completed = cycle;
                 if cycle < self.cycles {
-                    self.start_cycle(disp);
+                    self.start_cycle(disp, world.state.joint_work);
                     self.stage = Stage::Cycling {
                         cycle: cycle + 1,
                         loading: true,

@@ -94,7 +94,9 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
             "material.joint_plane_window",
         )?,
         joint_contact_moment: m.joint_contact_moment,
+        joint_installed_only: m.joint_installed_only,
         damping: frac(m.damping, "material.damping")?,
+        damping_absolute: m.damping_absolute,
         skin: len(tol, "material.bond_gap_ratio")?,
         max_radius,
         periodic: None,
@@ -340,6 +342,7 @@ fn reset_state(st: &mut WorldState, p: &RunParams, roles: &Roles, dt: f64) -> Re
     st.cracks = Default::default();
     st.pending_cracks = 0;
     st.escaped = 0;
+    st.joint_work = 0;
     st.free = roles.free;
     st.upper_frame = roles.upper;
     st.contacts = 0;

@@ -76,8 +76,10 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
         joint_normal_coef: 0,
         joint_plane_window: 0,
         joint_contact_moment: false,
+        joint_installed_only: false,
         joint_shear_coef: 0,
         damping: convert::fraction(p.material.damping).unwrap_or(0),
+        damping_absolute: false,
         skin: len(0.3 * r_min, "material.radius_min_m")?,
         max_radius: len(
             p.material.radius_max_m * s.radius_factor,

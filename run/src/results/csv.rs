@@ -8,6 +8,7 @@ use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::CycleRecord;
 use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::{mm, stress_pa};
+use rockjoint_core::units::convert::energy_j;
 
 /// The bytes a CSV writer holds.
 fn bytes(w: ::csv::Writer<Vec<u8>>) -> Result<Vec<u8>, RunError> {
@@ -108,6 +109,7 @@ pub fn cycles_csv(cycles: &[CycleRecord], p: &RunParams) -> Result<Vec<u8>, RunE
         "stress_max_mpa",
         "stress_min_mpa",
         "step",
+        "joint_work_j",
     ])?;
     for c in cycles {
         out.write_record([
@@ -120,6 +122,7 @@ pub fn cycles_csv(cycles: &[CycleRecord], p: &RunParams) -> Result<Vec<u8>, RunE
             format!("{:.6}", stress_pa(c.force_max, w, t) * 1e-6),
             format!("{:.6}", stress_pa(c.force_min, w, t) * 1e-6),
             c.step.to_string(),
+            format!("{:.9}", energy_j(c.joint_work)),
         ])?;
     }
     bytes(out)

@@ -28,6 +28,9 @@ pub struct ShearResult {
     /// Every crack of the specimen's history at the end of the run (assembly and
     /// consolidation included), by kind and region.
     pub crack_tally: CrackTally,
+    /// Frictional work dissipated at the smooth joint's contacts since assembly (J, for
+    /// the specimen's thickness; `contact::smooth_joint`).
+    pub joint_work_j: f64,
     /// Why the run stopped early (the curve and cracks up to then are kept).
     pub error: Option<TestFailure>,
 }
@@ -64,6 +67,7 @@ impl ShearResult {
             peak_mpa,
             residual_mpa,
             crack_tally: world.state.cracks,
+            joint_work_j: rockjoint_core::units::convert::energy_j(world.state.joint_work),
             error: failure,
         }
     }
