@@ -196,7 +196,7 @@ fn measured_kernel(
 ) {
     for _ in 0..reps {
         for (c, f) in contacts.iter_mut().zip(forces.iter_mut()) {
-            let _ = std::hint::black_box(kernel::contact_step(c, f, particles, k, None));
+            let _ = std::hint::black_box(kernel::contact_step(c, f, particles, &[], k, None));
         }
     }
 }
@@ -343,7 +343,7 @@ fn main() {
     let mut contacts = s.contacts[..n_contacts].to_vec();
     let mut forces = vec![ContactForce::default(); n_contacts];
     for (c, f) in contacts.iter_mut().zip(forces.iter_mut()) {
-        kernel::contact_step(c, f, particles, &k, None).expect("kernel");
+        kernel::contact_step(c, f, particles, &[], &k, None).expect("kernel");
     }
     let mut lean_bonds = bonds.clone();
     // A record the lean pass leaves (the slow path) keeps this mark.

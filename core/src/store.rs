@@ -28,6 +28,9 @@ pub struct Slices<'a> {
     pub adjacency: &'a mut [u32],
     /// Crack events not yet taken by the caller.
     pub cracks: &'a mut [CrackEvent],
+    /// Per particle: its wear damage (`contact::joint_wear`; 0 unless the effect is on);
+    /// capacity = particles.
+    pub wear: &'a mut [u64],
 }
 
 /// Caller-provided storage (host: `Vec`s; firmware: static arrays).
@@ -53,6 +56,7 @@ pub struct ArrayStore<const P: usize, const C: usize, const G: usize, const K: u
     pub adjacency_start: [u32; P],
     pub adjacency: [[u32; 2]; C],
     pub cracks: [CrackEvent; K],
+    pub wear: [u64; P],
 }
 
 impl<const P: usize, const C: usize, const G: usize, const K: usize> ArrayStore<P, C, G, K> {
@@ -71,6 +75,7 @@ impl<const P: usize, const C: usize, const G: usize, const K: usize> ArrayStore<
             adjacency_start: [0; P],
             adjacency: [[0; 2]; C],
             cracks: [CrackEvent::default(); K],
+            wear: [0; P],
         }
     }
 }
@@ -99,6 +104,7 @@ impl<const P: usize, const C: usize, const G: usize, const K: usize> Store
             adjacency_start: &mut self.adjacency_start,
             adjacency: self.adjacency.as_flattened_mut(),
             cracks: &mut self.cracks,
+            wear: &mut self.wear[..n],
         }
     }
 }

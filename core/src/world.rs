@@ -12,6 +12,7 @@
 
 use crate::boundary::{Containment, FrameState};
 use crate::contact::bond_fatigue::BondFatigue;
+use crate::contact::joint_wear::JointWear;
 use crate::contact::{linear::LinearParams, Contact, ContactForce, Model};
 use crate::cracks::{CrackEvent, CrackTally};
 use crate::dynamics::gather::gather;
@@ -60,6 +61,8 @@ pub struct Constants {
     pub containment: Option<Containment>,
     /// Bond fatigue (micro-effect; [`BondFatigue::OFF`] in the base DEM).
     pub fatigue: BondFatigue,
+    /// Wear of the joint walls (micro-effect; [`JointWear::OFF`] in the base DEM).
+    pub wear: JointWear,
 }
 
 /// Counters and bookkeeping of a world.
@@ -134,6 +137,13 @@ impl<S: Store> World<S> {
             }
             h.u8(p.role as u8);
             h.u8(p.side as u8);
+        }
+        // Only with joint_wear on: the base DEM's hashes stay as they were.
+        for (i, &d) in s.wear[..st.particles as usize].iter().enumerate() {
+            if d != 0 {
+                h.u32(i as u32);
+                h.u64(d);
+            }
         }
         for (c, f) in s.contacts[..st.contacts as usize]
             .iter()
@@ -226,7 +236,9 @@ impl<S: Store> World<S> {
 
 /// Bytes of storage per particle for a given contacts-per-particle ratio.
 pub fn memory_per_particle(contacts_per_particle: f64) -> f64 {
-    let particle = core::mem::size_of::<Particle>() + 3 * core::mem::size_of::<u32>();
+    let particle = core::mem::size_of::<Particle>()
+        + 3 * core::mem::size_of::<u32>()
+        + core::mem::size_of::<u64>();
     let contact = 2 * core::mem::size_of::<Contact>()
         + core::mem::size_of::<ContactForce>()
         + 2 * core::mem::size_of::<u32>();

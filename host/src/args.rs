@@ -4,7 +4,7 @@
 
 use crate::InputError;
 use clap::Args;
-use rockjoint_core::params::{Reversal, RunParams};
+use rockjoint_core::params::{CycleJump, Reversal, RunParams};
 use rockjoint_run::options::{self, Field, OptionError, SpecimenOptions};
 use rockjoint_run::packing_cache::PackingCache;
 use std::path::PathBuf;
@@ -33,8 +33,8 @@ pub struct SpecimenArgs {
     pub threads: Option<usize>,
     #[command(flatten)]
     pub packing_cache: PackingCacheArgs,
-    /// DEM micro-effects to switch on, comma separated: bond_fatigue, joint_dilation
-    /// (parameters in the config's [effects.NAME]).
+    /// DEM micro-effects to switch on, comma separated: bond_fatigue, joint_dilation,
+    /// joint_wear (parameters in the config's [effects.NAME]).
     #[arg(long, value_delimiter = ',')]
     pub effects: Option<Vec<String>>,
 }
@@ -72,6 +72,16 @@ pub enum ReversalArg {
     Instant,
 }
 
+/// Whether settled cycles may be skipped (`--cycle-jump`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum CycleJumpArg {
+    /// Every cycle simulated (the reference).
+    Off,
+    /// Once a cycle repeats the one before, extrapolate the discs' wear over as many
+    /// cycles as keep each disc's damage step within 1 % (docs/cli.md).
+    Auto,
+}
+
 /// Which direct peak the cyclic amplitude A is a fraction of (`--amplitude-of`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum AmplitudeOf {
@@ -101,15 +111,26 @@ pub struct CyclicProtocolArgs {
     /// measured mean of its case in Table 2).
     #[arg(long = "amplitude-of", value_enum)]
     pub amplitude_of: Option<AmplitudeOf>,
+    /// Skip settled cycles by extrapolation: off (every cycle simulated, the default) or
+    /// auto. Overrides the config's `loading.cycle_jump`.
+    #[arg(long = "cycle-jump", value_enum)]
+    pub cycle_jump: Option<CycleJumpArg>,
 }
 
 impl CyclicProtocolArgs {
-    /// Sets `loading.reversal` from `--reversal` (the config's or the default otherwise).
+    /// Sets `loading.reversal` from `--reversal` and `loading.cycle_jump` from
+    /// `--cycle-jump` (the config's or the default otherwise).
     pub fn apply(&self, p: &mut RunParams) {
         if let Some(r) = self.reversal {
             p.loading.reversal = match r {
                 ReversalArg::Smooth => Reversal::Smooth,
                 ReversalArg::Instant => Reversal::Instant,
+            };
+        }
+        if let Some(j) = self.cycle_jump {
+            p.loading.cycle_jump = match j {
+                CycleJumpArg::Off => CycleJump::Off,
+                CycleJumpArg::Auto => CycleJump::Auto,
             };
         }
     }
@@ -124,6 +145,7 @@ impl CyclicProtocolArgs {
         vec![
             (self.reversal.is_some(), "--reversal"),
             (self.amplitude_of.is_some(), "--amplitude-of"),
+            (self.cycle_jump.is_some(), "--cycle-jump"),
         ]
     }
 }

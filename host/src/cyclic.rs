@@ -377,13 +377,7 @@ fn write_results(
     elapsed: f64,
 ) -> anyhow::Result<()> {
     let mut summary = summary(specimen, p, resolution, threads, &result.run, elapsed);
-    summary.cyclic = Some(CyclicSummary::new(
-        spec,
-        p,
-        peak_source,
-        &result.cycles,
-        result.hash_after_cycling,
-    ));
+    summary.cyclic = Some(CyclicSummary::new(spec, p, peak_source, result));
     out.create()?;
     let run = &result.run;
     out.write(
@@ -410,7 +404,7 @@ fn write_results(
         "cracks-after-cycling",
         &result.cracks_after_cycling(),
         p,
-        &format!("{title}: cracks after {} cycles", result.cycles.len()),
+        &format!("{title}: cracks after {} cycles", result.cycles_completed()),
     )?;
     write_crack_plots(
         out,
@@ -425,7 +419,7 @@ fn write_results(
     )?;
     println!(
         "{} of {} cycles at A = {} of {:.3} MPa; after cycling peak {:.3} MPa, residual {:.3} MPa; cracks {} tensile / {} shear; {} steps, {:.1} s, state {}",
-        result.cycles.len(),
+        result.cycles_completed(),
         spec.cycles,
         spec.amplitude,
         spec.direct_peak_pa * 1e-6,

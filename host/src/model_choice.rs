@@ -21,7 +21,7 @@ pub struct ModelArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub measurements: PathBuf,
     /// Effects added to the baseline (comma-separated; see `rockjoint effects`); with
-    /// --model dem, DEM micro-effects (bond_fatigue, joint_dilation).
+    /// --model dem, DEM micro-effects (bond_fatigue, joint_dilation, joint_wear).
     #[arg(long, value_name = "A,B")]
     pub effects: Option<String>,
     /// A ROM saved by `rockjoint fit` (used as it is unless --calibrate), or `dem`: the

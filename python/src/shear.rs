@@ -353,13 +353,7 @@ pub(crate) fn cyclic_files(
 ) -> PyResult<Files> {
     let elapsed = started.elapsed().as_secs_f64();
     let mut s = summary(specimen, p, resolution, threads, &result.run, elapsed);
-    s.cyclic = Some(CyclicSummary::new(
-        spec,
-        p,
-        peak_source,
-        &result.cycles,
-        result.hash_after_cycling,
-    ));
+    s.cyclic = Some(CyclicSummary::new(spec, p, peak_source, result));
     Ok(Files {
         summary: json(&s)?,
         curve: cyclic_curve_csv(&result.run.curve, &result.stages, p).map_err(csv_error)?,

@@ -10,8 +10,8 @@
 //!
 //! What is saved: parameters, the test (direct or cyclic: its protocol's state machine and
 //! the curve, cycles and cracks so far), the world's constants and
-//! counters, particles, contacts, their last forces (part of the hashed state) and the
-//! contact adjacency (what the next step reads). Not saved, because the next neighbour
+//! counters, particles, contacts, their last forces (part of the hashed state), the discs'
+//! wear damage and the contact adjacency (what the next step reads). Not saved, because the next neighbour
 //! search rewrites them before reading: the cell grid and the merge scratch. The joint profile is
 //! rebuilt from the parameters (it is a pure function of them).
 
@@ -37,8 +37,9 @@ const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// the parameters; 5: direct shear tests as well as cyclic ones; 6: `specimen.intact`;
 /// 7: `material.joint_contact_moment`; 8: the loads of each crack event; 9:
 /// `loading.reversal` and the cyclic protocol's approach flag; 10: the joint's frictional
-/// work, `material.joint_installed_only` and `material.damping_absolute`).
-pub const FORMAT_VERSION: u32 = 10;
+/// work, `material.joint_installed_only` and `material.damping_absolute`; 11: the discs'
+/// wear damage and `effects.joint_wear`).
+pub const FORMAT_VERSION: u32 = 11;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 /// Versions count up from 1 by one per format change: a larger value is no version.
 const MAX_FORMAT_VERSION: u32 = 0xFFFF;
@@ -56,6 +57,8 @@ pub struct Checkpoint {
     pub forces: Vec<ContactForce>,
     pub adjacency_start: Vec<u32>,
     pub adjacency: Vec<u32>,
+    /// Per particle, its wear damage (`joint_wear`; all 0 without it).
+    pub wear: Vec<u64>,
     pub packing: PackingReport,
     pub assembly: AssemblyReport,
     pub packing_cached: bool,
@@ -92,6 +95,7 @@ impl Checkpoint {
             forces: s.forces[..c].to_vec(),
             adjacency_start: s.adjacency_start[..n + 1].to_vec(),
             adjacency: s.adjacency[..s.adjacency_start[n] as usize].to_vec(),
+            wear: s.wear[..n].to_vec(),
             packing: spec.packing,
             assembly: spec.assembly,
             packing_cached: spec.cached,
@@ -157,6 +161,7 @@ impl Checkpoint {
         let ok = n == self.state.particles as usize
             && self.contacts.len() == self.state.contacts as usize
             && self.forces.len() == self.contacts.len()
+            && self.wear.len() == n
             && self.adjacency_start.len() == n + 1
             && self.adjacency_start.windows(2).all(|w| w[0] <= w[1])
             && self.adjacency_start.last().map(|&e| e as usize) == Some(self.adjacency.len())
@@ -200,6 +205,7 @@ impl Checkpoint {
             s.forces[..self.forces.len()].copy_from_slice(&self.forces);
             s.adjacency_start[..n + 1].copy_from_slice(&self.adjacency_start);
             s.adjacency[..self.adjacency.len()].copy_from_slice(&self.adjacency);
+            s.wear[..n].copy_from_slice(&self.wear);
         }
         let store_bytes = store.bytes();
         let mut world = World::new(store, self.constants);

@@ -59,7 +59,7 @@ where
         if k > 0 {
             run.protocol.extend_cycles(n, &chain.world)?;
         }
-        let mut seen = run.cycles.len() as u32;
+        let mut seen = run.protocol.completed_cycles();
         let stop = run.drive(&mut chain.world, &Serial, true, |done, _| {
             while seen < done {
                 seen += 1;

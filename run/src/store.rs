@@ -17,6 +17,7 @@ pub struct VecStore {
     adjacency_start: Vec<u32>,
     adjacency: Vec<u32>,
     cracks: Vec<CrackEvent>,
+    wear: Vec<u64>,
 }
 
 /// Contacts reserved per particle (bonded packings carry ~2-3 records per particle
@@ -38,6 +39,7 @@ impl VecStore {
             adjacency_start: vec![0; particles + 1],
             adjacency: vec![0; 2 * contacts],
             cracks: vec![CrackEvent::default(); contacts],
+            wear: vec![0; particles],
         }
     }
 
@@ -58,6 +60,7 @@ impl VecStore {
                 + self.adjacency.len())
                 * 4
             + self.cracks.len() * size_of::<CrackEvent>()
+            + self.wear.len() * 8
     }
 }
 
@@ -73,6 +76,7 @@ impl Store for VecStore {
             adjacency_start: &mut self.adjacency_start,
             adjacency: &mut self.adjacency,
             cracks: &mut self.cracks,
+            wear: &mut self.wear,
         }
     }
 }

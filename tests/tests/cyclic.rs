@@ -390,3 +390,77 @@ proptest::proptest! {
         proptest::prop_assert!(refused.is_err(), "damage {d:?} accepted");
     }
 }
+
+/// The cycle jump (`loading.cycle_jump = "auto"`) against every cycle simulated, on the
+/// calibrated 30 deg / 2 MPa specimen with the paper's reversal and wear at the abrasive
+/// end (k = 0.1, so that the discs' damage is large enough to compare): the same wear, the
+/// same cracks and the same post-cycling peak, from a fraction of the cycles; the same
+/// bits on one and two threads and across a checkpoint taken after the jump.
+#[test]
+fn the_cycle_jump_gives_the_wear_and_strength_of_every_cycle_simulated() {
+    use rockjoint_core::params::CycleJump;
+    let mut p = RunParams::default();
+    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    p.specimen.angle_deg = 30.0;
+    p.loading.normal_stress_pa = 2.0e6;
+    p.loading.max_disp_m = 0.5e-3;
+    p.loading.reversal = Reversal::Instant;
+    p.effects.joint_wear.enabled = true;
+    p.effects.joint_wear.coefficient = 0.1;
+    let s = spec(3.0, 16, LowerBound::Zero);
+    let full = run(&p, &s, 2);
+    let mut pj = p;
+    pj.loading.cycle_jump = CycleJump::Auto;
+    let jumped = run(&pj, &s, 2);
+
+    assert!(full.jumps.is_empty() && full.cycles.len() == 16);
+    assert!(!jumped.jumps.is_empty(), "no jump");
+    assert_eq!(jumped.cycles_completed(), 16);
+    assert!(
+        jumped.cycles.len() <= 8,
+        "{} cycles simulated of 16",
+        jumped.cycles.len()
+    );
+    let (wf, wj) = (full.run.wear.expect("wear"), jumped.run.wear.expect("wear"));
+    println!(
+        "jumps {:?}; largest damage {:.5} / {:.5}, mean {:.6} / {:.6}; peak {:.4} / {:.4} MPa",
+        jumped.jumps,
+        wf.largest_damage,
+        wj.largest_damage,
+        wf.mean_damage_of_worn,
+        wj.mean_damage_of_worn,
+        full.run.peak_mpa,
+        jumped.run.peak_mpa
+    );
+    assert_eq!(wf.worn_discs, wj.worn_discs);
+    let near = |a: f64, b: f64, tol: f64| (a / b - 1.0).abs() < tol;
+    assert!(near(wj.largest_damage, wf.largest_damage, 0.01));
+    assert!(near(wj.mean_damage_of_worn, wf.mean_damage_of_worn, 0.01));
+    let cracks = |r: &rockjoint_run::shear_test::CyclicResult| {
+        let c = r.cycles.last().expect("cycles");
+        c.cracks_tensile + c.cracks_shear
+    };
+    assert_eq!(cracks(&full), cracks(&jumped));
+    assert!(near(jumped.run.peak_mpa, full.run.peak_mpa, 0.03));
+
+    // One thread; and a checkpoint in the cycle after the jump, resumed.
+    assert_eq!(run(&pj, &s, 1).run.state_hash, jumped.run.state_hash);
+    let exec = Rayon::new(2).expect("pool");
+    let mut specimen = build_specimen(&pj, &exec, Some(&cache(TMP))).expect("specimen");
+    let mut r = CyclicRun::new(&pj, &s, specimen.assembly.timestep_s).expect("protocol");
+    let n = jumped.cycles.len();
+    let pause = (jumped.cycles[n - 2].step + jumped.cycles[n - 1].step) / 2;
+    assert_eq!(
+        r.drive_until(&mut specimen.world, &exec, false, pause, |_, _| {}),
+        Stop::Paused
+    );
+    let bytes = Checkpoint::capture(&mut specimen, &pj, "coarse", saved(&s, &r))
+        .encode()
+        .expect("encode");
+    let ck = Checkpoint::decode(&bytes).expect("decode");
+    let mut restored = ck.restore().expect("restore");
+    assert_eq!(
+        finish(&mut restored, cyclic_run(ck), &pj),
+        jumped.run.state_hash
+    );
+}

@@ -321,6 +321,81 @@ fn cycled<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64) {
     (world.state_hash(), cycles)
 }
 
+/// `effects.joint_wear`: two cycles with the instant reversal wear the discs the joint
+/// slides on, more in the second cycle than after the first (the damage is the discs',
+/// it accumulates), and the worn volume is Archard's for the joint's frictional work:
+/// `sum_i D_i pi R_i^2 t = k W / (mu_j H)`. Same bits on one and two threads.
+#[test]
+fn joint_wear_accumulates_archards_volume_on_the_joints_discs() {
+    use rockjoint_core::units::convert::{energy_j, length_m};
+    let mut p = params();
+    p.loading.max_disp_m = 0.3e-3;
+    p.loading.reversal = Reversal::Instant;
+    p.effects.joint_wear.enabled = true;
+    let run = |threads: usize| {
+        let exec = Rayon::new(threads).expect("pool");
+        let (mut world, timestep_s) = assembled(&p, &exec);
+        let spec = CyclicSpec {
+            amplitude: 0.5,
+            direct_peak_pa: 2.0e6,
+            cycles: 2,
+            lower_bound: LowerBound::Zero,
+        };
+        let mut proto = CyclicShear::new(&p, &spec, timestep_s).expect("protocol");
+        let total = |w: &mut TestWorld| -> u128 {
+            let n = w.state.particles as usize;
+            w.store.slices().wear[..n].iter().map(|&d| d as u128).sum()
+        };
+        let mut after_cycle = Vec::new();
+        loop {
+            match proto.advance(&mut world, &exec).expect("step") {
+                CyclicEvent::Finished => break,
+                CyclicEvent::Cycle(_) => after_cycle.push(total(&mut world)),
+                _ => {}
+            }
+        }
+        (world.state_hash(), after_cycle, world)
+    };
+    let (hash, after_cycle, mut world) = run(1);
+    assert_eq!(after_cycle.len(), 2);
+    assert!(
+        after_cycle[0] > 0 && after_cycle[1] > after_cycle[0],
+        "damage after cycles 1, 2: {after_cycle:?}"
+    );
+    assert_ne!(hash, INSTANT_REVERSAL);
+    assert_eq!(run(2).0, hash, "two threads");
+
+    let n = world.state.particles as usize;
+    let s = world.store.slices();
+    let one = rockjoint_core::contact::joint_wear::DAMAGE_ONE as f64;
+    let t = p.specimen.thickness_m;
+    let mut worn = 0;
+    let mut volume_m3 = 0.0;
+    let mut largest: f64 = 0.0;
+    for (q, &d) in s.particles[..n].iter().zip(s.wear.iter()) {
+        if d > 0 {
+            worn += 1;
+            let r = length_m(q.radius);
+            volume_m3 += d as f64 / one * core::f64::consts::PI * r * r * t;
+            largest = largest.max(d as f64 / one);
+        }
+    }
+    let w = &p.effects.joint_wear;
+    let archard_m3 = w.coefficient * energy_j(world.state.joint_work)
+        / (p.material.joint_friction * w.hardness_pa);
+    println!(
+        "{worn} of {n} discs worn, largest D = {largest:.3e}; worn {volume_m3:.4e} m3, Archard {archard_m3:.4e} m3"
+    );
+    assert!(
+        worn > 0 && worn * 5 < n,
+        "the wear is the joint's: {worn} of {n} discs"
+    );
+    assert!(
+        (volume_m3 / archard_m3 - 1.0).abs() < 1e-3,
+        "{volume_m3} vs {archard_m3} m3"
+    );
+}
+
 #[test]
 fn the_instant_reversal_has_the_same_bits_on_every_executor() {
     let mut p = params();

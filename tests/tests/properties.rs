@@ -64,6 +64,7 @@ fn world(discs: &[Disc], bond_strength_mpa: f64) -> World<VecStore> {
         joint_installed_only: false,
         damping: 0,
         damping_absolute: false,
+        wear: rockjoint_core::contact::joint_wear::JointWear::OFF,
         skin: convert::length(0.1 * MM).unwrap(),
         max_radius: convert::length(1.5 * MM).unwrap(),
         periodic: None,

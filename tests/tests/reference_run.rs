@@ -54,10 +54,10 @@ fn firmware_store_size_per_particle() {
     use rockjoint_core::cracks::CrackEvent;
     use rockjoint_core::particle::Particle;
     use std::mem::size_of;
-    // The formula of firmware/cortex-m's docs: P (particle + 2 index words) + C (2 contacts,
-    // a force, an adjacency pair) + 4 G + K crack events. (Host sizes equal the
+    // The formula of docs/design.md: P (particle + 2 index words + its wear damage) + C (2
+    // contacts, a force, an adjacency pair) + 4 G + K crack events. (Host sizes equal the
     // Cortex-M's here: the fields are 64- and 32-bit integers, alignment 8 on both.)
-    let formula = 256 * (size_of::<Particle>() + 8)
+    let formula = 256 * (size_of::<Particle>() + 8 + 8)
         + 1024 * (2 * size_of::<Contact>() + size_of::<ContactForce>() + 8)
         + 4 * 1024
         + 64 * size_of::<CrackEvent>();

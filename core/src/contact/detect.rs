@@ -370,6 +370,7 @@ pub fn new_contact(
                 dilation: 0,
                 normal_stiffness: kn,
                 shear_stiffness: ks,
+                work: 0,
             })
         }
         _ => Model::Linear,
@@ -489,6 +490,7 @@ mod search_tests {
             joint_installed_only: false,
             damping: 0,
             damping_absolute: false,
+            wear: crate::contact::joint_wear::JointWear::OFF,
             skin: 300,
             max_radius: 1_000,
             periodic,
@@ -545,6 +547,7 @@ mod search_tests {
             adjacency_start: &mut b.adjacency_start,
             adjacency: &mut b.adjacency,
             cracks: &mut b.cracks,
+            wear: &mut [],
         };
         rebuild(&mut s, st, k, None)
     }
@@ -677,6 +680,7 @@ mod search_tests {
             adjacency_start: &mut b.adjacency_start,
             adjacency: &mut b.adjacency[..4],
             cracks: &mut b.cracks,
+            wear: &mut [],
         };
         let e = rebuild(&mut s, &mut st, &k, None);
         assert!(
@@ -699,6 +703,7 @@ mod search_tests {
             adjacency_start: &mut b.adjacency_start,
             adjacency: &mut b.adjacency,
             cracks: &mut b.cracks,
+            wear: &mut [],
         };
         let e = rebuild(&mut s, &mut st, &k, None);
         assert!(

@@ -26,12 +26,14 @@ pub struct StepOutcome {
     pub joint_work: u64,
 }
 
-/// One contact, one step: kinematics, model update, force and moments.
+/// One contact, one step: kinematics, model update, force and moments. `wear` is the
+/// discs' wear damage (read only with `joint_wear` on; may be empty otherwise).
 #[inline]
 pub fn contact_step(
     c: &mut Contact,
     out: &mut ContactForce,
     particles: &[Particle],
+    wear: &[u64],
     k: &Constants,
     profile: Option<&JointProfile>,
 ) -> Result<StepOutcome, Overflow> {
@@ -66,6 +68,7 @@ pub fn contact_step(
                 j.normal_disp = 0;
                 j.shear_force = 0;
                 j.dilation = 0;
+                j.work = 0;
                 j.normal = smooth_joint::UNASSIGNED;
             }
         }
@@ -125,10 +128,18 @@ pub fn contact_step(
     } else {
         unit_vector(d, dist)
     };
+    // A bond is as weak as its more worn disc (`joint_wear`).
+    let damage = if k.wear.is_on() && bonded {
+        let of = |i: u32| wear.get(i as usize).copied().unwrap_or(0);
+        of(c.a).max(of(c.b))
+    } else {
+        0
+    };
     let touch = Touch {
         normal,
         overlap: r_sum - dist as i64,
         rel_velocity,
+        damage,
     };
     // The range gate decides how products are narrowed; both paths give the same bits.
     let mut stiffnesses = (k.linear.normal_stiffness | k.linear.shear_stiffness) as u64;
@@ -156,6 +167,8 @@ struct Touch {
     normal: [i64; 2],
     overlap: i64,
     rel_velocity: [i64; 2],
+    /// Wear damage of a bond's discs (2^-48; 0 without `joint_wear`).
+    damage: u64,
 }
 
 /// The linear and bonded models of one contact, with products narrowed by `N`.
@@ -207,7 +220,7 @@ fn touching<N: Narrowing>(
             (f_n, f_s, 0)
         }
         Model::Bonded(bond) => {
-            let outcome = bond.update_with::<N>(&kin, &k.fatigue)?;
+            let outcome = bond.update_with::<N>(&kin, &k.fatigue, g.damage)?;
             let (bn, bs, bm) = (bond.normal_force, bond.shear_force, bond.moment);
             let (f_n, f_s) = linear::update_with::<N>(&mut c.shear_force, &kin, &k.linear)?;
             match outcome {

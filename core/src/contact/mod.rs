@@ -3,7 +3,7 @@
 //! A [`Contact`] joins particles `a < b`. Its [`Model`] is one of
 //! - [`linear`]: linear spring with Coulomb friction (unbonded grains, broken bonds),
 //! - [`parallel_bond`]: a linear contact in parallel with a Potyondy-Cundall beam bond
-//!   (optionally weakened by [`bond_fatigue`], a DEM micro-effect),
+//!   (optionally weakened by [`bond_fatigue`] or [`joint_wear`], DEM micro-effects),
 //! - [`smooth_joint`]: the unbonded smooth joint across the profile (paper eqs. 6-12).
 //!
 //! Per step, the contact pass computes the [`Kinematics`] of every contact from the
@@ -15,6 +15,7 @@
 
 pub mod bond_fatigue;
 pub mod detect;
+pub mod joint_wear;
 pub mod kernel;
 pub mod linear;
 pub mod parallel_bond;

@@ -26,6 +26,7 @@
 //! compared with `sigma_c A`, so no division happens in the loop.
 
 use super::bond_fatigue::{BondFatigue, CycleCounter};
+use super::joint_wear::weakened;
 use super::{BreakKind, Kinematics};
 use crate::units::{
     Checked, Narrowing, Overflow, Quantity, ANGLE_SHIFT, FORCE_SHIFT, LENGTH_SHIFT, MOMENT_SHIFT,
@@ -144,17 +145,19 @@ impl BondState {
     /// under), `None` while intact.
     #[inline]
     pub fn update(&mut self, kin: &Kinematics) -> Result<Option<BreakKind>, Overflow> {
-        self.update_with::<Checked>(kin, &BondFatigue::OFF)
+        self.update_with::<Checked>(kin, &BondFatigue::OFF, 0)
     }
 
     /// [`Self::update`] with the products narrowed by `N` (see [`crate::units::Narrowing`]).
     /// With `fatigue` on, a completed load cycle costs strength ([`super::bond_fatigue`])
-    /// before the break test.
+    /// before the break test; `wear_damage` (2^-48, [`super::joint_wear`]) takes its
+    /// fraction off both strengths in the test (0: the base model).
     #[inline(always)]
     pub fn update_with<N: Narrowing>(
         &mut self,
         kin: &Kinematics,
         fatigue: &BondFatigue,
+        wear_damage: u64,
     ) -> Result<Option<BreakKind>, Overflow> {
         let d_fn = N::mul_shift(
             self.normal_stiffness,
@@ -189,10 +192,18 @@ impl BondState {
                 load,
             );
         }
-        if self.tensile_load() >= self.tensile_capacity {
+        let (tensile, shear) = if wear_damage == 0 {
+            (self.tensile_capacity, self.shear_capacity)
+        } else {
+            (
+                weakened(self.tensile_capacity, wear_damage),
+                weakened(self.shear_capacity, wear_damage),
+            )
+        };
+        if self.tensile_load() >= tensile {
             return Ok(Some(BreakKind::Tensile));
         }
-        if self.shear_force.unsigned_abs() >= self.shear_capacity as u64 {
+        if self.shear_force.unsigned_abs() >= shear as u64 {
             return Ok(Some(BreakKind::Shear));
         }
         Ok(None)
@@ -243,6 +254,39 @@ mod tests {
             }
         }
         (b, None)
+    }
+
+    #[test]
+    fn a_worn_bond_breaks_at_the_worn_fraction_of_its_strengths() {
+        // Pulled apart in equal increments: intact it breaks at sigma_c A; with a quarter
+        // of its discs worn away (D = 0.25), at three quarters of that load, in tension.
+        let kin = Kinematics {
+            normal: [UNIT_ONE, 0],
+            d_normal: -length(1e-9).unwrap(),
+            ..Default::default()
+        };
+        let breaks_at = |damage: u64| {
+            let mut b = BondState::new(&spec()).unwrap();
+            for _ in 0..1_000_000 {
+                let before = -b.normal_force;
+                if let Some(kind) = b
+                    .update_with::<Checked>(&kin, &BondFatigue::OFF, damage)
+                    .unwrap()
+                {
+                    return (force_n(before), kind);
+                }
+            }
+            panic!("the bond never broke");
+        };
+        let (intact, kind) = breaks_at(0);
+        assert_eq!(kind, BreakKind::Tensile);
+        assert!(
+            (intact - 22.5e6 * area()).abs() < 1e-3 * intact,
+            "{intact} N"
+        );
+        let (worn, kind) = breaks_at(super::super::joint_wear::DAMAGE_ONE / 4);
+        assert_eq!(kind, BreakKind::Tensile);
+        assert!((worn / intact - 0.75).abs() < 1e-3, "{worn} N of {intact}");
     }
 
     #[test]

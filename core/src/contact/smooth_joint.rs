@@ -88,6 +88,9 @@ pub struct JointState {
     pub normal_stiffness: i64,
     /// `k_sj A` (N/m).
     pub shear_stiffness: i64,
+    /// Frictional work of the last step (energy units): what the wear pass of that step
+    /// reads (`contact::joint_wear`). Not history: rewritten every step, not hashed.
+    pub work: u64,
 }
 
 const K_SHIFT: u32 = LENGTH_SHIFT - FORCE_SHIFT;
@@ -121,6 +124,7 @@ impl JointState {
             dilation: 0,
             normal_stiffness: libm::round(kn_pa_m * area_m2) as i64,
             shear_stiffness: libm::round(ks_pa_m * area_m2) as i64,
+            work: 0,
         }
     }
 
@@ -145,6 +149,7 @@ impl JointState {
         friction: i64,
         tan_dilation: i64,
     ) -> Result<([i64; 2], u64), Overflow> {
+        self.work = 0;
         if kin.overlap <= 0 {
             self.normal_disp = 0;
             self.shear_force = 0;
@@ -178,6 +183,7 @@ impl JointState {
         } else {
             0
         };
+        self.work = work;
         if sliding && tan_dilation != 0 {
             let rise = mul_shift(
                 d_us.checked_abs().ok_or(Overflow(Quantity::Length))?,

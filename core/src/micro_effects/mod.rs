@@ -14,6 +14,7 @@
 
 pub mod bond_fatigue;
 pub mod joint_dilation;
+pub mod joint_wear;
 pub mod strength_scatter;
 
 use crate::params::EffectsParams;
@@ -66,6 +67,7 @@ pub static CATALOGUE: &[&dyn MicroEffect] = &[
     &bond_fatigue::BondFatigue,
     &joint_dilation::JointDilation,
     &strength_scatter::StrengthScatter,
+    &joint_wear::JointWear,
 ];
 
 /// The catalogue entry named `name`.

@@ -265,6 +265,30 @@ pub struct LoadingParams {
     pub max_consolidation_steps: u32,
     /// How the frame reverses at a bound of a cyclic test ([`crate::protocol::cyclic`]).
     pub reversal: Reversal,
+    /// Whether settled cycles may be skipped by extrapolation (the run library's cycle
+    /// jump, `rockjoint_run::shear_test::cycle_jump`).
+    pub cycle_jump: CycleJump,
+}
+
+/// Whether a cyclic test may skip cycles whose loops have settled.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CycleJump {
+    /// Every cycle simulated: the reference.
+    #[default]
+    Off,
+    /// Once a cycle repeats the one before, the discs' wear is extrapolated over as many
+    /// cycles as keep every disc's damage step small, and cycling resumes from there.
+    Auto,
+}
+
+impl CycleJump {
+    pub fn name(self) -> &'static str {
+        match self {
+            CycleJump::Off => "off",
+            CycleJump::Auto => "auto",
+        }
+    }
 }
 
 /// How the upper frame turns round at a bound of a cyclic test.
@@ -308,6 +332,7 @@ impl Default for LoadingParams {
             ramp_steps: 2000,
             max_consolidation_steps: 40_000,
             reversal: Reversal::Smooth,
+            cycle_jump: CycleJump::Off,
         }
     }
 }
@@ -362,6 +387,32 @@ pub struct EffectsParams {
     /// `strength_scatter` ([`crate::specimen::strength_scatter`]): on (normal) by default,
     /// as Table 3 has it.
     pub strength_scatter: StrengthScatterParams,
+    /// `joint_wear` ([`crate::contact::joint_wear`]).
+    pub joint_wear: JointWearParams,
+}
+
+/// Archard wear of the joint walls (`contact::joint_wear`; the paper's model has none).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct JointWearParams {
+    pub enabled: bool,
+    /// Archard's dimensionless wear coefficient `k`: 1e-4 (adhesive) to 1e-2 (abrasive)
+    /// for rock (`contact::joint_wear` gives the sources).
+    pub coefficient: f64,
+    /// Archard's hardness `H` of the walls (Pa). Default: the sandstone's UCS (paper
+    /// section 2: 60.34 MPa), an upper bound on the wear (a rock's indentation hardness
+    /// is several times its UCS).
+    pub hardness_pa: f64,
+}
+
+impl Default for JointWearParams {
+    fn default() -> Self {
+        JointWearParams {
+            enabled: false,
+            coefficient: 1e-3,
+            hardness_pa: 60.34e6,
+        }
+    }
 }
 
 /// How bond strengths scatter (Table 3: +-5 MPa, distribution not stated).

@@ -53,6 +53,17 @@ impl EffectsParams {
             "effects.bond_fatigue.rate",
             "must be in [0, 100]",
         )?;
+        let w = &self.joint_wear;
+        check(
+            w.coefficient.is_finite() && w.coefficient > 0.0 && w.coefficient <= 1.0,
+            "effects.joint_wear.coefficient",
+            "must be in (0, 1]",
+        )?;
+        check(
+            w.hardness_pa.is_finite() && (1e6..=1e11).contains(&w.hardness_pa),
+            "effects.joint_wear.hardness_pa",
+            "must be in [1e6, 1e11] Pa",
+        )?;
         Ok(())
     }
 }

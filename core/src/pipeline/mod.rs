@@ -6,6 +6,8 @@
 //!    by `(a, b)`);
 //! 2. the **contact pass**: every contact computes its force from the particle state
 //!    ([`crate::contact::kernel::contact_step`]), in parallel chunks;
+//!    then, with `joint_wear`, the discs the sliding joint wore lose strength
+//!    ([`crate::contact::joint_wear`]);
 //! 3. bond breaks of the step become crack events, in contact order ([`cracks`]);
 //! 4. the **particle pass**: every free particle gathers its contact forces and is
 //!    integrated ([`crate::dynamics::integrate`]), in parallel chunks;
@@ -15,7 +17,7 @@
 
 pub mod cracks;
 
-use crate::contact::{detect, detect::Largest2, kernel, ContactForce};
+use crate::contact::{detect, detect::Largest2, joint_wear, kernel, ContactForce, Model};
 use crate::dynamics::gather;
 use crate::error::{Error, Site};
 use crate::exec::Executor;
@@ -69,16 +71,18 @@ impl<S: Store> World<S> {
         let n_contacts = self.state.contacts as usize;
         let n_free = self.state.free as usize;
         let particles: &[Particle] = s.particles;
+        let wear: &mut [u64] = s.wear;
         let profile = self.profile.as_ref();
 
         // 2. Contact pass.
+        let wear_seen: &[u64] = wear;
         let outcome = exec.map_reduce_zip(
             &mut s.contacts[..n_contacts],
             &mut s.forces[..n_contacts],
             |offset, chunk, forces| {
                 let mut out = ContactOutcome::default();
                 for (j, (c, f)) in chunk.iter_mut().zip(forces.iter_mut()).enumerate() {
-                    match kernel::contact_step(c, f, particles, &k, profile) {
+                    match kernel::contact_step(c, f, particles, wear_seen, &k, profile) {
                         Ok(o) => {
                             out.breaks += o.broke as u32;
                             out.joint_work = out.joint_work.saturating_add(o.joint_work);
@@ -107,6 +111,20 @@ impl<S: Store> World<S> {
         }
 
         self.state.joint_work = self.state.joint_work.saturating_add(outcome.joint_work);
+        // 2b. Wear of the discs the joint's sliding contacts wore this step, in contact
+        // order (integer sums: any order would do).
+        if k.wear.is_on() && outcome.joint_work > 0 {
+            for c in s.contacts[..n_contacts].iter() {
+                if let Model::Joint(j) = &c.model {
+                    if j.work > 0 {
+                        for i in [c.a as usize, c.b as usize] {
+                            let more = k.wear.damage_of(j.work, particles[i].radius);
+                            wear[i] = joint_wear::accumulate(wear[i], more);
+                        }
+                    }
+                }
+            }
+        }
 
         // 3. Crack events, in contact order.
         if outcome.breaks > 0 {

@@ -209,6 +209,8 @@ pub struct CyclicShear {
     cycle_force_max: i64,
     /// The world's joint work when the current cycle began.
     cycle_work_start: u64,
+    /// The current cycle has not taken a step yet (a cycle jump may happen now).
+    fresh_cycle: bool,
     /// Cycles completed.
     completed: u32,
     /// Steps taken in the monotonic stage.
@@ -276,6 +278,7 @@ impl CyclicShear {
             cycle_force_min: 0,
             cycle_force_max: 0,
             cycle_work_start: 0,
+            fresh_cycle: false,
             completed: 0,
             monotonic_steps: 0,
         })
@@ -321,6 +324,37 @@ impl CyclicShear {
         Ok(())
     }
 
+    /// A cycle jump: counts the next `cycles` cycles as done without simulating them, at
+    /// the start of a cycle (after [`Event::Cycle`], before the next step), and leaves at
+    /// least the last asked-for cycle to simulate. The world is the caller's to
+    /// extrapolate over the skipped cycles (what the cycles wear or fatigue); their
+    /// loops are taken to repeat the last one, so the frame stays where the cycle starts.
+    /// Returns the cycles skipped (`cycles`, or fewer near the end).
+    pub fn jump(&mut self, cycles: u32) -> Result<u32, Error> {
+        let Stage::Cycling {
+            cycle,
+            loading: true,
+        } = self.stage
+        else {
+            return Err(Error::InvalidState {
+                reason: "a cycle jump needs a cycle that has not started",
+            });
+        };
+        if !self.fresh_cycle || cycle != self.completed + 1 {
+            return Err(Error::InvalidState {
+                reason: "a cycle jump needs a cycle that has not started",
+            });
+        }
+        // The cycle `cycle` and those after it up to the last but one may be skipped.
+        let skip = cycles.min(self.cycles.saturating_sub(cycle));
+        self.completed += skip;
+        self.stage = Stage::Cycling {
+            cycle: cycle + skip,
+            loading: true,
+        };
+        Ok(skip)
+    }
+
     /// Runs until the next [`Event`].
     pub fn advance<S: Store, E: Executor>(
         &mut self,
@@ -360,6 +394,7 @@ impl CyclicShear {
     fn start_cycle(&mut self, at: i64, joint_work: u64) {
         self.half_start = at;
         self.cycle_work_start = joint_work;
+        self.fresh_cycle = true;
         self.cycle_min = at;
         self.cycle_max = at;
         self.cycle_force_min = i64::MAX;
@@ -403,6 +438,7 @@ impl CyclicShear {
     ) -> Result<Event, Error> {
         let v = self.shear_velocity as i128;
         let band = ((self.upper_force - self.lower_force) / APPROACH_BAND_DIVISOR).max(1) as i128;
+        self.fresh_cycle = false;
         loop {
             let gap = if loading {
                 self.upper_force - self.smoothed_force

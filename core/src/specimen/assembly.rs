@@ -23,6 +23,7 @@ use crate::boundary::Containment;
 use crate::boundary::FrameState;
 use crate::contact::bond_fatigue::BondFatigue;
 use crate::contact::detect;
+use crate::contact::joint_wear::JointWear;
 use crate::contact::linear::LinearParams;
 use crate::contact::parallel_bond::{BondSpec, BondState};
 use crate::contact::Model;
@@ -107,10 +108,29 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
             margin: CONTAINMENT_MARGIN_RADII * max_radius,
         }),
         fatigue: fatigue_constants(&p.effects.bond_fatigue)?,
+        wear: wear_constants(p)?,
     })
 }
 
 /// The integer fatigue constants ([`BondFatigue::OFF`] unless enabled).
+/// The wear law of `effects.joint_wear` (off unless enabled).
+fn wear_constants(p: &RunParams) -> Result<JointWear, Error> {
+    let w = &p.effects.joint_wear;
+    if !w.enabled {
+        return Ok(JointWear::OFF);
+    }
+    JointWear::new(
+        w.coefficient,
+        w.hardness_pa,
+        p.material.joint_friction,
+        p.specimen.thickness_m,
+    )
+    .ok_or(Error::InvalidParameter {
+        name: "effects.joint_wear.coefficient",
+        reason: "gives no wear law with this hardness, joint friction (> 0) and thickness",
+    })
+}
+
 fn fatigue_constants(f: &crate::params::BondFatigueParams) -> Result<BondFatigue, Error> {
     if !f.enabled || f.rate == 0.0 {
         return Ok(BondFatigue::OFF);
@@ -214,6 +234,8 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &ValidParams) -> Result<Assem
     // joint (and so every contact across the profile being a joint) only when there is one.
     world.profile = p.specimen.has_smooth_joint().then_some(profile);
     reset_state(&mut world.state, p, &roles, dt)?;
+    // No disc is worn yet (a store may come from an earlier run).
+    world.store.slices().wear.fill(0);
 
     // Contacts, then bonds on the same-side pairs close enough.
     {

@@ -80,6 +80,7 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
         joint_shear_coef: 0,
         damping: convert::fraction(p.material.damping).unwrap_or(0),
         damping_absolute: false,
+        wear: crate::contact::joint_wear::JointWear::OFF,
         skin: len(0.3 * r_min, "material.radius_min_m")?,
         max_radius: len(
             p.material.radius_max_m * s.radius_factor,

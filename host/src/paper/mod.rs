@@ -224,7 +224,7 @@ fn run_case<'s>(
         row.cost = cost;
         let (curve, cracks_svg) = match &result.run.error {
             // A failed chain: one report for each count it did not reach, no curve.
-            Some(_) if result.cycles.len() < n as usize => (Vec::new(), String::new()),
+            Some(_) if result.cycles_completed() < n => (Vec::new(), String::new()),
             _ => {
                 let title = format!(
                     "{} deg / {} MPa, A = {PAPER_AMPLITUDE}: cracks after {n} cycles",

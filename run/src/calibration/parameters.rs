@@ -191,6 +191,8 @@ mod tests {
         assert_eq!(p.loading.shear_velocity_m_s, 0.05);
         set_field(&mut p, "effects.bond_fatigue.rate", 0.1).unwrap();
         assert_eq!(p.effects.bond_fatigue.rate, 0.1);
+        set_field(&mut p, "effects.joint_wear.coefficient", 1e-2).unwrap();
+        assert_eq!(p.effects.joint_wear.coefficient, 1e-2);
         for bad in [
             "material.frction",
             "material",

@@ -31,6 +31,8 @@ pub struct ShearResult {
     /// Frictional work dissipated at the smooth joint's contacts since assembly (J, for
     /// the specimen's thickness; `contact::smooth_joint`).
     pub joint_work_j: f64,
+    /// The discs' wear at the end of the run (with `joint_wear` on).
+    pub wear: Option<WearSummary>,
     /// Why the run stopped early (the curve and cracks up to then are kept).
     pub error: Option<TestFailure>,
 }
@@ -68,7 +70,46 @@ impl ShearResult {
             residual_mpa,
             crack_tally: world.state.cracks,
             joint_work_j: rockjoint_core::units::convert::energy_j(world.state.joint_work),
+            wear: WearSummary::of(world),
             error: failure,
         }
+    }
+}
+
+/// How worn the discs are (`contact::joint_wear`): the `joint_wear` section of
+/// `summary.json`.
+#[derive(serde::Serialize, serde::Deserialize, Debug, Clone, Copy, PartialEq)]
+pub struct WearSummary {
+    /// Discs with any wear.
+    pub worn_discs: u32,
+    /// The largest damage `D` (the worn fraction of a disc; its bonds keep `1 - D`).
+    pub largest_damage: f64,
+    /// The mean `D` over the worn discs.
+    pub mean_damage_of_worn: f64,
+}
+
+impl WearSummary {
+    /// `None` without `joint_wear`.
+    pub fn of(world: &mut World<VecStore>) -> Option<WearSummary> {
+        use rockjoint_core::contact::joint_wear::DAMAGE_ONE;
+        use rockjoint_core::store::Store;
+        if !world.constants.wear.is_on() {
+            return None;
+        }
+        let n = world.state.particles as usize;
+        let worn: Vec<f64> = world.store.slices().wear[..n]
+            .iter()
+            .filter(|&&d| d > 0)
+            .map(|&d| d as f64 / DAMAGE_ONE as f64)
+            .collect();
+        Some(WearSummary {
+            worn_discs: worn.len() as u32,
+            largest_damage: worn.iter().copied().fold(0.0, f64::max),
+            mean_damage_of_worn: if worn.is_empty() {
+                0.0
+            } else {
+                worn.iter().sum::<f64>() / worn.len() as f64
+            },
+        })
     }
 }

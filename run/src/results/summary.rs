@@ -7,7 +7,7 @@ use crate::specimen::Specimen;
 use rockjoint_core::contact::BreakKind;
 use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::params::RunParams;
-use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicSpec};
+use rockjoint_core::protocol::cyclic::CyclicSpec;
 use rockjoint_core::protocol::observe::mm;
 
 /// The summary written to `summary.json`.
@@ -56,6 +56,9 @@ pub struct Summary {
     /// those of the monotonic shear after cycling).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cyclic: Option<CyclicSummary>,
+    /// With `joint_wear`: how worn the discs are at the end of the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_wear: Option<super::WearSummary>,
 }
 
 /// Why the bonds broke, from the loads of each crack
@@ -148,6 +151,7 @@ pub fn summary(
         elapsed_s,
         params: *p,
         cyclic: None,
+        joint_wear: result.wear,
     }
 }
 
@@ -174,23 +178,27 @@ pub struct CyclicSummary {
     pub cracks_shear_after_cycling: Option<u64>,
     /// State hash when cycling ended (before the monotonic stage).
     pub state_hash_after_cycling: Option<String>,
+    /// Cycle jumps (`--cycle-jump auto`): after which simulated cycle, how many skipped.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cycle_jumps: Vec<crate::shear_test::cycle_jump::Jump>,
 }
 
 impl CyclicSummary {
-    /// The section for a cyclic test of `spec` (loading as in `p`) whose cycles are
-    /// `cycles`; `peak_source` says where the direct peak came from.
+    /// The section for a cyclic test of `spec` (loading as in `p`) that gave `result`;
+    /// `peak_source` says where the direct peak came from.
     pub fn new(
         spec: &CyclicSpec,
         p: &RunParams,
         peak_source: &str,
-        cycles: &[CycleRecord],
-        hash_after_cycling: Option<u64>,
+        result: &crate::shear_test::CyclicResult,
     ) -> Self {
+        let cycles = &result.cycles;
+        let hash_after_cycling = result.hash_after_cycling;
         let last = cycles.last();
         CyclicSummary {
             amplitude: spec.amplitude,
             cycles: spec.cycles,
-            cycles_completed: cycles.len() as u32,
+            cycles_completed: cycles.last().map_or(0, |c| c.cycle),
             lower_bound: spec.lower_bound.name().into(),
             reversal: p.loading.reversal.name().into(),
             direct_peak_mpa: spec.direct_peak_pa * 1e-6,
@@ -201,6 +209,7 @@ impl CyclicSummary {
             cracks_tensile_after_cycling: last.map(|c| c.cracks_tensile),
             cracks_shear_after_cycling: last.map(|c| c.cracks_shear),
             state_hash_after_cycling: hash_after_cycling.map(|h| format!("{h:016x}")),
+            cycle_jumps: result.jumps.clone(),
         }
     }
 }

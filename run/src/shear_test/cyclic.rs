@@ -2,6 +2,7 @@
 //! protocol (consolidation, N cycles between a lower bound and A x the direct peak, then
 //! monotonic shear) and its records.
 
+use super::cycle_jump::CycleJumper;
 use super::{at_step, Stop};
 use crate::error::TestFailure;
 use crate::results::{stress_curve, ShearResult};
@@ -9,7 +10,7 @@ use crate::specimen::Specimen;
 use crate::store::VecStore;
 use rockjoint_core::cracks::CrackEvent;
 use rockjoint_core::exec::Executor;
-use rockjoint_core::params::RunParams;
+use rockjoint_core::params::{CycleJump, RunParams};
 use rockjoint_core::protocol::cyclic::{CycleRecord, CyclicShear, CyclicSpec, Event};
 use rockjoint_core::protocol::direct::CurvePoint;
 use rockjoint_core::protocol::observe::mm;
@@ -28,6 +29,8 @@ pub struct CyclicRun {
     pub consolidation_converged: bool,
     /// State hash when cycling ended.
     pub hash_after_cycling: Option<u64>,
+    /// The cycle jump, with `loading.cycle_jump = "auto"` ([`super::cycle_jump`]).
+    pub jumper: Option<CycleJumper>,
 }
 
 impl CyclicRun {
@@ -46,6 +49,7 @@ impl CyclicRun {
             consolidation_steps: 0,
             consolidation_converged: false,
             hash_after_cycling: None,
+            jumper: (p.loading.cycle_jump == CycleJump::Auto).then(CycleJumper::default),
         })
     }
 
@@ -76,11 +80,12 @@ impl CyclicRun {
             match self.next_event(world, exec) {
                 Err(e) => return Stop::Failed(e),
                 Ok(Event::Point { point, .. }) => {
-                    progress(self.cycles.len() as u32, mm(point.shear_disp))
+                    progress(self.protocol.completed_cycles(), mm(point.shear_disp))
                 }
-                Ok(Event::Cycle(_)) => {
-                    progress(self.cycles.len() as u32, mm(world.state.frame.offset[0]))
-                }
+                Ok(Event::Cycle(_)) => progress(
+                    self.protocol.completed_cycles(),
+                    mm(world.state.frame.offset[0]),
+                ),
                 Ok(Event::CyclingDone) if pause_after_cycling => return Stop::CyclingDone,
                 Ok(Event::Finished) => return Stop::Finished,
                 Ok(Event::Consolidated { .. } | Event::CyclingDone) => {}
@@ -105,12 +110,21 @@ impl CyclicRun {
             Event::Consolidated { steps, converged } => {
                 self.consolidation_steps = steps;
                 self.consolidation_converged = converged;
+                if let Some(j) = &mut self.jumper {
+                    j.start(world);
+                }
             }
             Event::Point { point, monotonic } => {
                 self.curve.push(point);
                 self.stages.push(monotonic);
             }
-            Event::Cycle(record) => self.cycles.push(record),
+            Event::Cycle(record) => {
+                self.cycles.push(record);
+                if let Some(j) = &mut self.jumper {
+                    let jumped = j.after_cycle(&record, world, &mut self.protocol);
+                    at_step(jumped, world)?;
+                }
+            }
             Event::CyclingDone => self.hash_after_cycling = Some(world.state_hash()),
             Event::Finished => {}
         }
@@ -141,6 +155,7 @@ impl CyclicRun {
             stages: self.stages,
             cycles: self.cycles,
             hash_after_cycling: self.hash_after_cycling,
+            jumps: self.jumper.map(|j| j.jumps).unwrap_or_default(),
         }
     }
 }
@@ -150,11 +165,19 @@ pub struct CyclicResult {
     pub run: ShearResult,
     /// Curve rows with `true` for the monotonic stage.
     pub stages: Vec<bool>,
+    /// The simulated cycles (with a cycle jump, not every count has a row).
     pub cycles: Vec<CycleRecord>,
     pub hash_after_cycling: Option<u64>,
+    /// The cycle jumps made (none unless `loading.cycle_jump = "auto"`).
+    pub jumps: Vec<super::cycle_jump::Jump>,
 }
 
 impl CyclicResult {
+    /// Cycles completed, simulated or jumped (the last one is always simulated).
+    pub fn cycles_completed(&self) -> u32 {
+        self.cycles.last().map_or(0, |c| c.cycle)
+    }
+
     /// The cracks formed up to the end of the last cycle (those the paper's Figs. 11-16
     /// show), without the monotonic stage's.
     pub fn cracks_after_cycling(&self) -> Vec<CrackEvent> {

@@ -8,6 +8,7 @@
 //! load target never reached) the records up to then are kept and the failure says at
 //! which step ([`TestFailure`]).
 
+pub mod cycle_jump;
 pub mod cyclic;
 pub mod direct;
 
