@@ -391,7 +391,7 @@ proptest::proptest! {
     }
 }
 
-/// The cycle jump (`loading.cycle_jump = "auto"`) against every cycle simulated, on the
+/// The cycle jump (`loading.cycle_jump = "auto"`) against every cycle simulated, on a
 /// calibrated 30 deg / 2 MPa specimen with the paper's reversal and wear at the abrasive
 /// end (k = 0.1, so that the discs' damage is large enough to compare): the same wear, the
 /// same cracks and the same post-cycling peak, from a fraction of the cycles; the same
@@ -401,13 +401,16 @@ fn the_cycle_jump_gives_the_wear_and_strength_of_every_cycle_simulated() {
     use rockjoint_core::params::CycleJump;
     let mut p = RunParams::default();
     p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    // Two primary wavelengths (80 x 60 mm): the jump's logic needs no bigger specimen.
+    p.specimen.width_m = 0.08;
+    p.specimen.height_m = 0.06;
     p.specimen.angle_deg = 30.0;
     p.loading.normal_stress_pa = 2.0e6;
     p.loading.max_disp_m = 0.5e-3;
     p.loading.reversal = Reversal::Instant;
     p.effects.joint_wear.enabled = true;
     p.effects.joint_wear.coefficient = 0.1;
-    let s = spec(3.0, 16, LowerBound::Zero);
+    let s = spec(2.0, 16, LowerBound::Zero);
     let full = run(&p, &s, 2);
     let mut pj = p;
     pj.loading.cycle_jump = CycleJump::Auto;

@@ -202,6 +202,8 @@ fn joint_contact_moment_turns_the_discs_on_the_joint() {
 /// run; without the option records out of touch stay joints. Same bits on one and two
 /// threads.
 #[test]
+// Not a golden hash: run in release only (the dev-profile stage checks the golden ones).
+#[cfg_attr(debug_assertions, ignore = "release only")]
 fn joint_installed_only_keeps_the_joint_on_the_contacts_of_its_installation() {
     use rockjoint_core::contact::Model;
     use std::collections::BTreeSet;
@@ -285,6 +287,8 @@ fn joint_installed_only_keeps_the_joint_on_the_contacts_of_its_installation() {
 /// `material.damping_absolute` reaches the particle pass: the run leaves the golden bits,
 /// with the same bits on one and two threads.
 #[test]
+// Not a golden hash: run in release only (the dev-profile stage checks the golden ones).
+#[cfg_attr(debug_assertions, ignore = "release only")]
 fn damping_absolute_changes_the_run_and_keeps_its_bits_across_threads() {
     let run = |threads: usize| {
         let mut p = params();
@@ -326,6 +330,8 @@ fn cycled<E: Executor>(p: &RunParams, exec: &E) -> (u64, u64) {
 /// it accumulates), and the worn volume is Archard's for the joint's frictional work:
 /// `sum_i D_i pi R_i^2 t = k W / (mu_j H)`. Same bits on one and two threads.
 #[test]
+// Not a golden hash: run in release only (the dev-profile stage checks the golden ones).
+#[cfg_attr(debug_assertions, ignore = "release only")]
 fn joint_wear_accumulates_archards_volume_on_the_joints_discs() {
     use rockjoint_core::units::convert::{energy_j, length_m};
     let mut p = params();

@@ -128,18 +128,10 @@ pub fn contact_step(
     } else {
         unit_vector(d, dist)
     };
-    // A bond is as weak as its more worn disc (`joint_wear`).
-    let damage = if k.wear.is_on() && bonded {
-        let of = |i: u32| wear.get(i as usize).copied().unwrap_or(0);
-        of(c.a).max(of(c.b))
-    } else {
-        0
-    };
     let touch = Touch {
         normal,
         overlap: r_sum - dist as i64,
         rel_velocity,
-        damage,
     };
     // The range gate decides how products are narrowed; both paths give the same bits.
     let mut stiffnesses = (k.linear.normal_stiffness | k.linear.shear_stiffness) as u64;
@@ -152,9 +144,9 @@ pub fn contact_step(
         [pa.radius, pb.radius],
         stiffnesses,
     ) {
-        touching::<Proven>(c, out, pa, pb, &touch, k)
+        touching::<Proven>(c, out, pa, pb, &touch, k, wear)
     } else {
-        touching::<Checked>(c, out, pa, pb, &touch, k)
+        touching::<Checked>(c, out, pa, pb, &touch, k, wear)
     }?;
     Ok(StepOutcome {
         broke,
@@ -167,8 +159,6 @@ struct Touch {
     normal: [i64; 2],
     overlap: i64,
     rel_velocity: [i64; 2],
-    /// Wear damage of a bond's discs (2^-48; 0 without `joint_wear`).
-    damage: u64,
 }
 
 /// The linear and bonded models of one contact, with products narrowed by `N`.
@@ -180,6 +170,7 @@ fn touching<N: Narrowing>(
     pb: &Particle,
     g: &Touch,
     k: &Constants,
+    wear: &[u64],
 ) -> Result<bool, Overflow> {
     let ovf = |q| Overflow(q);
     let normal = g.normal;
@@ -220,7 +211,14 @@ fn touching<N: Narrowing>(
             (f_n, f_s, 0)
         }
         Model::Bonded(bond) => {
-            let outcome = bond.update_with::<N>(&kin, &k.fatigue, g.damage)?;
+            // A bond is as weak as its more worn disc (`joint_wear`).
+            let damage = if k.wear.is_on() {
+                let of = |i: u32| wear.get(i as usize).copied().unwrap_or(0);
+                of(c.a).max(of(c.b))
+            } else {
+                0
+            };
+            let outcome = bond.update_with::<N>(&kin, &k.fatigue, damage)?;
             let (bn, bs, bm) = (bond.normal_force, bond.shear_force, bond.moment);
             let (f_n, f_s) = linear::update_with::<N>(&mut c.shear_force, &kin, &k.linear)?;
             match outcome {
