@@ -167,7 +167,7 @@ pub const RECIP_SHIFT: u32 = 92;
 /// root and one division are used instead. Either way the result is a pure function of
 /// integer inputs, identical on every target. Valid for `2^30 <= d < 2^60` length units
 /// (15 nm to 16 m); outside, `recip = 0` and only the exact root is returned.
-#[inline]
+#[inline(always)]
 pub fn distance_and_reciprocal(d2: u128, guess: u64) -> (u64, u64) {
     // `2^60 <= d2 < 2^120` without two 128-bit comparisons.
     if guess != 0 && (d2 >> 60) != 0 && (d2 >> 120) == 0 {

@@ -28,7 +28,7 @@ pub struct StepOutcome {
 
 /// One contact, one step: kinematics, model update, force and moments. `wear` is the
 /// discs' wear damage (read only with `joint_wear` on; may be empty otherwise).
-#[inline]
+#[inline(always)]
 pub fn contact_step(
     c: &mut Contact,
     out: &mut ContactForce,

@@ -49,7 +49,7 @@ pub fn damp(f: i64, v: i64, alpha: i64) -> Result<i64, Overflow> {
 
 /// Advances a free particle under force `f` and moment `m`. Returns the squared distance
 /// from its anchor (for the neighbour-search trigger).
-#[inline]
+#[inline(always)]
 pub fn advance(
     p: &mut Particle,
     f: [i64; 2],
