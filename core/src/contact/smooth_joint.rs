@@ -360,6 +360,23 @@ mod tests {
         assert!(j.normal_disp <= 0);
     }
 
+    /// Slides the upper particle of a flat joint, pressed `u_n` in, 100 steps of `step`
+    /// along -x; returns the distance slid and the frictional work.
+    fn slide(j: &mut JointState, u_n: i64, step: i64, mu: i64, tan_psi: i64) -> (i64, u64) {
+        let (mut x, mut work) = (0, 0u64);
+        for _ in 0..100 {
+            x += step;
+            let kin = Kinematics {
+                overlap: 1,
+                rel_velocity: [-step, 0],
+                rel_displacement: [-x, -u_n],
+                ..Default::default()
+            };
+            work += j.step(&kin, mu, tan_psi).unwrap().1;
+        }
+        (x, work)
+    }
+
     #[test]
     fn sliding_dissipates_the_friction_force_times_the_slip() {
         // Flat joint, k A = 1e8 N/m, pressed 1 um in (F_n = 100 N, mu 0.3: limit 30 N),
@@ -375,17 +392,7 @@ mod tests {
         };
         assert_eq!(j.step(&press, mu, 0).unwrap().1, 0);
         let step = length(1e-6).unwrap();
-        let (mut x, mut work) = (0, 0u64);
-        for _ in 0..100 {
-            x += step;
-            let kin = Kinematics {
-                overlap: 1,
-                rel_velocity: [-step, 0],
-                rel_displacement: [-x, -u_n],
-                ..Default::default()
-            };
-            work += j.step(&kin, mu, 0).unwrap().1;
-        }
+        let (x, work) = slide(&mut j, u_n, step, mu, 0);
         let limit_n = force_n(j.shear_force).abs();
         let expected = limit_n * 99.7e-6;
         let got = convert::energy_j(work);
@@ -422,16 +429,7 @@ mod tests {
             };
             j.update(&kin, mu, tan_psi).unwrap()[1]
         };
-        for _ in 0..100 {
-            x += step;
-            let kin = Kinematics {
-                overlap: 1,
-                rel_velocity: [-step, 0],
-                rel_displacement: [-x, -u_n],
-                ..Default::default()
-            };
-            j.update(&kin, mu, tan_psi).unwrap();
-        }
+        x += slide(&mut j, u_n, step, mu, tan_psi).0;
         // Sliding from the first micrometre on (k A du = 100 N > mu F_n = 30 N): the joint
         // opened by ~99 um x tan 10 deg, and F_n grew by k A D.
         let d_um = convert::length_m(j.dilation) * 1e6;
