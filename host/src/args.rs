@@ -111,8 +111,9 @@ pub struct CyclicProtocolArgs {
     /// measured mean of its case in Table 2).
     #[arg(long = "amplitude-of", value_enum)]
     pub amplitude_of: Option<AmplitudeOf>,
-    /// Skip settled cycles by extrapolation: off (every cycle simulated, the default) or
-    /// auto. Overrides the config's `loading.cycle_jump`.
+    /// Skip settled cycles by extrapolation: off (every cycle simulated; the default of
+    /// `cyclic`) or auto (the default of `paper`). Overrides the config's
+    /// `loading.cycle_jump`.
     #[arg(long = "cycle-jump", value_enum)]
     pub cycle_jump: Option<CycleJumpArg>,
 }

@@ -101,6 +101,29 @@ fn json_report_has_every_case_and_does_not_depend_on_threads() {
     }
     // The N = 1 and N = 2 runs of a case differ (one more cycle), so they are not copies.
     assert_ne!(cyclic[0]["state_hash"], cyclic[1]["state_hash"]);
+    // The series at its own velocity (0.1 m/s, the direct tests at 0.2): each packing's
+    // direct test at that velocity is a run of its own, the reference of A and of the trend.
+    assert_eq!(one["series_velocity_m_s"], 0.1);
+    let series_direct = one["series_direct"].as_array().expect("series_direct");
+    assert_eq!(series_direct.len(), 3, "a series direct test per case");
+    let packings = one["direct_packings"].as_array().expect("direct_packings");
+    for (k, (s, d)) in series_direct.iter().zip(packings).enumerate() {
+        assert_eq!((&s["angle_deg"], &s["seed"]), (&d["angle_deg"], &d["seed"]));
+        assert_ne!(
+            s["state_hash"], d["state_hash"],
+            "another velocity, another run"
+        );
+        for c in &cyclic[2 * k..2 * k + 2] {
+            assert_eq!(
+                c["reference_peak_mpa"], s["peak_mpa"],
+                "A of the series' own peak"
+            );
+        }
+        assert_eq!(one["lab_trend"][k]["direct_peak_mpa"], s["peak_mpa"]);
+    }
+    assert!(Path::new(TMP)
+        .join("paper-1t/runs/series-direct-30deg-2mpa.csv")
+        .exists());
     for f in [
         "direct.csv",
         "cyclic.csv",
@@ -146,6 +169,14 @@ fn json_report_has_every_case_and_does_not_depend_on_threads() {
     let dir = Path::new(TMP).join("paper-1t");
     let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
     assert_eq!(runs.lines().count(), 1 + 3 + 6, "{runs}");
+    // Its direct rows are the series' direct tests, at the series' velocity.
+    for (line, s) in runs.lines().skip(1).zip(series_direct) {
+        let peak: f64 = line.split(',').nth(5).unwrap().parse().unwrap();
+        assert!(
+            (peak - s["peak_mpa"].as_f64().unwrap()).abs() < 1e-6,
+            "{line}"
+        );
+    }
     let rom = &one["rom"];
     assert!(
         rom["model"].as_str().unwrap().starts_with("baseline"),
@@ -191,6 +222,10 @@ fn paper_refuses_what_it_does_not_take() {
         (vec!["--cycles", "0"], "--cycles"),
         (vec!["--cycles", "-5"], "--cycles"),
         (vec!["--max-disp-mm", "-1"], "--max-disp-mm"),
+        (vec!["--series-velocity", "0"], "--series-velocity"),
+        (vec!["--series-velocity", "-0.1"], "--series-velocity"),
+        (vec!["--series-velocity", "NaN"], "--series-velocity"),
+        (vec!["--series-velocity", "50"], "--series-velocity"),
     ] {
         let (code, _, err) = paper("1", "paper-bad", &args);
         assert_eq!(code, Some(2), "{args:?}: {err}");
@@ -308,6 +343,9 @@ fn cyclic_series_run_on_several_packings_with_the_chosen_protocol() {
         "instant",
         "--amplitude-of",
         "lab",
+        // The series at the direct tests' velocity: its direct test is theirs.
+        "--series-velocity",
+        "0.2",
         "--json",
     ];
     let (code, out, err) = paper("2", "paper-cyc-pk", &args);
@@ -343,6 +381,10 @@ fn cyclic_series_run_on_several_packings_with_the_chosen_protocol() {
     assert_ne!(
         cyclic[0]["state_hash"], cyclic[1]["state_hash"],
         "two packings"
+    );
+    assert_eq!(
+        r["series_direct"], r["direct_packings"],
+        "one velocity: the series' direct tests are the direct tests"
     );
     let means = r["cyclic_means"].as_array().expect("cyclic_means");
     assert_eq!(means.len(), 3, "a mean per case and count");
@@ -395,6 +437,19 @@ fn a_material_config_keeps_the_job_coarse() {
     assert_eq!(code, Some(0), "{err}");
     let r: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(r["resolution"], "coarse");
+    assert_eq!(
+        r["series_velocity_m_s"], 0.1,
+        "the series' default velocity"
+    );
+    // A config that sets the shear velocity sets the series' too (the job at one rate).
+    let rate = dir.join("rate.toml");
+    std::fs::write(&rate, "[loading]\nshear_velocity_m_s = 0.15\n").unwrap();
+    let mut a = args.to_vec();
+    a.push(rate.to_str().unwrap());
+    let (code, out, err) = paper("2", "paper-config-rate", &a);
+    assert_eq!(code, Some(0), "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(r["series_velocity_m_s"], 0.15);
     let factor = dir.join("factor.toml");
     std::fs::write(&factor, "[specimen]\nradius_factor = 5.0\n").unwrap();
     let mut a = args.to_vec();

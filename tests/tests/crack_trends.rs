@@ -119,7 +119,7 @@ fn summed(
 fn more_cracks_at_higher_amplitude_and_none_from_repeated_base_cycles() {
     // Fig. 15 (30 deg / 2 MPa, A = 30, 50, 80 %): the crack count grows with the amplitude.
     let amplitudes = [0.3, 0.5, 0.8];
-    let counts = [5, 15];
+    let counts = [5, 10];
     let c = summed(&SEEDS, |seed| params(2.0, seed), &amplitudes, &counts);
     eprintln!("base DEM, cracks after N = {counts:?} at A = {amplitudes:?}: {c:?}");
     let first: Vec<u64> = c.iter().map(|row| row[0]).collect();

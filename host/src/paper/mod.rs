@@ -3,8 +3,9 @@
 //!
 //! The three direct shear cases of Table 2 (15 deg / 1 MPa, 30 / 2, 45 / 4), each compared
 //! with the measured mean peak and its failure mode, then for each case the pre-peak cyclic
-//! series at A = 50 %, N = 20, 50, 100, 200, 500, with the direct peak of the simulated case
-//! as reference. A series is one chain of cycles: the state at N cycles is grown into the
+//! series at A = 50 %, N = 20, 50, 100, 200, 500, at [`SERIES_VELOCITY_M_S`] (Table 2's
+//! direct tests at the job's velocity), with a direct test of the same specimen at the
+//! series' velocity as reference. A series is one chain of cycles: the state at N cycles is grown into the
 //! next N ([`rockjoint_core::protocol::cyclic::CyclicShear::extend_cycles`], the same bits
 //! as a fresh run), and at each N a copy shears on monotonically for the post-cycling
 //! strength. So the series costs its 500 cycles once, not 870 times over, and the copies
@@ -54,6 +55,13 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
 
+/// Shear velocity of the cyclic series unless asked otherwise (m/s): at the direct tests'
+/// 0.2 m/s (the paper's, section 4.3) a post-cycling run that meets a bond near its strength
+/// in the impact after the block drops off its first tooth breaks it or not with the state
+/// the cycles left, and lands on another branch (30/2, seed 1: 12 % between the peaks after
+/// 20 and 50 cycles, 2.5 times between the residuals); at half that rate the same pair agrees
+/// within 0.4 % and 5 % (docs/cyclic-damage.md, "Post-cycling runs on one branch").
+pub const SERIES_VELOCITY_M_S: f64 = 0.1;
 /// The paper's cyclic amplitude (section 2: 50 % of the direct peak).
 pub const PAPER_AMPLITUDE: f64 = 0.5;
 /// The paper's cycle counts (Table 1).
@@ -88,6 +96,12 @@ pub struct PaperArgs {
     /// The cyclic protocol: --reversal smooth|instant, --amplitude-of specimen|lab.
     #[command(flatten)]
     pub protocol: CyclicProtocolArgs,
+    /// Shear velocity of the cyclic series in m/s: its own direct test of each packing (the
+    /// reference of A and of the trend), its cycles and its post-cycling runs (default 0.1,
+    /// or the config's loading.shear_velocity_m_s if it sets one; Table 2's direct tests
+    /// keep the job's velocity).
+    #[arg(long = "series-velocity", allow_negative_numbers = true)]
+    pub series_velocity: Option<f64>,
     /// Output directory (must be new or empty unless --force).
     #[arg(long, default_value = "runs/paper")]
     pub out: PathBuf,
@@ -130,28 +144,50 @@ struct SeriesPlan<'a> {
     /// Whether this packing runs the series.
     run: bool,
     amplitude_of: AmplitudeOf,
+    /// The series' shear velocity (m/s).
+    velocity_m_s: f64,
 }
 
-/// The direct run of a case on its `packing`-th packing, then (where `series.run`) its
-/// cyclic series.
-#[allow(clippy::too_many_arguments)]
-fn run_case<'s>(
+/// What one packing of a case produced: its direct test (Table 2's), its files, the
+/// particle count, and, where it ran the series, the series' direct test at the series'
+/// velocity (the direct test itself when the velocities are the same).
+struct CaseOutput {
+    direct: DirectRow,
+    file: RunFile,
+    particles: u32,
+    series_direct: Option<PackingRow>,
+    series_file: Option<RunFile>,
+}
+
+/// A packing's row from its direct test's row.
+fn packing_row(d: &DirectRow, seed: u64) -> PackingRow {
+    PackingRow {
+        angle_deg: d.angle_deg,
+        normal_stress_mpa: d.normal_stress_mpa,
+        seed,
+        peak_mpa: d.peak_mpa,
+        residual_mpa: d.residual_mpa,
+        error_pct: d.error_pct,
+        failure_mode: d.failure_mode.clone(),
+        climbing_index: d.climbing_index,
+        state_hash: d.state_hash.clone(),
+        status: d.status.clone(),
+    }
+}
+
+/// A direct test of a case on a copy of `pristine` at `p`: its row and its files. `prefix`
+/// names the run (`direct`, or `series-direct` for the series' own).
+fn direct_test(
     c: &Case,
     packing: u32,
     p: &RunParams,
-    series_plan: SeriesPlan,
-    cache: Option<&rockjoint_run::packing_cache::PackingCache>,
-    scope: &rayon::ScopeFifo<'s>,
-    sink: &'s Mutex<Vec<(usize, CyclicRow, RunFile)>>,
-    done: &indicatif::ProgressBar,
-) -> anyhow::Result<(DirectRow, RunFile, u32)> {
-    let pool1 = rockjoint_run::exec::Rayon::new(1)?;
-    let mut spec = build_specimen(p, &pool1, cache)?;
-    let pristine = spec.clone();
+    pristine: &rockjoint_run::specimen::Specimen,
+    prefix: &str,
+) -> anyhow::Result<(DirectRow, RunFile)> {
+    let mut spec = pristine.clone();
     let started = Instant::now();
     let r = rockjoint_run::shear_test::direct::run_direct(&mut spec, p, &Serial, |_| {})?;
     let cost_s = started.elapsed().as_secs_f64();
-    done.inc(direct_units(p));
     let max_dil = r
         .curve
         .iter()
@@ -161,9 +197,9 @@ fn run_case<'s>(
     let mode = failure_mode::classify(max_dil, angle, lambda);
     let tally = spec.world.state.cracks;
     let name = match packing {
-        0 => format!("direct-{}deg-{}mpa", c.angle_deg, c.normal_stress_mpa),
+        0 => format!("{prefix}-{}deg-{}mpa", c.angle_deg, c.normal_stress_mpa),
         _ => format!(
-            "direct-{}deg-{}mpa-seed{}",
+            "{prefix}-{}deg-{}mpa-seed{}",
             c.angle_deg, c.normal_stress_mpa, p.specimen.seed
         ),
     };
@@ -191,7 +227,6 @@ fn run_case<'s>(
         cost_s,
         max_dilation_m: max_dil,
     };
-    crate::progress::line(done, &direct_line(&direct, p.specimen.seed));
     let title = format!(
         "direct shear, {} deg / {} MPa: cracks",
         c.angle_deg, c.normal_stress_mpa
@@ -201,14 +236,65 @@ fn run_case<'s>(
         curve: rockjoint_run::results::csv::curve_csv(&r.curve, p)?,
         cracks_svg: crate::figures::cracks_svg(&r.cracks, p, &title)?,
     };
-    let particles = spec.assembly.particles;
-    if !series_plan.run || r.error.is_some() || r.peak_mpa.is_nan() || r.peak_mpa <= 0.0 {
-        return Ok((direct, file, particles));
+    Ok((direct, file))
+}
+
+/// The direct run of a case on its `packing`-th packing, then (where `series.run`) its
+/// cyclic series: at the series' velocity, with a direct test of its own at that velocity
+/// when it differs from the job's.
+#[allow(clippy::too_many_arguments)]
+fn run_case<'s>(
+    c: &Case,
+    packing: u32,
+    p: &RunParams,
+    series_plan: SeriesPlan,
+    cache: Option<&rockjoint_run::packing_cache::PackingCache>,
+    scope: &rayon::ScopeFifo<'s>,
+    sink: &'s Mutex<Vec<(usize, CyclicRow, RunFile)>>,
+    done: &indicatif::ProgressBar,
+) -> anyhow::Result<CaseOutput> {
+    let pool1 = rockjoint_run::exec::Rayon::new(1)?;
+    let pristine = build_specimen(p, &pool1, cache)?;
+    let (direct, file) = direct_test(c, packing, p, &pristine, "direct")?;
+    done.inc(direct_units(p));
+    crate::progress::line(done, &direct_line(&direct, p.specimen.seed));
+    let particles = pristine.assembly.particles;
+    let mut out = CaseOutput {
+        direct,
+        file,
+        particles,
+        series_direct: None,
+        series_file: None,
+    };
+    let usable =
+        |d: &DirectRow| d.status == "complete" && d.peak_mpa.is_finite() && d.peak_mpa > 0.0;
+    if !series_plan.run || !usable(&out.direct) {
+        return Ok(out);
     }
+    let mut ps = *p;
+    ps.loading.shear_velocity_m_s = series_plan.velocity_m_s;
+    let seed = p.specimen.seed;
+    let series_direct = if ps.loading.shear_velocity_m_s == p.loading.shear_velocity_m_s {
+        packing_row(&out.direct, seed)
+    } else {
+        let (d, f) = direct_test(c, packing, &ps, &pristine, "series-direct")?;
+        done.inc(direct_units(&ps));
+        out.direct.cost_s += d.cost_s;
+        out.series_file = Some(f);
+        packing_row(&d, seed)
+    };
+    let series_peak_mpa = series_direct.peak_mpa;
+    let series_ok =
+        series_direct.status == "complete" && series_peak_mpa.is_finite() && series_peak_mpa > 0.0;
+    out.series_direct = Some(series_direct);
+    if !series_ok {
+        return Ok(out);
+    }
+    let p = &ps;
     let cycles = series_plan.cycles;
     // The cyclic chain on a fresh copy of the same specimen.
     let reference_mpa = match series_plan.amplitude_of {
-        AmplitudeOf::Specimen => r.peak_mpa,
+        AmplitudeOf::Specimen => series_peak_mpa,
         AmplitudeOf::Lab => c.measured_mpa,
     };
     let spec_c = CyclicSpec {
@@ -260,19 +346,23 @@ fn run_case<'s>(
     };
     let on_cycle = || bar.inc(1);
     series::grow_chain(pristine, p, &spec_c, cycles, scope, on_result, &on_cycle)?;
-    Ok((direct, file, particles))
+    Ok(out)
 }
 
 /// Progress in work units: a cycle is one, a direct test (and a post-cycling run, which
-/// shears as far) this many per mm of shear displacement. Measured on the paper job at
-/// coarse resolution (docs/performance.md, 2026-12-15): 0.416 s of one thread a cycle,
-/// 24.3 s a direct test to 10 mm; so the bar's estimate of the time left holds while the
-/// long chains of cycles run.
+/// shears as far) this many per mm of shear displacement at [`UNITS_VELOCITY_M_S`].
+/// Measured on the paper job at coarse resolution (docs/performance.md, 2026-12-15):
+/// 0.416 s of one thread a cycle, 24.3 s a direct test to 10 mm; so the bar's estimate of
+/// the time left holds while the long chains of cycles run.
 const UNITS_PER_MM: f64 = 5.8;
+/// The shear velocity [`UNITS_PER_MM`] was measured at (m/s; a test's steps scale with
+/// its distance over its velocity).
+const UNITS_VELOCITY_M_S: f64 = 0.2;
 
 /// The work units of a direct test (or post-cycling run) to `max_disp_m`.
 fn direct_units(p: &RunParams) -> u64 {
-    ((p.loading.max_disp_m * 1e3 * UNITS_PER_MM).round() as u64).max(1)
+    let slowdown = UNITS_VELOCITY_M_S / p.loading.shear_velocity_m_s;
+    ((p.loading.max_disp_m * 1e3 * UNITS_PER_MM * slowdown).round() as u64).max(1)
 }
 
 /// `  (failed)` after a row or line of a run that did not complete, else nothing.
@@ -381,6 +471,30 @@ fn cyclic_row(c: &Case, n: u32, r: &CyclicResult, p: &RunParams, reference_mpa: 
     }
 }
 
+/// The series' shear velocity (m/s): `--series-velocity`; else the config's
+/// `loading.shear_velocity_m_s` if it sets one (the whole job at one rate); else
+/// [`SERIES_VELOCITY_M_S`]. Checked by the parameters' own range.
+fn series_velocity(
+    args: &PaperArgs,
+    sa: &SpecimenArgs,
+    base: &RunParams,
+) -> Result<f64, InputError> {
+    let config_sets = sa
+        .config
+        .as_deref()
+        .is_some_and(|c| rockjoint_run::config::sets(c, "loading", "shear_velocity_m_s"));
+    let v = match (args.series_velocity, config_sets) {
+        (Some(v), _) => v,
+        (None, true) => base.loading.shear_velocity_m_s,
+        (None, false) => SERIES_VELOCITY_M_S,
+    };
+    let mut p = *base;
+    p.loading.shear_velocity_m_s = v;
+    p.validate()
+        .map_err(|e| InputError(format!("--series-velocity: {e}")))?;
+    Ok(v)
+}
+
 /// The `paper` subcommand.
 pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     let mut sa = args.specimen.clone();
@@ -403,8 +517,19 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     }
     let (mut base, resolution) = sa.params()?;
     crate::args::set_max_disp(&mut base, args.max_disp_mm)?;
+    // The job's cycles skip settled loops unless asked otherwise (--cycle-jump, or the
+    // config's loading.cycle_jump): measured against every cycle simulated in
+    // docs/cyclic-damage.md ("The cycle jump in the paper job").
+    let config_sets_jump = sa
+        .config
+        .as_deref()
+        .is_some_and(|c| rockjoint_run::config::sets(c, "loading", "cycle_jump"));
+    if !config_sets_jump {
+        base.loading.cycle_jump = rockjoint_core::params::CycleJump::Auto;
+    }
     args.protocol.apply(&mut base);
     base.validate().map_err(|e| InputError(e.to_string()))?;
+    let series_velocity_m_s = series_velocity(args, &sa, &base)?;
     let mut cycles: Vec<u32> = match &args.cycles {
         None => PAPER_CYCLES.to_vec(),
         Some(list) => list
@@ -449,9 +574,16 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     // In work units (UNITS_PER_MM): every direct test, and per case its longest chain of
     // cycles and a post-cycling run per count.
     let d = direct_units(&base);
+    let mut at_series_velocity = base;
+    at_series_velocity.loading.shear_velocity_m_s = series_velocity_m_s;
+    let ds = direct_units(&at_series_velocity);
+    let own_direct = match series_velocity_m_s == base.loading.shear_velocity_m_s {
+        true => 0,
+        false => ds,
+    };
     let series = match args.quick {
         true => 0,
-        false => cycles.len() as u64 * d + u64::from(cycles[cycles.len() - 1]),
+        false => own_direct + cycles.len() as u64 * ds + u64::from(cycles[cycles.len() - 1]),
     };
     let total =
         cases.len() as u64 * (u64::from(packings) * d + series * u64::from(args.cyclic_packings));
@@ -459,8 +591,8 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     bar.set_message("paper job");
     let cache = sa.cache();
     let sink = Mutex::new(Vec::new());
-    type DirectResult = anyhow::Result<(DirectRow, RunFile, u32)>;
-    let results: Mutex<Vec<((usize, u32), DirectResult)>> = Mutex::new(Vec::new());
+    type CaseResult = ((usize, u32), anyhow::Result<CaseOutput>);
+    let results: Mutex<Vec<CaseResult>> = Mutex::new(Vec::new());
     pool.scope_fifo(|s| {
         // The first packings (with their long series) first, the others after.
         for k in 0..packings {
@@ -472,6 +604,7 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
                     cycles,
                     run: !args.quick && k < args.cyclic_packings,
                     amplitude_of: args.protocol.amplitude_of(),
+                    velocity_m_s: series_velocity_m_s,
                 };
                 s.spawn_fifo(move |s| {
                     let r = run_case(c, k, &p, plan, cache.as_ref(), s, sink, bar);
@@ -492,23 +625,18 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
     let mut files = Vec::new();
     let mut particles = 0;
     let mut direct_packings = Vec::new();
+    let mut series_direct = Vec::new();
     for ((i, k), r) in results {
-        let (row, file, n) = r?;
-        direct_packings.push(PackingRow {
-            angle_deg: row.angle_deg,
-            normal_stress_mpa: row.normal_stress_mpa,
-            seed: base.specimen.seed.wrapping_add(k as u64),
-            peak_mpa: row.peak_mpa,
-            residual_mpa: row.residual_mpa,
-            error_pct: row.error_pct,
-            failure_mode: row.failure_mode.clone(),
-            climbing_index: row.climbing_index,
-            state_hash: row.state_hash.clone(),
-            status: row.status.clone(),
-        });
-        by_case[i].push(row);
-        files.push(file);
-        particles = n;
+        let out = r?;
+        direct_packings.push(packing_row(
+            &out.direct,
+            base.specimen.seed.wrapping_add(k as u64),
+        ));
+        by_case[i].push(out.direct);
+        files.push(out.file);
+        files.extend(out.series_file);
+        series_direct.extend(out.series_direct);
+        particles = out.particles;
     }
     let direct: Vec<DirectRow> = by_case
         .iter()
@@ -544,9 +672,11 @@ pub fn run(args: &PaperArgs) -> anyhow::Result<()> {
         resolution,
         reversal: base.loading.reversal.name().into(),
         amplitude_of: args.protocol.amplitude_of().name().into(),
+        series_velocity_m_s,
         particles,
         direct,
         direct_packings,
+        series_direct,
         cyclic_means: report::cyclic_means(&cyclic),
         cyclic,
         lab_trend: Vec::new(),

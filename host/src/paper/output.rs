@@ -40,15 +40,38 @@ pub(super) fn print_tables(r: &Report) {
     }
     if !r.cyclic.is_empty() {
         println!(
-            "Pre-peak cyclic shear, A = {PAPER_AMPLITUDE} of the {} peak, {} reversal: \
-             strength after N cycles, cracks at the end of cycling:",
-            r.amplitude_of, r.reversal
+            "Pre-peak cyclic shear at {} m/s, A = {PAPER_AMPLITUDE} of the {} peak, {} reversal: \
+             strength after N cycles (N = 0: the direct test at that velocity), cracks at the \
+             end of cycling:",
+            r.series_velocity_m_s, r.amplitude_of, r.reversal
         );
         println!(
             "{:>5} {:>6} {:>5} {:>5} {:>9} {:>9} {:>8} {:>8}",
             "i_w", "sigma", "seed", "N", "peak", "residual", "tensile", "shear"
         );
         for c in &r.cyclic {
+            let first_of_case = r
+                .cyclic
+                .iter()
+                .find(|o| (o.angle_deg, o.normal_stress_mpa) == (c.angle_deg, c.normal_stress_mpa))
+                .is_some_and(|o| std::ptr::eq(o, c));
+            let of_case = r.series_direct.iter().filter(|d| {
+                (d.angle_deg, d.normal_stress_mpa) == (c.angle_deg, c.normal_stress_mpa)
+            });
+            for d in of_case.filter(|_| first_of_case) {
+                println!(
+                    "{:>5} {:>6} {:>5} {:>5} {:>9.3} {:>9.3} {:>8} {:>8}{}",
+                    d.angle_deg,
+                    d.normal_stress_mpa,
+                    d.seed,
+                    0,
+                    d.peak_mpa,
+                    d.residual_mpa,
+                    "-",
+                    "-",
+                    failed_mark(&d.status)
+                );
+            }
             println!(
                 "{:>5} {:>6} {:>5} {:>5} {:>9.3} {:>9.3} {:>8} {:>8}{}",
                 c.angle_deg,
@@ -253,18 +276,12 @@ fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
             }
         })
         .collect();
-    // The direct tests of the packings that ran the series.
+    // The direct tests of the packings that ran the series, at the series' velocity.
     let direct = |case: (f64, f64), f: &dyn Fn(&PackingRow) -> f64| -> Option<(u32, f64, f64)> {
-        let seeds: Vec<u64> = r
-            .cyclic
-            .iter()
-            .filter(|c| is(case, c.angle_deg, c.normal_stress_mpa))
-            .map(|c| c.seed)
-            .collect();
         let v: Vec<f64> = r
-            .direct_packings
+            .series_direct
             .iter()
-            .filter(|d| is(case, d.angle_deg, d.normal_stress_mpa) && seeds.contains(&d.seed))
+            .filter(|d| is(case, d.angle_deg, d.normal_stress_mpa))
             .filter(|d| d.status == "complete")
             .map(f)
             .collect();

@@ -31,7 +31,8 @@ pub struct DirectRow {
     pub state_hash: String,
     /// `complete` or `failed: <why>`.
     pub status: String,
-    /// Seconds of one thread the direct test took (varies by run: not in the rows' JSON).
+    /// Seconds of one thread the direct test took, with the series' own direct test of the
+    /// packing where it ran one (varies by run: not in the rows' JSON).
     #[serde(skip)]
     pub cost_s: f64,
     /// Largest dilation (m), what the failure mode is classified from.
@@ -219,10 +220,17 @@ pub struct Report {
     /// `lab`'s peak.
     pub reversal: String,
     pub amplitude_of: String,
+    /// Shear velocity of the cyclic series (m/s); the direct tests' is the job's.
+    pub series_velocity_m_s: f64,
     pub particles: u32,
     pub direct: Vec<DirectRow>,
     /// Every packing's direct test, by case then seed.
     pub direct_packings: Vec<PackingRow>,
+    /// The direct test of each packing that ran the series, at the series' velocity (the
+    /// same as its `direct_packings` row when the velocities are equal), by case then seed:
+    /// the reference of the series' amplitude (`amplitude_of = specimen`), of its trend and
+    /// of `cyclic.svg`.
+    pub series_direct: Vec<PackingRow>,
     pub cyclic: Vec<CyclicRow>,
     /// `cyclic` over its packings, per case and count.
     pub cyclic_means: Vec<CyclicMean>,

@@ -3,7 +3,8 @@
 //! direct peak), reproduced or not, and the ROM fitted from its own runs.
 //!
 //! **The trend.** Per case, over the packings that ran the series: `D` the mean direct peak
-//! of those packings, `P(N)` the mean peak after N cycles. The series *rises* when
+//! of those packings at the series' velocity (`Report::series_direct`), `P(N)` the mean
+//! peak after N cycles. The series *rises* when
 //! `max_N P(N) - D` exceeds its margin, and *falls* when `D - P(N_last)` exceeds its own:
 //! the larger of the standard error of the difference (`sqrt(sd_D^2 / k + sd_N^2 / k)` over
 //! `k` packings) and [`HISTORY_MARGIN`] of `D`, the moves a run's history alone makes. The
@@ -12,10 +13,11 @@
 //!
 //! **The ROM.** `runs.csv` holds every complete run of the job in the measurement format
 //! (each packing's direct test as `cycles = 0`, each post-cycling run with its amplitude and
-//! count); `rom.json` is the ROM `rockjoint fit --runs runs.csv` gives (forward selection
+//! count; a packing that ran the series gives its direct test at the series' velocity, so
+//! that its rows share one rate); `rom.json` is the ROM `rockjoint fit --runs runs.csv` gives (forward selection
 //! by `diagnose`), with its RMSE over those runs.
 
-use super::report::{mean_sd, Report, RomSummary, TrendRow};
+use super::report::{mean_sd, PackingRow, Report, RomSummary, TrendRow};
 use super::LAB_PEAK_CYCLES;
 use crate::fit::fit_table;
 use crate::InputError;
@@ -41,17 +43,11 @@ pub fn lab_trends(r: &Report) -> Vec<TrendRow> {
         let (Some(first), Some(last)) = (series.first(), series.last()) else {
             continue;
         };
-        let seeds: Vec<u64> = r
-            .cyclic
-            .iter()
-            .filter(|c| c.angle_deg == angle && c.normal_stress_mpa == sigma)
-            .map(|c| c.seed)
-            .collect();
         let directs: Vec<f64> = r
-            .direct_packings
+            .series_direct
             .iter()
             .filter(|d| d.angle_deg == angle && d.normal_stress_mpa == sigma)
-            .filter(|d| d.status == "complete" && seeds.contains(&d.seed))
+            .filter(|d| d.status == "complete")
             .map(|d| d.peak_mpa)
             .collect();
         if directs.is_empty() {
@@ -97,7 +93,13 @@ pub fn runs_table(r: &Report) -> anyhow::Result<Vec<u8>> {
         record.extend(cells);
         w.write_record(&record)
     };
-    for d in r.direct_packings.iter().filter(|d| d.status == "complete") {
+    let of_series = |d: &PackingRow| {
+        r.series_direct.iter().find(|s| {
+            (s.angle_deg, s.normal_stress_mpa, s.seed) == (d.angle_deg, d.normal_stress_mpa, d.seed)
+        })
+    };
+    let directs = r.direct_packings.iter().map(|d| of_series(d).unwrap_or(d));
+    for d in directs.filter(|d| d.status == "complete") {
         row(
             &mut w,
             [
@@ -185,14 +187,23 @@ mod tests {
         }
     }
 
+    /// A job's report; the packings with a series have it at the job's velocity (their
+    /// series' direct test is their direct test).
     fn report(directs: Vec<PackingRow>, cyclic: Vec<CyclicRow>) -> Report {
+        let series_direct = directs
+            .iter()
+            .filter(|d| cyclic.iter().any(|c| c.seed == d.seed))
+            .cloned()
+            .collect();
         Report {
             resolution: "coarse".into(),
             reversal: "smooth".into(),
             amplitude_of: "specimen".into(),
+            series_velocity_m_s: 0.2,
             particles: 0,
             direct: Vec::new(),
             direct_packings: directs,
+            series_direct,
             cyclic_means: cyclic_means(&cyclic),
             cyclic,
             lab_trend: Vec::new(),
@@ -271,5 +282,24 @@ mod tests {
         assert!(
             String::from_utf8_lossy(&bytes).contains("P0002,30,2,0.5,20,3.200000,1.400000,seed 1")
         );
+    }
+
+    #[test]
+    fn a_series_at_its_own_velocity_is_judged_and_fitted_against_its_own_direct_test() {
+        // Seed 1's direct test (Table 2's velocity) peaks at 3.5, its series' direct test
+        // (the series' velocity) at 3.0; the series stays at 3.0: flat, not a fall.
+        let mut r = report(
+            vec![packing(1, 3.5), packing(2, 3.3)],
+            vec![cyclic(1, 20, 3.0), cyclic(1, 500, 3.0)],
+        );
+        r.series_velocity_m_s = 0.1;
+        r.series_direct = vec![packing(1, 3.0)];
+        let t = &lab_trends(&r)[0];
+        assert!((t.direct_peak_mpa - 3.0).abs() < 1e-12, "{t:?}");
+        assert!(!t.falls && !t.rises, "{t:?}");
+        let text = String::from_utf8(runs_table(&r).unwrap()).unwrap();
+        assert!(text.contains("P0001,30,2,0,0,3.000000"), "{text}");
+        assert!(text.contains("P0002,30,2,0,0,3.300000"), "{text}");
+        assert!(!text.contains("3.500000"), "{text}");
     }
 }
