@@ -5,10 +5,10 @@
 //! with the measured mean peak and its failure mode, then for each case the pre-peak cyclic
 //! series at A = 50 %, N = 20, 50, 100, 200, 500, at [`SERIES_VELOCITY_M_S`] (Table 2's
 //! direct tests at the job's velocity), with a direct test of the same specimen at the
-//! series' velocity as reference. A series is one chain of cycles: the state at N cycles is grown into the
-//! next N ([`rockjoint_core::protocol::cyclic::CyclicShear::extend_cycles`], the same bits
-//! as a fresh run), and at each N a copy shears on monotonically for the post-cycling
-//! strength. So the series costs its 500 cycles once, not 870 times over, and the copies
+//! series' velocity as reference. A series is one chain of cycles: the state at N cycles
+//! is grown into the next N
+//! ([`rockjoint_core::protocol::cyclic::CyclicShear::extend_cycles`], the same bits as a
+//! fresh run), and at each N a copy shears on monotonically for the post-cycling strength. So the series costs its 500 cycles once, not 870 times over, and the copies
 //! run in parallel with the chain.
 //!
 //! Every simulation runs on one thread with the serial executor; simulations run side by
