@@ -4,8 +4,8 @@
 //!
 //! **The trend.** Per case, over the packings that ran the series: `D` the mean direct peak
 //! of those packings at the series' velocity (`Report::series_direct`), `P(N)` the mean
-//! peak after N cycles. The series *rises* when
-//! `max_N P(N) - D` exceeds its margin, and *falls* when `D - P(N_last)` exceeds its own:
+//! peak after N cycles. The series *rises* when `max_N P(N) - D` exceeds its margin, and
+//! *falls* when `D - P(N_last)` exceeds its own:
 //! the larger of the standard error of the difference (`sqrt(sd_D^2 / k + sd_N^2 / k)` over
 //! `k` packings) and [`HISTORY_MARGIN`] of `D`, the moves a run's history alone makes. The
 //! case is *reproduced* when it rises, falls, and is highest at a count before the last.
@@ -14,8 +14,8 @@
 //! **The ROM.** `runs.csv` holds every complete run of the job in the measurement format
 //! (each packing's direct test as `cycles = 0`, each post-cycling run with its amplitude and
 //! count; a packing that ran the series gives its direct test at the series' velocity, so
-//! that its rows share one rate); `rom.json` is the ROM `rockjoint fit --runs runs.csv` gives (forward selection
-//! by `diagnose`), with its RMSE over those runs.
+//! that its rows share one rate); `rom.json` is the ROM `rockjoint fit --runs runs.csv`
+//! gives (forward selection by `diagnose`), with its RMSE over those runs.
 
 use super::report::{mean_sd, PackingRow, Report, RomSummary, TrendRow};
 use super::LAB_PEAK_CYCLES;
