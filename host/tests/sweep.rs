@@ -207,6 +207,54 @@ fn the_table_counts_the_cracks_made_while_cycling_as_the_cyclic_command_does() {
         cell(1, "cycling_cracks_shear"),
         after["cracks_shear_after_cycling"].as_u64().unwrap()
     );
+    // Where they are: the rows of the cyclic run's cracks.csv up to its last cycle's end
+    // (cycles.csv), and its summary's counts.
+    let column_of = |text: &str, name: &str| -> Vec<String> {
+        let mut lines = text.lines();
+        let at = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|h| h == name)
+            .unwrap();
+        lines
+            .map(|l| l.split(',').nth(at).unwrap().to_string())
+            .collect()
+    };
+    let cycles_csv = std::fs::read_to_string(cy.join("cycles.csv")).unwrap();
+    let end: u64 = column_of(&cycles_csv, "step")
+        .last()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let cracks_csv = std::fs::read_to_string(cy.join("cracks.csv")).unwrap();
+    let steps = column_of(&cracks_csv, "step");
+    let regions = column_of(&cracks_csv, "region");
+    for (column, key, region) in [
+        (
+            "cycling_cracks_subordinate",
+            "cracks_subordinate_after_cycling",
+            "subordinate",
+        ),
+        (
+            "cycling_cracks_primary",
+            "cracks_primary_after_cycling",
+            "primary",
+        ),
+    ] {
+        let listed = steps
+            .iter()
+            .zip(&regions)
+            .filter(|(s, r)| s.parse::<u64>().unwrap() <= end && *r == region)
+            .count() as u64;
+        assert_eq!(cell(1, column), listed, "{column}: {table}");
+        assert_eq!(cell(1, column), after[key].as_u64().unwrap(), "{column}");
+    }
+    assert!(
+        cell(1, "cycling_cracks_subordinate") + cell(1, "cycling_cracks_primary")
+            <= cell(1, "cycling_cracks_tensile") + cell(1, "cycling_cracks_shear"),
+        "{table}"
+    );
     assert!(cell(1, "cycling_cracks_tensile") > 0, "{table}");
     assert!(
         cell(1, "cracks_tensile") > cell(1, "cycling_cracks_tensile"),
@@ -216,9 +264,11 @@ fn the_table_counts_the_cracks_made_while_cycling_as_the_cyclic_command_does() {
     assert_eq!(
         (
             cell(0, "cycling_cracks_tensile"),
-            cell(0, "cycling_cracks_shear")
+            cell(0, "cycling_cracks_shear"),
+            cell(0, "cycling_cracks_subordinate"),
+            cell(0, "cycling_cracks_primary")
         ),
-        (0, 0)
+        (0, 0, 0, 0)
     );
 }
 

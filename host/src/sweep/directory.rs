@@ -30,6 +30,12 @@ pub struct RunRecord {
     pub cycling_cracks_tensile: Option<u64>,
     #[serde(default)]
     pub cycling_cracks_shear: Option<u64>,
+    /// Of the cracks made while cycling, those at the subordinate and at the primary
+    /// asperities (the rest are in the bulk): where Figs. 11-15 place them.
+    #[serde(default)]
+    pub cycling_cracks_subordinate: Option<u64>,
+    #[serde(default)]
+    pub cycling_cracks_primary: Option<u64>,
     /// The direct peak the cyclic bounds came from (cyclic runs).
     pub direct_peak_mpa: Option<f64>,
     pub state_hash: String,
@@ -96,6 +102,8 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
         "cracks_shear",
         "cycling_cracks_tensile",
         "cycling_cracks_shear",
+        "cycling_cracks_subordinate",
+        "cycling_cracks_primary",
         "specimen",
         "effects",
     ];
@@ -117,6 +125,10 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
             r.cycling_cracks_tensile
                 .map_or(String::new(), |n| n.to_string()),
             r.cycling_cracks_shear
+                .map_or(String::new(), |n| n.to_string()),
+            r.cycling_cracks_subordinate
+                .map_or(String::new(), |n| n.to_string()),
+            r.cycling_cracks_primary
                 .map_or(String::new(), |n| n.to_string()),
             format!("{} seed {}", c.resolution, c.seed),
             c.effects.join("+"),

@@ -27,6 +27,7 @@ use crate::io::plan::{Condition, Plan};
 use crate::specimen::{build_specimen, warm_packings};
 use crate::InputError;
 use clap::{Args, Subcommand};
+use rockjoint_core::cracks::Region;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::{CyclicSpec, LowerBound};
@@ -323,6 +324,8 @@ fn direct_run(base: &RunParams, c: &Condition, cache: &PackingCache) -> anyhow::
         cracks_shear: tally.shear,
         cycling_cracks_tensile: Some(0),
         cycling_cracks_shear: Some(0),
+        cycling_cracks_subordinate: Some(0),
+        cycling_cracks_primary: Some(0),
         direct_peak_mpa: None,
         state_hash: format!("{:016x}", r.state_hash),
         status: match r.error {
@@ -425,6 +428,7 @@ where
     let on_result = move |_: usize, n: u32, r: &CyclicResult, _: Cost| {
         // As `cyclic`'s summary.json counts them: at the end of the last cycle.
         let cycling = r.cycles.last();
+        let by_region = r.cycling_cracks_by_region();
         for c in members.iter().filter(|c| c.cycles == n) {
             let tally = r.run.crack_tally;
             on_record(
@@ -437,6 +441,8 @@ where
                     cracks_shear: tally.shear,
                     cycling_cracks_tensile: cycling.map(|c| c.cracks_tensile),
                     cycling_cracks_shear: cycling.map(|c| c.cracks_shear),
+                    cycling_cracks_subordinate: by_region.map(|r| r[Region::Subordinate as usize]),
+                    cycling_cracks_primary: by_region.map(|r| r[Region::Primary as usize]),
                     direct_peak_mpa: Some(direct_peak_mpa),
                     state_hash: format!("{:016x}", r.run.state_hash),
                     status: match &r.run.error {
@@ -460,10 +466,11 @@ mod tests {
     fn the_bundled_plans_are_whole_chains_of_the_chosen_model() {
         // The surrogate's plan, its short cut (the same specimens and model, fewer cycles),
         // the amplitude study (one case over three packings) and the normal-stress study
-        // (30 deg at 1-4 MPa over three packings, at the series velocity with the jump).
+        // (30 deg at 1-4 MPa over three packings). All but the amplitude study run the
+        // cyclic model: the series velocity with the jump.
         for (name, specimens, amplitudes, counts) in [
             ("surrogate.toml", 12, 3, &[20, 50, 100, 200, 500][..]),
-            ("surrogate-short.toml", 12, 2, &[20, 50][..]),
+            ("surrogate-short.toml", 12, 2, &[20, 100, 500][..]),
             ("amplitude.toml", 3, 3, &[20, 50, 100][..]),
             ("normal-stress.toml", 12, 1, &[20, 100, 500][..]),
         ] {
@@ -498,7 +505,7 @@ mod tests {
                 );
                 assert!(p.effects.bond_fatigue.enabled);
                 assert_eq!(p.effects.bond_fatigue.threshold, 0.736);
-                if name == "normal-stress.toml" {
+                if name != "amplitude.toml" {
                     assert_eq!(p.loading.shear_velocity_m_s, 0.1);
                     assert_eq!(
                         p.loading.cycle_jump,

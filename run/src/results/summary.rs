@@ -5,7 +5,7 @@ use super::cracks::load_ratios;
 use super::ShearResult;
 use crate::specimen::Specimen;
 use rockjoint_core::contact::BreakKind;
-use rockjoint_core::cracks::CrackEvent;
+use rockjoint_core::cracks::{CrackEvent, Region};
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::cyclic::CyclicSpec;
 use rockjoint_core::protocol::observe::mm;
@@ -176,6 +176,12 @@ pub struct CyclicSummary {
     pub last_cycle_disp_max_mm: Option<f64>,
     pub cracks_tensile_after_cycling: Option<u64>,
     pub cracks_shear_after_cycling: Option<u64>,
+    /// Of those, the cracks at the subordinate and at the primary asperities (the rest are
+    /// in the bulk).
+    #[serde(default)]
+    pub cracks_subordinate_after_cycling: Option<u64>,
+    #[serde(default)]
+    pub cracks_primary_after_cycling: Option<u64>,
     /// State hash when cycling ended (before the monotonic stage).
     pub state_hash_after_cycling: Option<String>,
     /// Cycle jumps (`--cycle-jump auto`): after which simulated cycle, how many skipped.
@@ -195,6 +201,7 @@ impl CyclicSummary {
         let cycles = &result.cycles;
         let hash_after_cycling = result.hash_after_cycling;
         let last = cycles.last();
+        let by_region = result.cycling_cracks_by_region();
         CyclicSummary {
             amplitude: spec.amplitude,
             cycles: spec.cycles,
@@ -208,6 +215,8 @@ impl CyclicSummary {
             last_cycle_disp_max_mm: last.map(|c| mm(c.disp_max)),
             cracks_tensile_after_cycling: last.map(|c| c.cracks_tensile),
             cracks_shear_after_cycling: last.map(|c| c.cracks_shear),
+            cracks_subordinate_after_cycling: by_region.map(|r| r[Region::Subordinate as usize]),
+            cracks_primary_after_cycling: by_region.map(|r| r[Region::Primary as usize]),
             state_hash_after_cycling: hash_after_cycling.map(|h| format!("{h:016x}")),
             cycle_jumps: result.jumps.clone(),
         }

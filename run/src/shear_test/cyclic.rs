@@ -189,6 +189,18 @@ impl CyclicResult {
             .copied()
             .collect()
     }
+
+    /// The cracks up to the end of the last cycle by where they are: at the subordinate
+    /// asperities, at the primary ones (Figs. 11-15 place them so) and in the bulk; none
+    /// before a cycle ends.
+    pub fn cycling_cracks_by_region(&self) -> Option<[u64; 3]> {
+        self.cycles.last()?;
+        let mut by_region = [0u64; 3];
+        for e in self.cracks_after_cycling() {
+            by_region[e.region as usize] += 1;
+        }
+        Some(by_region)
+    }
 }
 
 /// Runs the whole cyclic protocol on a specimen (no checkpoint).
