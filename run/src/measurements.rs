@@ -21,6 +21,21 @@ pub const REQUIRED: [&str; 6] = [
     "peak_mpa",
 ];
 
+/// The residual strength a DEM run puts in a strength table: its residual (the mean shear
+/// stress over the end of the curve, `rockjoint_core::protocol::observe`) floored at zero.
+/// Once the teeth are sheared through, the stress carried by a layer of loose discs swings
+/// about zero, and its mean can come out a few kPa below it; a strength is a resistance, and
+/// [`Observation::validate`] refuses a negative one (as it should a lab's sign error). The
+/// run's own files (`summary.json`, a sweep's `results/*.json`) keep the mean as it was.
+/// NaN stays NaN, for the reader to refuse.
+pub fn residual_strength_mpa(mean_stress_mpa: f64) -> f64 {
+    if mean_stress_mpa < 0.0 {
+        0.0
+    } else {
+        mean_stress_mpa
+    }
+}
+
 /// One row of the table.
 #[derive(Clone, Debug)]
 pub struct Row {

@@ -21,7 +21,7 @@ use super::report::{mean_sd, PackingRow, Report, RomSummary, TrendRow};
 use super::LAB_PEAK_CYCLES;
 use crate::fit::fit_table;
 use crate::InputError;
-use rockjoint_run::measurements::Table;
+use rockjoint_run::measurements::{residual_strength_mpa, Table};
 use rockjoint_run::rom_fit::Fitted;
 use std::path::Path;
 
@@ -108,7 +108,7 @@ pub fn runs_table(r: &Report) -> anyhow::Result<Vec<u8>> {
                 "0".into(),
                 "0".into(),
                 format!("{:.6}", d.peak_mpa),
-                format!("{:.6}", d.residual_mpa),
+                format!("{:.6}", residual_strength_mpa(d.residual_mpa)),
                 format!("seed {}", d.seed),
             ],
         )?;
@@ -122,7 +122,7 @@ pub fn runs_table(r: &Report) -> anyhow::Result<Vec<u8>> {
                 format!("{}", c.amplitude),
                 c.cycles.to_string(),
                 format!("{:.6}", c.peak_mpa),
-                format!("{:.6}", c.residual_mpa),
+                format!("{:.6}", residual_strength_mpa(c.residual_mpa)),
                 format!("seed {}", c.seed),
             ],
         )?;

@@ -4,6 +4,7 @@
 use crate::io::output::{write_atomic, OutputDir};
 use crate::io::plan::Condition;
 use crate::InputError;
+use rockjoint_run::measurements::residual_strength_mpa;
 use std::path::Path;
 
 /// `sweep.json`.
@@ -119,7 +120,7 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
             format!("{}", c.amplitude),
             c.cycles.to_string(),
             format!("{:.6}", r.peak_mpa),
-            format!("{:.6}", r.residual_mpa),
+            format!("{:.6}", residual_strength_mpa(r.residual_mpa)),
             r.cracks_tensile.to_string(),
             r.cracks_shear.to_string(),
             r.cycling_cracks_tensile
@@ -135,4 +136,42 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
         ])?;
     }
     Ok(w.into_inner()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::plan::Plan;
+
+    #[test]
+    fn the_table_reads_back_with_a_residual_just_below_zero_as_zero() {
+        // A sheared-through 45 deg / 2 MPa joint's loose discs left a mean stress of
+        // -0.013 MPa at the end of one run of the surrogate sweep.
+        let plan = Plan::parse(
+            Path::new("plan.toml"),
+            "[defaults]\nresolution = \"coarse\"\n[grid]\nangle_deg = [45.0]\n\
+             normal_stress_mpa = [2.0]\n",
+        )
+        .unwrap();
+        let record = |residual_mpa: f64| RunRecord {
+            condition: plan.conditions[0].clone(),
+            peak_mpa: 3.726,
+            residual_mpa,
+            cracks_tensile: 300,
+            cracks_shear: 4,
+            cycling_cracks_tensile: Some(0),
+            cycling_cracks_shear: Some(0),
+            cycling_cracks_subordinate: Some(0),
+            cycling_cracks_primary: Some(0),
+            direct_peak_mpa: None,
+            state_hash: "0".into(),
+            status: "complete".into(),
+        };
+        for (mean, strength) in [(-0.013, 0.0), (0.228, 0.228)] {
+            let csv = table_csv(&[record(mean)]).unwrap();
+            let table =
+                rockjoint_run::measurements::Table::parse(Path::new("table.csv"), &csv).unwrap();
+            assert_eq!(table.rows[0].observation.residual_mpa, Some(strength));
+        }
+    }
 }
