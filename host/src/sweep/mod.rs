@@ -466,12 +466,12 @@ mod tests {
     fn the_bundled_plans_are_whole_chains_of_the_chosen_model() {
         // The surrogate's plan, its short cut (the same specimens and model, fewer cycles),
         // the amplitude study (one case over three packings) and the normal-stress study
-        // (30 deg at 1-4 MPa over three packings). All but the amplitude study run the
-        // cyclic model: the series velocity with the jump.
+        // (30 deg at 1-4 MPa over three packings), all with the cyclic model: the series
+        // velocity with the jump.
         for (name, specimens, amplitudes, counts) in [
             ("surrogate.toml", 12, 3, &[20, 50, 100, 200, 500][..]),
             ("surrogate-short.toml", 12, 2, &[20, 100, 500][..]),
-            ("amplitude.toml", 3, 3, &[20, 50, 100][..]),
+            ("amplitude.toml", 3, 3, &[20, 100, 500][..]),
             ("normal-stress.toml", 12, 1, &[20, 100, 500][..]),
         ] {
             let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -505,13 +505,11 @@ mod tests {
                 );
                 assert!(p.effects.bond_fatigue.enabled);
                 assert_eq!(p.effects.bond_fatigue.threshold, 0.736);
-                if name != "amplitude.toml" {
-                    assert_eq!(p.loading.shear_velocity_m_s, 0.1);
-                    assert_eq!(
-                        p.loading.cycle_jump,
-                        rockjoint_core::params::CycleJump::Auto
-                    );
-                }
+                assert_eq!(p.loading.shear_velocity_m_s, 0.1);
+                assert_eq!(
+                    p.loading.cycle_jump,
+                    rockjoint_core::params::CycleJump::Auto
+                );
             }
         }
     }
