@@ -440,6 +440,7 @@ fn cyclic_row(c: &Case, n: u32, r: &CyclicResult, p: &RunParams, reference_mpa: 
     let after = r.cycles.last();
     let cycling = r.cracks_after_cycling();
     let count = |f: &dyn Fn(&CrackEvent) -> bool| cycling.iter().filter(|e| f(e)).count() as u64;
+    let by_region = r.cycling_cracks_by_region();
     let monotonic_dilation = r
         .run
         .curve
@@ -461,8 +462,8 @@ fn cyclic_row(c: &Case, n: u32, r: &CyclicResult, p: &RunParams, reference_mpa: 
         cycling_cracks: after.map_or(0, |a| a.cracks_tensile + a.cracks_shear),
         cycling_tensile: count(&|e| e.kind == BreakKind::Tensile),
         cycling_shear: count(&|e| e.kind == BreakKind::Shear),
-        cycling_subordinate: count(&|e| e.region == Region::Subordinate),
-        cycling_primary: count(&|e| e.region == Region::Primary),
+        cycling_subordinate: by_region.map_or(0, |r| r[Region::Subordinate as usize]),
+        cycling_primary: by_region.map_or(0, |r| r[Region::Primary as usize]),
         dilation_after_cycling_mm: after.map_or(0.0, |a| mm(a.normal_disp)),
         max_dilation_mm: monotonic_dilation,
         state_hash: format!("{:016x}", r.run.state_hash),
