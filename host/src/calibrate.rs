@@ -286,8 +286,16 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     )?;
     out.write("targets.svg", targets_svg(&report)?.as_bytes())?;
     out.write("trace.svg", trace_svg(&report)?.as_bytes())?;
+    let direct = direct_svg(&report)?;
+    if let Some(svg) = &direct {
+        out.write("direct.svg", svg.as_bytes())?;
+    }
     print_report(&report);
-    println!("wrote {}/calibrated.toml, calibration.json, targets.csv, trace.csv, targets.svg, trace.svg", a.out.display());
+    println!(
+        "wrote {}/calibrated.toml, calibration.json, targets.csv, trace.csv, targets.svg, trace.svg{}",
+        a.out.display(),
+        if direct.is_some() { ", direct.svg" } else { "" }
+    );
     Ok(())
 }
 
@@ -374,6 +382,99 @@ fn targets_svg(r: &Report) -> anyhow::Result<String> {
     )
 }
 
+/// Each joint-shear peak target in its own panel: the laboratory's specimens (Table 2's
+/// where the case is one of the bundled table's, else the target's value alone) with the
+/// expected mode, then the fitting and the validation packings, each with its mean, spread
+/// and the mode of the mean dilation. None without such a target.
+fn direct_svg(r: &Report) -> anyhow::Result<Option<String>> {
+    use calibration::targets::{Quantity, TestKind};
+    let table2 = crate::table2::table2_cases();
+    let peaks: Vec<_> = r
+        .targets
+        .iter()
+        .filter(|t| t.target.test == TestKind::JointShear && t.target.quantity == Quantity::PeakMpa)
+        .collect();
+    if peaks.is_empty() {
+        return Ok(None);
+    }
+    let lab: Vec<Vec<f64>> = peaks
+        .iter()
+        .map(|t| {
+            table2
+                .iter()
+                .find(|c| {
+                    c.angle_deg == t.target.angle_deg
+                        && c.normal_stress_mpa == t.target.normal_stress_mpa
+                        && (c.measured_mpa - t.target.value).abs() <= 0.005 * t.target.value
+                })
+                .map(|c| c.specimen_peaks_mpa.clone())
+                .unwrap_or_default()
+        })
+        .collect();
+    let packings = |s: &calibration::objective::Stats| {
+        vec![
+            format!("mean {:.2} ({:+.0} %)", s.mean, s.error_pct),
+            match s.values.len() {
+                1 => "1 packing".to_string(),
+                n => format!("{n} packings, sd {:.2}", s.sd),
+            },
+            s.mode.clone().unwrap_or_default(),
+        ]
+    };
+    let panels: Vec<plot::CasePanel> = peaks
+        .iter()
+        .zip(&lab)
+        .map(|(t, lab)| {
+            let mut columns = vec![
+                plot::CaseColumn {
+                    label: "lab",
+                    values: lab,
+                    mean: Some(t.target.value),
+                    notes: vec![
+                        format!("mean {:.2} MPa", t.target.value),
+                        match lab.len() {
+                            0 => "target value".to_string(),
+                            n => format!("{n} specimens"),
+                        },
+                        t.target.mode.clone().unwrap_or_default(),
+                    ],
+                    color: RGBColor(30, 90, 200),
+                },
+                plot::CaseColumn {
+                    label: "fitting",
+                    values: &t.fit.values,
+                    mean: None,
+                    notes: packings(&t.fit),
+                    color: RGBColor(230, 140, 20),
+                },
+            ];
+            if let Some(v) = &t.validation {
+                columns.push(plot::CaseColumn {
+                    label: "validation",
+                    values: &v.values,
+                    mean: None,
+                    notes: packings(v),
+                    color: RGBColor(214, 39, 40),
+                });
+            }
+            plot::CasePanel {
+                title: format!(
+                    "{} deg / {} MPa",
+                    t.target.angle_deg, t.target.normal_stress_mpa
+                ),
+                columns,
+                band: None,
+            }
+        })
+        .collect();
+    plot::cases(
+        "Joint peak shear strength: calibrated packings against the laboratory",
+        "peak shear strength (MPa)",
+        &panels,
+    )
+    .map(Some)
+}
+
 /// The objective at each evaluation and each stage's best so far (log10).
 fn trace_svg(r: &Report) -> anyhow::Result<String> {
     let log = |v: f64| v.max(1e-12).log10();
@@ -415,7 +516,7 @@ fn trace_svg(r: &Report) -> anyhow::Result<String> {
             color: COLORS[i % COLORS.len()],
         });
     }
-    plot::stacked(
+    plot::stacked_over_counts(
         "calibration trace",
         "evaluation",
         &[Panel {

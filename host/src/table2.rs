@@ -12,7 +12,8 @@ pub struct Case {
     pub angle_deg: f64,
     pub normal_stress_mpa: f64,
     pub measured_mpa: f64,
-    pub specimens: usize,
+    /// Each specimen's peak, in file order (`measured_mpa` is their mean).
+    pub specimen_peaks_mpa: Vec<f64>,
     pub paper_mode: FailureMode,
 }
 
@@ -34,21 +35,19 @@ pub fn table2_cases() -> Vec<Case> {
             .iter_mut()
             .find(|c| c.angle_deg == angle && c.normal_stress_mpa == sigma)
         {
-            Some(c) => {
-                c.measured_mpa += peak;
-                c.specimens += 1;
-            }
+            Some(c) => c.specimen_peaks_mpa.push(peak),
             None => cases.push(Case {
                 angle_deg: angle,
                 normal_stress_mpa: sigma,
-                measured_mpa: peak,
-                specimens: 1,
+                measured_mpa: f64::NAN,
+                specimen_peaks_mpa: vec![peak],
                 paper_mode: mode,
             }),
         }
     }
     for c in &mut cases {
-        c.measured_mpa /= c.specimens as f64;
+        c.measured_mpa =
+            c.specimen_peaks_mpa.iter().sum::<f64>() / c.specimen_peaks_mpa.len() as f64;
     }
     cases
 }
@@ -67,7 +66,10 @@ mod tests {
             (45.0, 4.0, 5.160, FailureMode::Gnawing),
         ];
         for (c, (a, s, m, mode)) in cases.iter().zip(expect) {
-            assert_eq!((c.angle_deg, c.normal_stress_mpa, c.specimens), (a, s, 5));
+            assert_eq!(
+                (c.angle_deg, c.normal_stress_mpa, c.specimen_peaks_mpa.len()),
+                (a, s, 5)
+            );
             assert!(
                 (c.measured_mpa - m).abs() < 1e-3,
                 "{} vs {m}",

@@ -201,6 +201,20 @@ fn an_interrupted_calibration_resumes_to_the_same_result() {
             .unwrap()
             .contains("<svg"));
     }
+    // The joint target's panel: the laboratory value (not one of Table 2's cases: no
+    // specimens), the fitting and validation packings with their means.
+    let direct = std::fs::read_to_string(whole.join("direct.svg")).unwrap();
+    let validation_mean = report["targets"][1]["validation"]["mean"].as_f64().unwrap();
+    for text in [
+        "30 deg / 2 MPa".to_string(),
+        "target value".to_string(),
+        format!("mean {fit_mean:.2} ("),
+        format!("mean {validation_mean:.2} ("),
+        "2 packings, sd".to_string(),
+        "1 packing".to_string(),
+    ] {
+        assert!(direct.contains(&text), "{text} not in direct.svg");
+    }
 
     // The calibrated TOML is a config: the base's keys and the calibrated values.
     let toml_text = std::fs::read_to_string(whole.join("calibrated.toml")).unwrap();

@@ -141,6 +141,18 @@ fn json_report_has_every_case_and_does_not_depend_on_threads() {
             "{f} missing"
         );
     }
+    // The direct plot draws each case apart, with its DEM mean, error and mode.
+    let direct_svg = std::fs::read_to_string(Path::new(TMP).join("paper-1t/direct.svg")).unwrap();
+    for d in one["direct"].as_array().unwrap() {
+        let f = |k: &str| d[k].as_f64().unwrap();
+        for text in [
+            format!("{} deg / {} MPa", f("angle_deg"), f("normal_stress_mpa")),
+            format!("mean {:.2} ({:+.0} %)", f("peak_mpa"), f("error_pct")),
+            format!("mean {:.2} MPa", f("measured_mpa")),
+        ] {
+            assert!(direct_svg.contains(&text), "{text} not in direct.svg");
+        }
+    }
 
     // The lab's trend, a row per case, its verdict from its own numbers.
     let trend = one["lab_trend"].as_array().expect("lab_trend");

@@ -1,6 +1,8 @@
 //! SVG plots of results (plotters).
 
 use plotters::coord::combinators::{BindKeyPoints, IntoLogRange};
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// A labelled series.
@@ -32,8 +34,84 @@ fn range(points: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Ticks at the multiples of a 1-2-5 step in `[lo, hi]`, at most about `max` of them;
+/// `whole` keeps the step at least 1 (a count's axis: no tick between two counts).
+/// Returns the ticks and the decimals that print them exactly.
+fn ticks(lo: f64, hi: f64, max: usize, whole: bool) -> (Vec<f64>, usize) {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return (vec![lo], 0);
+    }
+    let rough = span / max.max(1) as f64;
+    let decade = 10f64.powf(rough.log10().floor());
+    let mut step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= rough)
+        .unwrap_or(10.0 * decade);
+    if whole {
+        step = step.max(1.0).round();
+    }
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10().floor()) as usize
+    };
+    ((first..=last).map(|k| k as f64 * step).collect(), decimals)
+}
+
+/// A linear axis over `lo..hi` whose ticks are given ([`ticks`]): plotters' own choice
+/// can put ticks between two whole counts.
+struct Ticked {
+    linear: RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+impl Ticked {
+    fn new(lo: f64, hi: f64, ticks: Vec<f64>) -> Self {
+        Self {
+            linear: (lo..hi).into(),
+            ticks,
+        }
+    }
+}
+
+impl Ranged for Ticked {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.linear.map(value, limit)
+    }
+    fn key_points<H: KeyPointHint>(&self, _hint: H) -> Vec<f64> {
+        self.ticks.clone()
+    }
+    fn range(&self) -> std::ops::Range<f64> {
+        self.linear.range()
+    }
+}
+
 /// Panels stacked vertically over a shared x axis; returns the SVG text.
 pub fn stacked(title: &str, x_label: &str, panels: &[Panel<'_>]) -> anyhow::Result<String> {
+    stacked_on(title, x_label, false, panels)
+}
+
+/// [`stacked`] over a count (evaluations, revisions): x ticks at whole numbers only.
+pub fn stacked_over_counts(
+    title: &str,
+    x_label: &str,
+    panels: &[Panel<'_>],
+) -> anyhow::Result<String> {
+    stacked_on(title, x_label, true, panels)
+}
+
+fn stacked_on(
+    title: &str,
+    x_label: &str,
+    whole_x: bool,
+    panels: &[Panel<'_>],
+) -> anyhow::Result<String> {
     let mut svg = String::new();
     {
         let height = 320 * panels.len() as u32 + 40;
@@ -49,6 +127,7 @@ pub fn stacked(title: &str, x_label: &str, panels: &[Panel<'_>]) -> anyhow::Resu
                 .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)))
         };
         let (x0, x1) = range(all_x());
+        let (x_ticks, x_decimals) = ticks(x0, x1, 10, whole_x);
         for (panel, area) in panels.iter().zip(areas.iter()) {
             let (y0, y1) = range(
                 panel
@@ -60,10 +139,11 @@ pub fn stacked(title: &str, x_label: &str, panels: &[Panel<'_>]) -> anyhow::Resu
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(64)
-                .build_cartesian_2d(x0..x1, y0..y1)
+                .build_cartesian_2d(Ticked::new(x0, x1, x_ticks.clone()), y0..y1)
                 .map_err(|e| anyhow::anyhow!("{e}"))?;
             chart
                 .configure_mesh()
+                .x_label_formatter(&|v| format!("{v:.x_decimals$}"))
                 .x_desc(x_label)
                 .y_desc(panel.y_label)
                 .label_style(("sans-serif", 14))
@@ -164,18 +244,18 @@ pub fn revisions(
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let (x0, x1) = (0.5, values.len().max(1) as f64 + 0.5);
         let (_, y1) = range(values.iter().copied());
+        let (x_ticks, _) = ticks(x0, x1, 20, true);
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(64)
-            .build_cartesian_2d(x0..x1, 0.0..y1.max(1e-9))
+            .build_cartesian_2d(Ticked::new(x0, x1, x_ticks), 0.0..y1.max(1e-9))
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
             .x_desc("model revision (ledger line)")
             .y_desc(y_label)
-            .x_labels(values.len().clamp(2, 20))
             .x_label_formatter(&|x| format!("{x:.0}"))
             .label_style(("sans-serif", 14))
             .draw()
@@ -300,7 +380,12 @@ pub fn rose(title: &str, counts: &[[u64; 2]]) -> anyhow::Result<String> {
         anyhow::bail!("a rose diagram needs at least one bin");
     }
     let (tensile, shear) = (TENSILE_GREEN, SHEAR_RED);
-    let largest = counts.iter().map(|c| c[0] + c[1]).max().unwrap_or(0).max(1) as f64;
+    let most = counts.iter().map(|c| c[0] + c[1]).max().unwrap_or(0).max(1);
+    // Reference rings at whole counts, the outermost at or just beyond the largest bin:
+    // the unit radius.
+    let ring_step = most.div_ceil(4);
+    let rings = most.div_ceil(ring_step);
+    let largest = (ring_step * rings) as f64;
     let width_deg = 180.0 / counts.len() as f64;
     // The outline of an annular sector between radii r0 < r1 (unit = the largest bin).
     let sector = |from_deg: f64, r0: f64, r1: f64| -> Vec<(f64, f64)> {
@@ -337,8 +422,8 @@ pub fn rose(title: &str, counts: &[[u64; 2]]) -> anyhow::Result<String> {
                 }
             }
         }
-        // Reference circles (over the wedges) at a quarter, half, three quarters and all of the largest bin.
-        for q in [0.25, 0.5, 0.75, 1.0] {
+        // Reference circles (over the wedges).
+        for q in (1..=rings).map(|k| (k * ring_step) as f64 / largest) {
             let ring = (0..=72).map(|j| {
                 let a = (5.0 * j as f64).to_radians();
                 (q * a.cos(), q * a.sin())
@@ -477,6 +562,176 @@ pub fn ratio_bars(title: &str, labels: &[String], sets: &[RatioSet<'_>]) -> anyh
     Ok(svg)
 }
 
+/// One column of a [`cases`] panel: one set of specimens (the lab's, the DEM's packings),
+/// each value a point, their mean a bar with the standard deviation as an error bar; `mean`
+/// stands alone where the values are not known (a laboratory mean without its specimens).
+pub struct CaseColumn<'a> {
+    pub label: &'a str,
+    pub values: &'a [f64],
+    pub mean: Option<f64>,
+    /// Lines printed over the column (the mean, its error, the failure mode).
+    pub notes: Vec<String>,
+    pub color: RGBColor,
+}
+
+/// One case of [`cases`] (one angle and normal stress), its own panel and y axis.
+pub struct CasePanel<'a> {
+    pub title: String,
+    pub columns: Vec<CaseColumn<'a>>,
+    /// A band shaded across the panel (a tolerance about the lab mean), low and high.
+    pub band: Option<(f64, f64)>,
+}
+
+/// Mean and sample standard deviation of the finite values (sd 0 for one).
+fn mean_sd(values: &[f64]) -> Option<(f64, f64)> {
+    let v: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = if v.len() > 1 {
+        v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    Some((mean, var.sqrt()))
+}
+
+/// Cases side by side, each in its own panel with its own y axis (the cases differ in
+/// normal stress, so no line joins them): in each, a column per set of specimens with its
+/// points, mean and spread, and its notes over it. Returns the SVG text.
+pub fn cases(title: &str, y_label: &str, panels: &[CasePanel<'_>]) -> anyhow::Result<String> {
+    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("{e}");
+    if panels.is_empty() {
+        anyhow::bail!("a case plot needs at least one case");
+    }
+    let lines = panels
+        .iter()
+        .flat_map(|p| p.columns.iter().map(|c| c.notes.len()))
+        .max()
+        .unwrap_or(0);
+    let mut svg = String::new();
+    {
+        let width = 330 * panels.len() as u32 + 40;
+        let whole = SVGBackend::with_string(&mut svg, (width, 480)).into_drawing_area();
+        whole.fill(&WHITE).map_err(|e| err(&e))?;
+        let whole = whole
+            .titled(title, ("sans-serif", 18))
+            .map_err(|e| err(&e))?;
+        let areas = whole.split_evenly((1, panels.len()));
+        for (panel, area) in panels.iter().zip(areas.iter()) {
+            let columns = panel.columns.len().max(1);
+            let stats: Vec<Option<(f64, f64)>> = panel
+                .columns
+                .iter()
+                .map(|c| mean_sd(c.values).or(c.mean.map(|m| (m, 0.0))))
+                .collect();
+            let (lo, hi) = range(
+                panel
+                    .columns
+                    .iter()
+                    .flat_map(|c| c.values.iter().copied().chain(c.mean))
+                    .chain(panel.band.into_iter().flat_map(|(a, b)| [a, b]))
+                    .chain(stats.iter().flatten().flat_map(|&(m, sd)| [m - sd, m + sd])),
+            );
+            // Head room for the notes, 7 % of the data's span per line.
+            let y1 = hi + 0.07 * (hi - lo) * lines as f64 + 0.05 * (hi - lo);
+            let (y_ticks, y_decimals) = ticks(lo, hi, 6, false);
+            let n = columns as f64;
+            let x_ticks: Vec<f64> = (0..columns).map(|i| i as f64).collect();
+            let mut chart = ChartBuilder::on(area)
+                .caption(&panel.title, ("sans-serif", 15))
+                .margin(10)
+                .x_label_area_size(30)
+                .y_label_area_size(56)
+                .build_cartesian_2d(
+                    Ticked::new(-0.6, n - 0.4, x_ticks),
+                    Ticked::new(lo, y1, y_ticks),
+                )
+                .map_err(|e| err(&e))?;
+            let names: Vec<&str> = panel.columns.iter().map(|c| c.label).collect();
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_label_formatter(&|x| {
+                    let i = x.round();
+                    if i >= 0.0 && (i as usize) < names.len() {
+                        names[i as usize].to_string()
+                    } else {
+                        String::new()
+                    }
+                })
+                .y_label_formatter(&|v| format!("{v:.y_decimals$}"))
+                .y_desc(y_label)
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(|e| err(&e))?;
+            if let Some((a, b)) = panel.band {
+                chart
+                    .draw_series([Rectangle::new(
+                        [(-0.6, a), (n - 0.4, b)],
+                        RGBColor(120, 120, 120).mix(0.15).filled(),
+                    )])
+                    .map_err(|e| err(&e))?;
+            }
+            for (i, (column, stat)) in panel.columns.iter().zip(&stats).enumerate() {
+                let (x, color) = (i as f64, column.color);
+                let k = column.values.len();
+                // The points spread across the column in their order, clear of the bar.
+                let spread = |j: usize| {
+                    if k > 1 {
+                        -0.25 + 0.5 * j as f64 / (k - 1) as f64
+                    } else {
+                        0.0
+                    }
+                };
+                chart
+                    .draw_series(
+                        column
+                            .values
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, v)| v.is_finite())
+                            .map(|(j, &v)| {
+                                Circle::new((x + spread(j), v), 4, color.mix(0.7).stroke_width(1))
+                            }),
+                    )
+                    .map_err(|e| err(&e))?;
+                if let Some((m, sd)) = *stat {
+                    chart
+                        .draw_series(LineSeries::new(
+                            [(x - 0.32, m), (x + 0.32, m)],
+                            color.stroke_width(3),
+                        ))
+                        .map_err(|e| err(&e))?;
+                    if sd > 0.0 {
+                        chart
+                            .draw_series([ErrorBar::new_vertical(
+                                x + 0.36,
+                                m - sd,
+                                m,
+                                m + sd,
+                                color.stroke_width(2),
+                                8,
+                            )])
+                            .map_err(|e| err(&e))?;
+                    }
+                }
+                let step = 0.07 * (hi - lo);
+                for (l, note) in column.notes.iter().enumerate() {
+                    let at = (x - 0.45, y1 - 0.02 * (hi - lo) - step * l as f64);
+                    chart
+                        .draw_series([Text::new(note.clone(), at, ("sans-serif", 12).into_font())])
+                        .map_err(|e| err(&e))?;
+                }
+            }
+        }
+        whole.present().map_err(|e| err(&e))?;
+    }
+    Ok(svg)
+}
+
 /// One series of [`cycle_series`]: `(N, mean, sd)` per count (`N = 0`: the direct test),
 /// and a count to mark on the x axis (the lab's `N*`).
 pub struct CycleSeries<'a> {
@@ -490,8 +745,8 @@ pub struct CycleSeries<'a> {
 pub struct CyclePanel<'a> {
     pub y_label: &'a str,
     pub series: Vec<CycleSeries<'a>>,
-    /// A quantity that cannot be negative (a count): the axis and the error bars stop at 0.
-    pub nonnegative: bool,
+    /// A count (cracks): whole-number ticks, and the axis and the error bars stop at 0.
+    pub count: bool,
 }
 
 /// Quantities against the number of cycles on a log axis, the direct test (`N = 0`) at
@@ -516,8 +771,8 @@ pub fn cycle_series(title: &str, panels: &[CyclePanel<'_>]) -> anyhow::Result<St
     // The direct test sits half a decade left of the smallest count.
     let direct_at = n_min / 10f64.sqrt();
     let x = |n: u32| if n == 0 { direct_at } else { f64::from(n) };
-    let mut ticks = vec![direct_at];
-    ticks.extend(
+    let mut x_ticks = vec![direct_at];
+    x_ticks.extend(
         [
             1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0,
         ]
@@ -536,13 +791,14 @@ pub fn cycle_series(title: &str, panels: &[CyclePanel<'_>]) -> anyhow::Result<St
         let (charts, legend) = whole.split_vertically(chart_h);
         let areas = charts.split_evenly((panels.len(), 1));
         for (panel, area) in panels.iter().zip(areas.iter()) {
-            let floor = |v: f64| if panel.nonnegative { v.max(0.0) } else { v };
+            let floor = |v: f64| if panel.count { v.max(0.0) } else { v };
             let (y0, y1) = range(panel.series.iter().flat_map(|s| {
                 s.points
                     .iter()
                     .flat_map(|&(_, m, sd)| [floor(m - sd.max(0.0)), m + sd.max(0.0)])
             }));
             let y0 = floor(y0);
+            let (y_ticks, y_decimals) = ticks(y0, y1, 8, panel.count);
             let mut chart = ChartBuilder::on(area)
                 .margin(12)
                 .x_label_area_size(40)
@@ -550,8 +806,8 @@ pub fn cycle_series(title: &str, panels: &[CyclePanel<'_>]) -> anyhow::Result<St
                 .build_cartesian_2d(
                     (direct_at / 1.4..n_max * 1.4)
                         .log_scale()
-                        .with_key_points(ticks.clone()),
-                    y0..y1,
+                        .with_key_points(x_ticks.clone()),
+                    Ticked::new(y0, y1, y_ticks),
                 )
                 .map_err(|e| err(&e))?;
             chart
@@ -563,6 +819,7 @@ pub fn cycle_series(title: &str, panels: &[CyclePanel<'_>]) -> anyhow::Result<St
                         format!("{v:.0}")
                     }
                 })
+                .y_label_formatter(&|v| format!("{v:.y_decimals$}"))
                 .x_desc("cycles N (log; the direct test at the left)")
                 .y_desc(panel.y_label)
                 .label_style(("sans-serif", 14))
@@ -679,7 +936,7 @@ mod tests {
                     mark: None,
                 },
             ],
-            nonnegative: false,
+            count: false,
         };
         let svg = cycle_series("t", &[panel]).expect("plot");
         // Five markers and two legend dots (filled), three error bars (each with an open
@@ -699,6 +956,107 @@ mod tests {
         assert!(label("direct") && label("20") && label("500"), "{svg}");
         assert!(!label("500.0") && !label("20.0"), "decimals on the axis");
         assert!(svg.contains("case A, lab N* = 20"));
+    }
+
+    #[test]
+    fn whole_ticks_never_fall_between_two_counts() {
+        for (lo, hi) in [(0.0, 1.2), (0.0, 3.7), (0.0, 47.0), (2.0, 9.0)] {
+            let (t, decimals) = ticks(lo, hi, 8, true);
+            assert_eq!(decimals, 0);
+            assert!(!t.is_empty() && t.len() <= 9, "{t:?}");
+            assert!(
+                t.iter().all(|v| v.fract() == 0.0 && *v >= lo && *v <= hi),
+                "{t:?}"
+            );
+        }
+        // A quantity's axis keeps its 1-2-5 steps below 1.
+        let (t, decimals) = ticks(0.0, 1.2, 8, false);
+        assert_eq!((t[1], decimals), (0.2, 1), "{t:?}");
+    }
+
+    #[test]
+    fn a_count_panel_prints_whole_numbers_only() {
+        let cracks = [(0, 0.0, 0.0), (20, 0.33, 0.5), (500, 1.33, 0.6)];
+        let panel = CyclePanel {
+            y_label: "cracks",
+            series: vec![CycleSeries {
+                label: "case",
+                points: &cracks,
+                color: RGBColor(200, 40, 40),
+                mark: None,
+            }],
+            count: true,
+        };
+        let svg = cycle_series("t", &[panel]).expect("plot");
+        let labels: Vec<&str> = svg
+            .split("<text")
+            .skip(1)
+            .filter_map(|t| t.split('>').nth(1))
+            .map(|t| t.trim_start_matches('\n').split('\n').next().unwrap_or(""))
+            .collect();
+        assert!(labels.contains(&"0") && labels.contains(&"1"), "{labels:?}");
+        assert!(
+            !labels
+                .iter()
+                .any(|l| l.contains('.') && l.parse::<f64>().is_ok()),
+            "a fractional count on the axis: {labels:?}"
+        );
+    }
+
+    #[test]
+    fn a_case_plot_draws_every_specimen_each_mean_and_its_notes_in_its_own_panel() {
+        let lab = [1.18, 0.97, 1.05];
+        let dem = [0.9, 1.1];
+        let lab_b = [4.0];
+        let panels = [
+            CasePanel {
+                title: "15 deg / 1 MPa".into(),
+                columns: vec![
+                    CaseColumn {
+                        label: "lab",
+                        values: &lab,
+                        mean: None,
+                        notes: vec!["mean 1.07".into(), "climbing".into()],
+                        color: RGBColor(30, 90, 200),
+                    },
+                    CaseColumn {
+                        label: "DEM",
+                        values: &dem,
+                        mean: None,
+                        notes: vec!["gnawing".into()],
+                        color: RGBColor(200, 40, 40),
+                    },
+                ],
+                band: Some((0.95, 1.2)),
+            },
+            CasePanel {
+                title: "30 deg / 2 MPa".into(),
+                columns: vec![CaseColumn {
+                    label: "lab",
+                    values: &lab_b,
+                    mean: None,
+                    notes: vec![],
+                    color: RGBColor(30, 90, 200),
+                }],
+                band: None,
+            },
+        ];
+        let svg = cases("t", "peak (MPa)", &panels).expect("plot");
+        // Each specimen a faint open circle; each column of more than one specimen an error
+        // bar (with its circle at the mean).
+        assert_eq!(svg.matches("opacity=\"0.7\"").count(), 3 + 2 + 1, "{svg}");
+        assert_eq!(svg.matches("<circle").count(), 6 + 2, "{svg}");
+        assert_eq!(svg.matches("opacity=\"0.15\"").count(), 1, "one band");
+        for text in [
+            "15 deg / 1 MPa",
+            "30 deg / 2 MPa",
+            "mean 1.07",
+            "climbing",
+            "gnawing",
+        ] {
+            assert!(svg.contains(text), "{text}");
+        }
+        assert!(cases("t", "y", &[]).is_err());
     }
 
     #[test]

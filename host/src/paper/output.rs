@@ -2,10 +2,10 @@
 //! `cyclic.csv`, `paper.json`, the SVG figures, and every run's curve and crack map.
 
 use super::failed_mark;
-use super::report::{CyclicMean, PackingRow, Report};
+use super::report::{CyclicMean, DirectRow, PackingRow, Report};
 use super::{RunFile, LAB_PEAK_CYCLES, PAPER_AMPLITUDE};
 use crate::io::output::OutputDir;
-use crate::io::plot::{self, CyclePanel, CycleSeries, Panel, Series};
+use crate::io::plot::{self, CyclePanel, CycleSeries};
 use plotters::style::RGBColor;
 
 pub(super) fn print_tables(r: &Report) {
@@ -228,31 +228,79 @@ const COLORS: [RGBColor; 3] = [
     RGBColor(40, 150, 60),
 ];
 
+/// Each Table 2 case in its own panel: the lab's specimens and their mean with the paper's
+/// mode, the DEM's packings and their mean with its spread, its error against the lab mean
+/// and the mode of the mean dilation.
 fn direct_svg(r: &Report) -> anyhow::Result<String> {
-    let sim: Vec<(f64, f64)> = r.direct.iter().map(|d| (d.angle_deg, d.peak_mpa)).collect();
-    let meas: Vec<(f64, f64)> = r
+    // The band a calibrated DEM's mean is asked to fall in (docs/calibration.md).
+    const LAB_TOLERANCE: f64 = 0.10;
+    let lab = crate::table2::table2_cases();
+    let is = |a: f64, s: f64, d: &DirectRow| a == d.angle_deg && s == d.normal_stress_mpa;
+    let packings: Vec<Vec<f64>> = r
         .direct
         .iter()
-        .map(|d| (d.angle_deg, d.measured_mpa))
+        .map(|d| {
+            r.direct_packings
+                .iter()
+                .filter(|p| is(p.angle_deg, p.normal_stress_mpa, d) && p.status == "complete")
+                .map(|p| p.peak_mpa)
+                .collect()
+        })
         .collect();
-    plot::stacked(
-        "Direct peak shear strength: DEM vs Table 2 (15/1, 30/2, 45/4 deg/MPa)",
-        "primary asperity angle (deg)",
-        &[Panel {
-            y_label: "peak shear strength (MPa)",
-            series: vec![
-                Series {
-                    label: "DEM",
-                    points: &sim,
-                    color: COLORS[0],
-                },
-                Series {
-                    label: "measured (mean)",
-                    points: &meas,
+    let specimens: Vec<Vec<f64>> = r
+        .direct
+        .iter()
+        .map(|d| {
+            lab.iter()
+                .find(|c| is(c.angle_deg, c.normal_stress_mpa, d))
+                .map(|c| c.specimen_peaks_mpa.clone())
+                .unwrap_or_default()
+        })
+        .collect();
+    let panels: Vec<plot::CasePanel> = r
+        .direct
+        .iter()
+        .zip(packings.iter().zip(&specimens))
+        .map(|(d, (dem, lab))| plot::CasePanel {
+            title: format!("{} deg / {} MPa", d.angle_deg, d.normal_stress_mpa),
+            band: Some((
+                (1.0 - LAB_TOLERANCE) * d.measured_mpa,
+                (1.0 + LAB_TOLERANCE) * d.measured_mpa,
+            )),
+            columns: vec![
+                plot::CaseColumn {
+                    label: "lab (Table 2)",
+                    values: lab,
+                    mean: Some(d.measured_mpa),
+                    notes: vec![
+                        format!("mean {:.2} MPa", d.measured_mpa),
+                        format!("{} specimens", lab.len()),
+                        d.paper_mode.clone(),
+                    ],
                     color: COLORS[1],
                 },
+                plot::CaseColumn {
+                    label: "DEM",
+                    values: dem,
+                    mean: Some(d.peak_mpa),
+                    notes: vec![
+                        format!("mean {:.2} ({:+.0} %)", d.peak_mpa, d.error_pct),
+                        match dem.len() {
+                            1 => "1 packing".to_string(),
+                            n => format!("{n} packings, sd {:.2}", d.peak_sd_mpa),
+                        },
+                        d.failure_mode.clone(),
+                    ],
+                    color: COLORS[0],
+                },
             ],
-        }],
+        })
+        .collect();
+    plot::cases(
+        "Direct peak shear strength: the DEM's packings against Table 2's specimens \
+         (shaded: lab mean +-10 %)",
+        "peak shear strength (MPa)",
+        &panels,
     )
 }
 
@@ -356,17 +404,17 @@ fn cyclic_svg(r: &Report) -> anyhow::Result<String> {
             CyclePanel {
                 y_label: "peak after cycling (MPa)",
                 series: make(&peaks, &labels, &marks),
-                nonnegative: false,
+                count: false,
             },
             CyclePanel {
                 y_label: "residual (MPa)",
                 series: make(&residuals, &labels, &marks),
-                nonnegative: false,
+                count: false,
             },
             CyclePanel {
                 y_label: "cracks at the end of cycling",
                 series: make(&cracks, &labels, &marks),
-                nonnegative: true,
+                count: true,
             },
         ],
     )
