@@ -21,6 +21,14 @@ pub struct SpecimenArgs {
     /// coarse (~1/16 of the paper's 20,316 particles), medium (~1/4), paper, or a radius factor.
     #[arg(long)]
     pub resolution: Option<String>,
+    /// A graded specimen: finer discs in a band about the joint (its teeth and a margin),
+    /// at this resolution (medium, paper, or a radius factor no larger than --resolution's);
+    /// none for a uniform specimen.
+    #[arg(long)]
+    pub band: Option<String>,
+    /// The fine band's margin beyond the teeth on each side, in mm (default 5).
+    #[arg(long = "band-margin-mm")]
+    pub band_margin_mm: Option<f64>,
     /// Seed of the packing and of the bond-strength scatter.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -231,6 +239,8 @@ impl SpecimenArgs {
             (self.angle.is_some(), "--angle"),
             (self.normal_stress.is_some(), "--normal-stress"),
             (self.resolution.is_some(), "--resolution"),
+            (self.band.is_some(), "--band"),
+            (self.band_margin_mm.is_some(), "--band-margin-mm"),
             (self.seed.is_some(), "--seed"),
             (self.config.is_some(), "--config"),
             (self.effects.is_some(), "--effects"),
@@ -244,6 +254,8 @@ fn flag(field: Field) -> &'static str {
         Field::Angle => "--angle",
         Field::NormalStress => "--normal-stress",
         Field::Resolution => "--resolution",
+        Field::Band => "--band",
+        Field::BandMargin => "--band-margin-mm",
         Field::Threads => "--threads",
         Field::Effects => "--effects",
         Field::MaxDisp => "--max-disp-mm",
@@ -273,6 +285,8 @@ impl SpecimenArgs {
             angle_deg: self.angle,
             normal_stress_mpa: self.normal_stress,
             resolution: self.resolution.clone(),
+            band: self.band.clone(),
+            band_margin_mm: self.band_margin_mm,
             seed: self.seed,
             config: self.config.clone(),
             effects: self.effects.clone(),

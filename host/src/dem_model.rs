@@ -62,6 +62,9 @@ impl DemArgs {
                     .clone()
                     .unwrap_or_else(|| DEFAULT_RESOLUTION.into()),
             ),
+            // A graded DEM model comes from its --config.
+            band: None,
+            band_margin_mm: None,
             seed: self.seed,
             config: self.config.clone(),
             threads: self.threads,

@@ -27,6 +27,9 @@ fn keyword(field: Field) -> &'static str {
         Field::Angle => "angle_deg",
         Field::NormalStress => "normal_stress_mpa",
         Field::Resolution => "resolution",
+        // Not keywords (yet): set in the config's [specimen] section.
+        Field::Band => "config: specimen.band_radius_factor",
+        Field::BandMargin => "config: specimen.band_margin_m",
         Field::Threads => "threads",
         Field::Effects => "effects",
         Field::MaxDisp => "max_disp_mm",
@@ -413,6 +416,8 @@ impl Options {
                 angle_deg: get(d, "angle_deg")?,
                 normal_stress_mpa: get(d, "normal_stress_mpa")?,
                 resolution: get(d, "resolution")?,
+                band: None,
+                band_margin_mm: None,
                 seed: get(d, "seed")?,
                 config: get::<String>(d, "config_file")?.map(Into::into),
                 effects: get(d, "effects")?,

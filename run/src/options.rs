@@ -17,6 +17,10 @@ pub enum Field {
     Angle,
     NormalStress,
     Resolution,
+    /// The fine band of a graded specimen: its disc size.
+    Band,
+    /// The fine band's margin beyond the teeth.
+    BandMargin,
     Threads,
     Effects,
     MaxDisp,
@@ -46,6 +50,12 @@ pub struct SpecimenOptions {
     pub normal_stress_mpa: Option<f64>,
     /// `coarse`, `medium`, `paper` or a radius factor in [0.5, 20].
     pub resolution: Option<String>,
+    /// A graded specimen's fine band about the joint ([`rockjoint_core::specimen::grading`]):
+    /// its disc size as a resolution (`medium`, `paper`, a radius factor no larger than the
+    /// specimen's), or `none` for a uniform specimen.
+    pub band: Option<String>,
+    /// The band's margin beyond the teeth on each side (mm), in [0, 50].
+    pub band_margin_mm: Option<f64>,
     pub seed: Option<u64>,
     /// A TOML file with any parameter of docs/design.md.
     pub config: Option<PathBuf>,
@@ -138,6 +148,40 @@ impl SpecimenOptions {
         } else if configured {
             resolution = format!("factor {}", p.specimen.radius_factor);
         }
+        if let Some(b) = &self.band {
+            p.specimen.band_radius_factor = if b == "none" {
+                0.0
+            } else {
+                let (f, _) = parse_resolution(b)
+                    .map_err(|e| OptionError::new(Field::Band, format!("{} or none", e.reason)))?;
+                if f > p.specimen.radius_factor {
+                    return Err(OptionError::new(
+                        Field::Band,
+                        format!(
+                            "the band's discs (radius factor {f:.4}) must not be larger than \
+                             the specimen's ({:.4}): a finer resolution than the specimen's",
+                            p.specimen.radius_factor
+                        ),
+                    ));
+                }
+                f
+            };
+        }
+        if let Some(m) = self.band_margin_mm {
+            if !(m.is_finite() && (0.0..=50.0).contains(&m)) {
+                return Err(OptionError::new(
+                    Field::BandMargin,
+                    format!("must be in [0, 50] mm, got {m}"),
+                ));
+            }
+            p.specimen.band_margin_m = m * 1e-3;
+        }
+        if p.specimen.band_radius_factor > 0.0 {
+            resolution = format!(
+                "{resolution}, band factor {:.4}",
+                p.specimen.band_radius_factor
+            );
+        }
         if let Some(seed) = self.seed {
             p.specimen.seed = seed;
         }
@@ -191,6 +235,24 @@ mod tests {
             ..Default::default()
         });
         assert_eq!(e.field, Field::MaxDisp);
+        let e = bad(SpecimenOptions {
+            band: Some("fine".into()),
+            ..Default::default()
+        });
+        assert_eq!(e.field, Field::Band);
+        assert!(e.reason.ends_with("got `fine` or none"), "{}", e.reason);
+        let e = bad(SpecimenOptions {
+            resolution: Some("medium".into()),
+            band: Some("coarse".into()),
+            ..Default::default()
+        });
+        assert_eq!(e.field, Field::Band);
+        assert!(e.reason.contains("must not be larger"), "{}", e.reason);
+        let e = bad(SpecimenOptions {
+            band_margin_mm: Some(f64::NAN),
+            ..Default::default()
+        });
+        assert_eq!(e.field, Field::BandMargin);
         let e = bad(SpecimenOptions {
             config: Some("/no/such/config.toml".into()),
             ..Default::default()

@@ -67,6 +67,21 @@ pub fn key(p: &RunParams) -> u64 {
         h.u64(v.to_bits());
     }
     h.u64(s.seed);
+    // A graded packing depends on the band, and the band on the teeth it holds (a uniform
+    // packing's key is as it was before grading).
+    if s.band_radius_factor != 0.0 {
+        for v in [
+            s.band_radius_factor,
+            s.band_margin_m,
+            s.band_transition_m,
+            s.angle_deg,
+            s.wavelength_m,
+            s.secondary_angle_deg,
+        ] {
+            h.u64(v.to_bits());
+        }
+        h.u64(u64::from(s.secondary_teeth));
+    }
     h.finish()
 }
 

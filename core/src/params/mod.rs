@@ -192,7 +192,16 @@ pub struct SpecimenParams {
     /// small fraction of the strength so the cut specimen does not spring apart).
     pub isotropic_stress_pa: f64,
     /// Radius factor: radii are uniform in `[r_min, r_max] * factor`. See [`Resolution`].
+    /// In a graded specimen, the factor away from the joint.
     pub radius_factor: f64,
+    /// Radius factor of a band of finer discs about the joint (a graded specimen,
+    /// [`crate::specimen::grading`]); 0: none, the specimen is uniform.
+    pub band_radius_factor: f64,
+    /// The band's margin beyond the teeth on each side of the mean plane (m).
+    pub band_margin_m: f64,
+    /// Height over which the radius factor rises from the band's to `radius_factor`,
+    /// on each side of the band (m).
+    pub band_transition_m: f64,
     /// Seed of the packing and of the bond-strength scatter.
     pub seed: u64,
     /// Primary asperity (waviness) base angle `i_w` in degrees; 0 = planar joint.
@@ -231,6 +240,12 @@ impl Default for SpecimenParams {
             porosity: 0.14,
             isotropic_stress_pa: 0.5e6,
             radius_factor: Resolution::Medium.radius_factor(),
+            band_radius_factor: 0.0,
+            // A secondary tooth's height at 45 deg (2.8 mm) and more: the cracks of the
+            // paper's Figs. 11-13 lie within it of the profile.
+            band_margin_m: 0.005,
+            // About two coarse disc diameters (coarse radii 1.4-2.0 mm).
+            band_transition_m: 0.008,
             seed: 1,
             angle_deg: 15.0,
             wavelength_m: 0.040,

@@ -205,6 +205,26 @@ impl SpecimenParams {
             "specimen.intact",
             "needs specimen.jointed = true (the shear box is split at the profile)",
         )?;
+        check(
+            s.band_radius_factor == 0.0
+                || (s.band_radius_factor.is_finite()
+                    && s.band_radius_factor >= 0.5
+                    && s.band_radius_factor <= s.radius_factor),
+            "specimen.band_radius_factor",
+            "must be 0 (no band) or in [0.5, specimen.radius_factor]",
+        )?;
+        check(
+            s.band_margin_m.is_finite() && s.band_margin_m >= 0.0 && s.band_margin_m <= s.height_m,
+            "specimen.band_margin_m",
+            "must be in [0, specimen.height_m]",
+        )?;
+        check(
+            s.band_transition_m.is_finite()
+                && s.band_transition_m >= 0.0
+                && s.band_transition_m <= s.height_m,
+            "specimen.band_transition_m",
+            "must be in [0, specimen.height_m]",
+        )?;
         let r_max = m.radius_max_m * s.radius_factor;
         check(
             s.width_m >= 20.0 * r_max && s.height_m >= 20.0 * r_max,

@@ -3,6 +3,8 @@
 //! 1. `N = round((1 - n) W H / (pi E[R^2]))` discs, radii uniform in `[R_min, R_max]`
 //!    (times the resolution factor; `E[R^2] = (a^2 + ab + b^2)/3`), centres uniform in the
 //!    box, all drawn from the seeded [`Rng`]: radii from one stream, positions from another.
+//!    A graded specimen ([`super::grading`]) does this strip by strip, bottom to top: each
+//!    strip's discs at its own factor, their centres uniform in the strip.
 //! 2. Radius expansion: radii grow from half to full size in ten stages, each followed by
 //!    relaxation with frictionless linear contacts and local damping, in a periodic box
 //!    (no walls, so no wall effects in the cut specimen).
@@ -22,6 +24,7 @@ use crate::geometry::vector::separation;
 use crate::params::{RunParams, ValidParams};
 use crate::particle::Particle;
 use crate::rng::Rng;
+use crate::specimen::grading::{Grading, MAX_STRIPS};
 use crate::store::Store;
 use crate::units::convert;
 use crate::world::{Constants, World};
@@ -50,21 +53,29 @@ pub struct PackingReport {
 
 use crate::units::convert::length_param as len;
 
-/// Number of discs the specimen will hold.
+/// A strip of [`Grading`] in length units.
+#[derive(Clone, Copy, Debug)]
+struct StripBounds {
+    ra: i64,
+    rb: i64,
+    y0: i64,
+    y1: i64,
+    count: usize,
+    factor: f64,
+}
+
+/// Number of discs the specimen will hold (0 for a grading that cannot be built; the
+/// genesis reports why).
 pub fn particle_count(p: &RunParams) -> usize {
-    let s = &p.specimen;
-    let a = p.material.radius_min_m * s.radius_factor;
-    let b = p.material.radius_max_m * s.radius_factor;
-    let mean_r2 = (a * a + a * b + b * b) / 3.0;
-    libm::round((1.0 - s.porosity) * s.width_m * s.height_m / (core::f64::consts::PI * mean_r2))
-        as usize
+    Grading::new(p).map_or(0, |g| g.particle_count())
 }
 
 /// Integer constants of the packing stage (frictionless, periodic).
 pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
     let s = &p.specimen;
     let kn = 2.0 * s.thickness_m * p.material.particle_modulus_pa;
-    let r_min = p.material.radius_min_m * s.radius_factor;
+    let (f_min, f_max) = Grading::new(p)?.factor_range();
+    let r_min = p.material.radius_min_m * f_min;
     Ok(Constants {
         linear: LinearParams {
             normal_stiffness: libm::round(kn) as i64,
@@ -83,10 +94,7 @@ pub fn packing_constants(p: &RunParams) -> Result<Constants, Error> {
         wear: crate::contact::joint_wear::JointWear::OFF,
         rolling: crate::contact::rolling_resistance::RollingResistance::OFF,
         skin: len(0.3 * r_min, "material.radius_min_m")?,
-        max_radius: len(
-            p.material.radius_max_m * s.radius_factor,
-            "material.radius_max_m",
-        )?,
+        max_radius: len(p.material.radius_max_m * f_max, "material.radius_max_m")?,
         domain: None,
         containment: None,
         fatigue: crate::contact::bond_fatigue::BondFatigue::OFF,
@@ -138,7 +146,9 @@ pub fn generate<S: Store, E: Executor>(
 ) -> Result<PackingReport, Error> {
     let p = p.get();
     let s = &p.specimen;
-    let n = particle_count(p);
+    let grading = Grading::new(p)?;
+    let strips = grading.strips();
+    let n = grading.particle_count();
     let capacity = world.store.slices().particles.len();
     if n > capacity {
         return Err(Error::CapacityExceeded {
@@ -150,27 +160,69 @@ pub fn generate<S: Store, E: Executor>(
     world.constants = packing_constants(p)?;
     world.profile = None;
     let [w, h] = world.constants.periodic.unwrap_or([0, 0]);
-    let a = p.material.radius_min_m * s.radius_factor;
-    let b = p.material.radius_max_m * s.radius_factor;
-    let (ra, rb) = (
-        len(a, "material.radius_min_m")?,
-        len(b, "material.radius_max_m")?,
-    );
-    let dt = timestep::stable_timestep(p, a);
+    // Each strip's radius bounds and height range (length units); particles [0, N) are
+    // the strips' discs in order.
+    let mut bounds: heapless::Vec<StripBounds, MAX_STRIPS> = heapless::Vec::new();
+    for strip in strips {
+        let f = strip.radius_factor;
+        // `bounds` has the capacity of `strips`.
+        let _ = bounds.push(StripBounds {
+            ra: len(p.material.radius_min_m * f, "material.radius_min_m")?,
+            rb: len(p.material.radius_max_m * f, "material.radius_max_m")?,
+            // The uniform specimen's single strip is the whole box, exactly.
+            y0: if strips.len() == 1 {
+                0
+            } else {
+                len(strip.y0_m, "specimen.height_m")?
+            },
+            y1: if strips.len() == 1 {
+                h
+            } else {
+                len(strip.y1_m, "specimen.height_m")?
+            },
+            count: strip.count,
+            factor: f,
+        });
+    }
+    let (f_min, f_max) = grading.factor_range();
+    let dt = timestep::stable_timestep(p, p.material.radius_min_m * f_min);
+    // The strip of each particle, in order.
+    let strip_of = |bounds: &heapless::Vec<StripBounds, MAX_STRIPS>| {
+        let mut k = 0usize;
+        let mut left = bounds.first().map_or(0, |b| b.count);
+        let bounds = bounds.clone();
+        move || {
+            while left == 0 && k + 1 < bounds.len() {
+                k += 1;
+                left = bounds[k].count;
+            }
+            left = left.saturating_sub(1);
+            bounds[k]
+        }
+    };
 
     let mut root = Rng::new(s.seed);
     let radius_seed = root.next_u64();
     let mut positions = Rng::new(root.next_u64());
     let target_radii = || {
         let mut r = Rng::new(radius_seed);
-        move || r.range_i64(ra, rb)
+        let mut strip = strip_of(&bounds);
+        move || {
+            let b = strip();
+            r.range_i64(b.ra, b.rb)
+        }
     };
     {
         let sl = world.store.slices();
         let mut radius = target_radii();
+        let mut strip = strip_of(&bounds);
         for slot in sl.particles[..n].iter_mut() {
             let r = radius();
-            let pos = [positions.range_i64(0, w - 1), positions.range_i64(0, h - 1)];
+            let b = strip();
+            let pos = [
+                positions.range_i64(0, w - 1),
+                positions.range_i64(b.y0, b.y1 - 1),
+            ];
             let mut q = Particle::at(pos, r / 2);
             let (im, ii) = timestep::coefficients(p, convert::length_m(r), dt);
             q.inv_mass = convert::scaled(im, crate::units::INV_MASS_SHIFT).unwrap_or(0);
@@ -209,11 +261,21 @@ pub fn generate<S: Store, E: Executor>(
             break;
         }
         let shrink = (pr.0 - target) * area / (pr.1 as f64 * kn * pr.2);
-        let dr = convert::length(shrink).unwrap_or(0).max(0);
         {
             let sl = world.store.slices();
+            let mut strip = strip_of(&bounds);
             for q in sl.particles[..n].iter_mut() {
-                q.radius = (q.radius - dr).max(ra / 2);
+                let b = strip();
+                // The same strain for every disc: the shrink in proportion to its size
+                // (the uniform specimen's one strip: the estimate itself).
+                let dr = if grading.is_graded() {
+                    convert::length(shrink * b.factor / f_max)
+                        .unwrap_or(0)
+                        .max(0)
+                } else {
+                    convert::length(shrink).unwrap_or(0).max(0)
+                };
+                q.radius = (q.radius - dr).max(b.ra / 2);
                 q.vel = [0, 0];
                 q.spin = 0;
             }

@@ -3,6 +3,7 @@
 //! ```toml
 //! [defaults]              # every condition starts from these (all optional)
 //! resolution = "coarse"   # coarse | medium | paper | a radius factor
+//! band = "medium"         # a graded specimen's fine band (a finer resolution), or "none"
 //! max_disp_mm = 10.0
 //! amplitude = 0.5         # cyclic amplitude (used where cycles > 0)
 //! reversal = "smooth"     # smooth | instant: how the cycles reverse (protocol::cyclic)
@@ -16,6 +17,7 @@
 //! amplitude = [0.3, 0.5]
 //! seed = [1, 2]
 //! reversal = ["smooth", "instant"]
+//! band = ["none", "medium"]
 //!
 //! [[run]]                 # and/or single conditions
 //! angle_deg = 30.0
@@ -24,7 +26,7 @@
 //! ```
 //!
 //! Conditions are numbered in plan order: the grid first (last key varying fastest, in the
-//! order angle, normal stress, amplitude, cycles, seed, resolution, reversal; `cycles = 0`,
+//! order angle, normal stress, amplitude, cycles, seed, resolution, band, reversal; `cycles = 0`,
 //! a direct test, is taken with the first amplitude only), then the runs. A condition's
 //! `reversal` overrides the config's `loading.reversal`. Unknown keys are errors with line
 //! and column. `effects` (in `[defaults]` or a `[[run]]`) lists DEM micro-effects to switch
@@ -39,6 +41,7 @@ use std::path::{Path, PathBuf};
 #[serde(deny_unknown_fields)]
 pub struct Defaults {
     pub resolution: Option<String>,
+    pub band: Option<String>,
     pub max_disp_mm: Option<f64>,
     pub amplitude: Option<f64>,
     pub seed: Option<u64>,
@@ -56,6 +59,7 @@ pub struct Grid {
     pub cycles: Option<Vec<i64>>,
     pub seed: Option<Vec<u64>>,
     pub resolution: Option<Vec<String>>,
+    pub band: Option<Vec<String>>,
     pub reversal: Option<Vec<String>>,
 }
 
@@ -68,6 +72,7 @@ pub struct RunEntry {
     pub cycles: Option<i64>,
     pub seed: Option<u64>,
     pub resolution: Option<String>,
+    pub band: Option<String>,
     pub reversal: Option<String>,
     pub effects: Option<Vec<String>>,
 }
@@ -94,6 +99,10 @@ pub struct Condition {
     pub cycles: u32,
     pub seed: u64,
     pub resolution: String,
+    /// A graded specimen's fine band (a resolution, or `none` for a uniform specimen);
+    /// not given: the config's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band: Option<String>,
     pub max_disp_mm: f64,
     /// DEM micro-effects switched on (sorted, no duplicates).
     #[serde(default)]
@@ -153,6 +162,11 @@ impl Plan {
                 .clone()
                 .map(|v| v.into_iter().map(Some).collect())
                 .unwrap_or_else(|| vec![None]);
+            let bands: Vec<Option<String>> = g
+                .band
+                .clone()
+                .map(|v| v.into_iter().map(Some).collect())
+                .unwrap_or_else(|| vec![None]);
             let reversals: Vec<Option<String>> = g
                 .reversal
                 .clone()
@@ -169,17 +183,20 @@ impl Plan {
                             }
                             for &seed in &seeds {
                                 for r in &resolutions {
-                                    for rev in &reversals {
-                                        raw.push(RunEntry {
-                                            angle_deg: a,
-                                            normal_stress_mpa: s,
-                                            amplitude: amp,
-                                            cycles: n,
-                                            seed,
-                                            resolution: r.clone(),
-                                            reversal: rev.clone(),
-                                            effects: None,
-                                        });
+                                    for b in &bands {
+                                        for rev in &reversals {
+                                            raw.push(RunEntry {
+                                                angle_deg: a,
+                                                normal_stress_mpa: s,
+                                                amplitude: amp,
+                                                cycles: n,
+                                                seed,
+                                                resolution: r.clone(),
+                                                band: b.clone(),
+                                                reversal: rev.clone(),
+                                                effects: None,
+                                            });
+                                        }
                                     }
                                 }
                             }
@@ -238,7 +255,24 @@ impl Plan {
                 .clone()
                 .or(d.resolution.clone())
                 .unwrap_or_else(|| "coarse".into());
-            parse_resolution(&resolution).map_err(|e| at("resolution", e.0))?;
+            let (factor, _) = parse_resolution(&resolution).map_err(|e| at("resolution", e.0))?;
+            let band = r.band.clone().or(d.band.clone());
+            if let Some(b) = band.as_ref().filter(|b| *b != "none") {
+                let (f, _) = parse_resolution(b).map_err(|e| {
+                    at(
+                        "band",
+                        format!("{} or none", e.0.trim_start_matches("--resolution: ")),
+                    )
+                })?;
+                if f > factor {
+                    return Err(at(
+                        "band",
+                        format!(
+                            "`{b}` has larger discs than the specimen's resolution `{resolution}`"
+                        ),
+                    ));
+                }
+            }
             let reversal = r.reversal.clone().or(d.reversal.clone());
             if let Some(name) = &reversal {
                 if rockjoint_core::params::Reversal::from_name(name).is_none() {
@@ -269,6 +303,7 @@ impl Plan {
                 cycles,
                 seed: r.seed.or(d.seed).unwrap_or(1),
                 resolution,
+                band,
                 max_disp_mm,
                 effects,
                 reversal,
@@ -368,6 +403,26 @@ mod tests {
                 (0, Some("smooth")),
             ]
         );
+        // The band varies after the resolution; `none` is kept (it overrides a config's).
+        let p = parse(
+            "[defaults]\nband = \"medium\"\n[grid]\nangle_deg = [30.0]\nnormal_stress_mpa = [2.0]\nseed = [1, 2]\nband = [\"none\", \"paper\"]\n[[run]]\nangle_deg = 45.0\nnormal_stress_mpa = 4.0\n",
+        )
+        .unwrap();
+        let got: Vec<(u64, Option<&str>)> = p
+            .conditions
+            .iter()
+            .map(|c| (c.seed, c.band.as_deref()))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (1, Some("none")),
+                (1, Some("paper")),
+                (2, Some("none")),
+                (2, Some("paper")),
+                (1, Some("medium")),
+            ]
+        );
     }
 
     #[test]
@@ -382,6 +437,8 @@ mod tests {
             ("[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\nresolution = \"ultra\"\n", "resolution"),
             ("[defaults]\neffects = [\"moonlight\"]\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "effects"),
             ("[defaults]\nseed = 1\n", "no conditions"),
+            ("[defaults]\nband = \"fine\"\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "condition S0001: band: expected coarse"),
+            ("[defaults]\nresolution = \"medium\"\nband = \"coarse\"\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "larger discs than"),
             ("[defaults]\nreversal = \"sudden\"\n[[run]]\nangle_deg = 15.0\nnormal_stress_mpa = 1.0\n", "condition S0001: reversal"),
         ] {
             let e = parse(text).unwrap_err().0;

@@ -131,7 +131,10 @@ pub fn table_csv(records: &[RunRecord]) -> anyhow::Result<Vec<u8>> {
                 .map_or(String::new(), |n| n.to_string()),
             r.cycling_cracks_primary
                 .map_or(String::new(), |n| n.to_string()),
-            format!("{} seed {}", c.resolution, c.seed),
+            match c.band.as_deref() {
+                Some(b) if b != "none" => format!("{} band {b} seed {}", c.resolution, c.seed),
+                _ => format!("{} seed {}", c.resolution, c.seed),
+            },
             c.effects.join("+"),
         ])?;
     }

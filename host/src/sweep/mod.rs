@@ -93,6 +93,9 @@ fn direct_key(c: &Condition) -> String {
         c.resolution.replace(' ', "_"),
         c.max_disp_mm
     );
+    if let Some(b) = &c.band {
+        key.push_str(&format!("-band-{}", b.replace(' ', "_")));
+    }
     for e in &c.effects {
         key.push('-');
         key.push_str(e);
@@ -119,6 +122,11 @@ fn params(base: &RunParams, c: &Condition) -> Result<RunParams, InputError> {
     p.loading.normal_stress_pa = c.normal_stress_mpa * 1e6;
     p.specimen.seed = c.seed;
     p.specimen.radius_factor = parse_resolution(&c.resolution)?.0;
+    match c.band.as_deref() {
+        Some("none") => p.specimen.band_radius_factor = 0.0,
+        Some(b) => p.specimen.band_radius_factor = parse_resolution(b)?.0,
+        None => {}
+    }
     p.loading.max_disp_m = c.max_disp_mm * 1e-3;
     crate::args::apply_effects(&mut p, &c.effects)?;
     if let Some(r) = c
@@ -512,5 +520,29 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_grading_plan_runs_each_case_and_packing_uniform_coarse_graded_and_uniform_medium() {
+        use rockjoint_core::params::Resolution;
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/plans/grading-direct.toml");
+        let plan = Plan::read(&path).unwrap();
+        assert_eq!(plan.conditions.len(), 3 * 5 * 3);
+        let base = RunParams::default();
+        let mut keys: Vec<String> = plan.conditions.iter().map(direct_key).collect();
+        for (c, kind) in plan.conditions.iter().zip((0..3).cycle()) {
+            let p = params(&base, c).unwrap();
+            let (factor, band) = [
+                (Resolution::Coarse, 0.0),
+                (Resolution::Coarse, Resolution::Medium.radius_factor()),
+                (Resolution::Medium, 0.0),
+            ][kind];
+            assert_eq!(p.specimen.radius_factor, factor.radius_factor(), "{c:?}");
+            assert_eq!(p.specimen.band_radius_factor, band, "{c:?}");
+            assert_eq!(c.cycles, 0);
+        }
+        keys.sort();
+        keys.dedup();
+        assert_eq!(keys.len(), 45, "each run its own direct test");
     }
 }
