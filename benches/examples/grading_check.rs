@@ -11,7 +11,7 @@
 
 use rayon::prelude::*;
 use rockjoint_core::params::{Resolution, RunParams};
-use rockjoint_run::compression_test::run_compression;
+use rockjoint_run::uniaxial_test::{run_uniaxial, Sense};
 
 /// The calibration's uniaxial settings (`rockjoint_run::calibration::targets`): quasi-static
 /// for the coarse block, to 2 % strain at most.
@@ -54,13 +54,14 @@ fn main() {
         .par_iter()
         .map(|(name, seed, p)| {
             let clock = std::time::Instant::now();
-            let r = run_compression(p, PLATEN_VELOCITY_M_S, MAX_STRAIN, None).expect("run");
+            let r = run_uniaxial(p, Sense::Compression, PLATEN_VELOCITY_M_S, MAX_STRAIN, None)
+                .expect("run");
             let s = clock.elapsed().as_secs_f64();
             println!(
                 "{name:<8} seed {seed:>2}: UCS {:7.2} MPa, E {:6.2} GPa, {} steps, {s:.0} s",
-                r.ucs_mpa, r.youngs_modulus_gpa, r.steps
+                r.strength_mpa, r.youngs_modulus_gpa, r.steps
             );
-            (*name, r.ucs_mpa, r.youngs_modulus_gpa)
+            (*name, r.strength_mpa, r.youngs_modulus_gpa)
         })
         .collect();
     let mean = |name: &str, f: &dyn Fn(&(&str, f64, f64)) -> f64| {

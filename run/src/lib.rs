@@ -22,13 +22,12 @@
 //!   [`model_choice`]: which ROM a comparison scores; [`comparison`]: where it fails;
 //!   [`diagnosis`]: which effect a model is missing; [`rom_fit`]: a ROM fitted to a table
 //!   (forward selection over the diagnosis);
-//! - [`compression_test`]: the intact block's UCS and modulus;
+//! - [`uniaxial_test`]: the intact block's UCS and modulus, and its tensile strength;
 //! - [`calibration`]: micro-parameters fitted to laboratory values over many packings.
 
 pub mod calibration;
 pub mod checkpoint;
 pub mod comparison;
-pub mod compression_test;
 pub mod config;
 pub mod dem_model;
 pub mod diagnosis;
@@ -48,5 +47,6 @@ pub mod series;
 pub mod shear_test;
 pub mod specimen;
 pub mod store;
+pub mod uniaxial_test;
 
 pub use error::{CheckpointError, InputError, RunError, TestFailure};

@@ -1,9 +1,10 @@
 //! A bonded specimen in uniaxial compression: its elastic modulus does not
-//! depend on the resolution (within 5 %), and it fails past a peak by bond breakage.
+//! depend on the resolution (within 5 %), and it fails past a peak by bond breakage. In
+//! direct tension it fails at a fraction of its UCS, by tensile cracks across the load.
 
 use rockjoint_core::params::{Resolution, RunParams};
 use rockjoint_core::protocol::observe::stress_pa;
-use rockjoint_core::protocol::uniaxial::{Event, UniaxialCompression};
+use rockjoint_core::protocol::uniaxial::{Event, Sense, Uniaxial};
 use rockjoint_core::units::convert::length_m;
 use rockjoint_run::exec::Rayon;
 use rockjoint_tests::{cache, slope};
@@ -12,6 +13,11 @@ const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 
 /// `(strain, stress MPa, cracks tensile, cracks shear)` rows up to `max_strain`.
 fn compress(radius_factor: f64, max_strain: f64, seed: u64) -> Vec<(f64, f64, u64, u64)> {
+    load(Sense::Compression, radius_factor, max_strain, seed)
+}
+
+/// [`compress`] in either sense (strain and stress positive in the loading's sense).
+fn load(sense: Sense, radius_factor: f64, max_strain: f64, seed: u64) -> Vec<(f64, f64, u64, u64)> {
     let mut p = RunParams::default();
     p.specimen.jointed = false;
     p.specimen.radius_factor = radius_factor;
@@ -20,7 +26,8 @@ fn compress(radius_factor: f64, max_strain: f64, seed: u64) -> Vec<(f64, f64, u6
     let mut spec =
         rockjoint_run::specimen::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
     let h = p.specimen.height_m;
-    let mut proto = UniaxialCompression::new(
+    let mut proto = Uniaxial::new(
+        sense,
         0.05,
         2e-5 * h,
         max_strain * h,
@@ -108,6 +115,35 @@ fn fails_past_a_peak_by_bond_breakage() {
         early * 20 < cracks_end.max(1),
         "cracks before a third of the peak: {early} of {cracks_end}"
     );
+}
+
+#[test]
+fn in_direct_tension_the_block_breaks_by_tensile_cracks_at_a_fraction_of_its_ucs() {
+    let factor = Resolution::Coarse.radius_factor();
+    let peak = |rows: &[(f64, f64, u64, u64)]| rows.iter().map(|r| r.1).fold(f64::MIN, f64::max);
+    let tension = load(Sense::Tension, factor, 0.02, 1);
+    let ucs = peak(&compress(factor, 0.02, 1));
+    let sigma_t = peak(&tension);
+    let last = tension.last().expect("rows");
+    println!(
+        "tensile strength {sigma_t:.2} MPa, UCS {ucs:.1} MPa: UCS / sigma_t = {:.2}; end {:.2} MPa, cracks {} tensile / {} shear",
+        ucs / sigma_t,
+        last.1,
+        last.2,
+        last.3
+    );
+    // It pulls (the stress in the loading's sense is positive) and fails: the stress falls
+    // after the peak, by tensile cracks.
+    assert!(sigma_t > 0.5, "tensile strength {sigma_t} MPa");
+    assert!(
+        last.1 < 0.7 * sigma_t,
+        "no failure: {} of {sigma_t}",
+        last.1
+    );
+    assert!(last.2 > 3 * last.3, "tensile cracks dominate: {last:?}");
+    // Weaker in tension than in compression, as any rock (a sandstone by 10-14 times; a
+    // parallel-bond material by less, Potyondy & Cundall 2004: docs/calibration.md).
+    assert!(sigma_t < ucs / 2.0, "sigma_t {sigma_t} vs UCS {ucs}");
 }
 
 /// An unjointed specimen is one bonded block: no smooth joint anywhere. (Until 2026-12-14

@@ -1,14 +1,20 @@
-//! Unconfined (uniaxial) compression of the intact bonded material.
+//! Unconfined (uniaxial) loading of the intact bonded material: compression, or direct
+//! tension.
 //!
-//! The standard calibration test of a bonded-particle model (Potyondy & Cundall 2004; the
-//! paper's sandstone: UCS 60.34 MPa, E 13.63 GPa, section 2). An unjointed specimen
-//! (`SpecimenParams::jointed = false`) sits between a fixed bottom platen and a top platen
-//! that moves down at a constant velocity (ramped up over `ramp_steps`). Every
+//! The standard calibration tests of a bonded-particle model (Potyondy & Cundall 2004): the
+//! uniaxial compressive strength and Young's modulus (the paper's sandstone: UCS 60.34 MPa,
+//! E 13.63 GPa, section 2), and the tensile strength, whose ratio to the UCS a parallel-bond
+//! material is known to get wrong (too strong in tension). An unjointed specimen
+//! (`SpecimenParams::jointed = false`) sits between a fixed bottom platen and a top platen,
+//! both bonded to it (the platens' discs are bonded to the block's like any neighbours, as
+//! a direct-tension specimen is glued to its caps). The top platen moves at a constant
+//! velocity (ramped up over `ramp_steps`): down in compression, up in tension. Every
 //! `record_interval` of platen travel a [`StrainPoint`] is emitted with the axial reaction
 //! averaged since the last point. The test ends at `max_travel`, or once the stress has
 //! fallen below `(1 - POST_PEAK_DROP)` of its peak (the specimen has failed).
 //!
-//! Axial stress `sigma = R_y / (W t)`, axial strain `epsilon = travel / H`.
+//! Axial stress `sigma = R_y / (W t)`, axial strain `epsilon = travel / H`, both positive
+//! in the sense of the loading (compressive in compression, tensile in tension).
 
 use crate::error::Error;
 use crate::exec::Executor;
@@ -19,13 +25,34 @@ use crate::world::World;
 /// Relative stress drop after the peak that ends the test.
 pub const POST_PEAK_DROP: f64 = 0.3;
 
+/// Which way the top platen moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sense {
+    /// Down: unconfined compression (the UCS).
+    Compression,
+    /// Up, pulling the block by its bonded platens: direct tension (the tensile strength).
+    Tension,
+}
+
+impl Sense {
+    /// +1 in compression, -1 in tension: the sign that makes travel and stress positive.
+    fn sign(self) -> i64 {
+        match self {
+            Sense::Compression => 1,
+            Sense::Tension => -1,
+        }
+    }
+}
+
 /// One row of the stress-strain curve (integer units).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StrainPoint {
     pub step: u64,
-    /// Platen travel, compression positive (length units).
+    /// Platen travel in the loading's sense (length units).
     pub travel: i64,
-    /// Mean axial reaction on the top platen over the interval (force units).
+    /// Mean axial reaction on the top platen over the interval, in the loading's sense
+    /// (force units).
     pub force: i64,
     pub cracks_tensile: u64,
     pub cracks_shear: u64,
@@ -38,9 +65,10 @@ pub enum Event {
     Finished,
 }
 
-/// The uniaxial compression protocol.
+/// The uniaxial loading protocol.
 #[derive(Clone, Copy, Debug)]
-pub struct UniaxialCompression {
+pub struct Uniaxial {
+    sense: Sense,
     velocity: i64,
     ramp_steps: u64,
     record_interval: i64,
@@ -53,10 +81,11 @@ pub struct UniaxialCompression {
     done: bool,
 }
 
-impl UniaxialCompression {
-    /// Platen velocity (m/s), recording interval and maximum travel (m), on a world whose
-    /// timestep is `dt_s`.
+impl Uniaxial {
+    /// The loading's sense, platen velocity (m/s), recording interval and maximum travel
+    /// (m), on a world whose timestep is `dt_s`.
     pub fn new(
+        sense: Sense,
         velocity_m_s: f64,
         record_interval_m: f64,
         max_travel_m: f64,
@@ -70,7 +99,8 @@ impl UniaxialCompression {
         let velocity = convert::length(velocity_m_s * dt_s)
             .filter(|v| *v > 0)
             .ok_or(bad("platen velocity"))?;
-        Ok(UniaxialCompression {
+        Ok(Uniaxial {
+            sense,
             velocity,
             ramp_steps: ramp_steps as u64,
             record_interval: convert::length(record_interval_m)
@@ -102,14 +132,17 @@ impl UniaxialCompression {
         }
         world.state.frame.normal_load_on = false;
         world.state.frame.shear_velocity = 0;
+        let sign = self.sense.sign();
         loop {
             let v = super::ramped(self.velocity, self.steps, self.ramp_steps);
-            world.state.frame.imposed_vertical_velocity = -v;
+            world.state.frame.imposed_vertical_velocity = -sign * v;
             world.step(exec)?;
             self.steps += 1;
-            self.sum_force = self.sum_force.wrapping_add(world.state.frame.reaction[1]);
+            self.sum_force = self
+                .sum_force
+                .wrapping_add(sign * world.state.frame.reaction[1]);
             self.sum_steps += 1;
-            let travel = -world.state.frame.offset[1];
+            let travel = -sign * world.state.frame.offset[1];
             if travel >= self.next_record {
                 let force = self.sum_force / self.sum_steps.max(1);
                 self.sum_force = 0;
@@ -118,7 +151,10 @@ impl UniaxialCompression {
                     self.next_record += self.record_interval;
                 }
                 self.peak_force = self.peak_force.max(force);
-                let failed = (force as f64) < (1.0 - POST_PEAK_DROP) * self.peak_force as f64;
+                // Before any load in the test's sense (a block pulled still holds the
+                // packing's locked-in compression at first) there is no peak to fall from.
+                let failed = self.peak_force > 0
+                    && (force as f64) < (1.0 - POST_PEAK_DROP) * self.peak_force as f64;
                 if travel >= self.max_travel || failed {
                     self.done = true;
                     world.state.frame.imposed_vertical_velocity = 0;

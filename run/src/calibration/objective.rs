@@ -29,7 +29,7 @@ pub fn test_params(base: &RunParams, t: &Target, seed: u64) -> RunParams {
     let mut p = *base;
     p.specimen.seed = seed;
     match t.test {
-        TestKind::Uniaxial => {
+        TestKind::Uniaxial | TestKind::Tension => {
             p.specimen.jointed = false;
             p.specimen.intact = false;
         }
@@ -96,6 +96,7 @@ pub fn measured(t: &Target, o: &Outcome) -> Option<f64> {
     }
     match t.quantity {
         Quantity::UcsMpa => o.ucs_mpa,
+        Quantity::TensileStrengthMpa => o.tensile_strength_mpa,
         Quantity::YoungsModulusGpa => o.youngs_modulus_gpa,
         Quantity::PeakMpa => o.peak_mpa,
         Quantity::ResidualMpa => o.residual_mpa,
@@ -217,6 +218,7 @@ mod tests {
             residual_mpa: None,
             ucs_mpa: None,
             youngs_modulus_gpa: None,
+            tensile_strength_mpa: None,
             max_dilation_mm: Some(dil),
             peak_at_mm: Some(1.0),
             ended_at: 5.0,

@@ -31,7 +31,6 @@
 //! value read back from the file, so a fresh and a resumed calibration see the same bits.
 
 use super::targets::TestKind;
-use crate::compression_test::run_compression;
 use crate::error::RunError;
 use crate::exec::Rayon;
 use crate::files::write_atomic;
@@ -39,6 +38,7 @@ use crate::packing_cache::PackingCache;
 use crate::shear_test::direct::DirectRun;
 use crate::specimen::build_specimen;
 use crate::store::VecStore;
+use crate::uniaxial_test::{run_uniaxial, Sense};
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::direct::Event;
@@ -83,7 +83,7 @@ pub struct Simulation {
     pub full_length: bool,
     pub params: RunParams,
     pub peak_stop: PeakStop,
-    /// Uniaxial: platen velocity (m/s) and maximum strain.
+    /// Uniaxial and tension: platen velocity (m/s) and maximum strain.
     pub platen_velocity_m_s: f64,
     pub max_strain: f64,
 }
@@ -95,6 +95,9 @@ pub struct Outcome {
     pub residual_mpa: Option<f64>,
     pub ucs_mpa: Option<f64>,
     pub youngs_modulus_gpa: Option<f64>,
+    /// Direct tension: the peak tensile stress (MPa).
+    #[serde(default)]
+    pub tensile_strength_mpa: Option<f64>,
     /// Shear tests: largest normal displacement (mm; dilation positive).
     pub max_dilation_mm: Option<f64>,
     pub peak_at_mm: Option<f64>,
@@ -168,7 +171,8 @@ impl Simulation {
     pub fn run(&self, dir: &Path, packings: Option<&PackingCache>) -> Result<Outcome, RunError> {
         let started = Instant::now();
         let mut outcome = match self.test {
-            TestKind::Uniaxial => self.compress(packings)?,
+            TestKind::Uniaxial => self.unconfined(Sense::Compression, packings)?,
+            TestKind::Tension => self.unconfined(Sense::Tension, packings)?,
             TestKind::IntactShear | TestKind::JointShear => self.shear(packings)?,
         };
         outcome.cost_s = started.elapsed().as_secs_f64();
@@ -189,19 +193,26 @@ impl Simulation {
         Ok(back.outcome)
     }
 
-    fn compress(&self, packings: Option<&PackingCache>) -> Result<Outcome, RunError> {
-        let r = run_compression(
+    fn unconfined(
+        &self,
+        sense: Sense,
+        packings: Option<&PackingCache>,
+    ) -> Result<Outcome, RunError> {
+        let r = run_uniaxial(
             &self.params,
+            sense,
             self.platen_velocity_m_s,
             self.max_strain,
             packings,
         )?;
         let finite = |v: f64| v.is_finite().then_some(v);
+        let compressed = sense == Sense::Compression;
         Ok(Outcome {
             peak_mpa: None,
             residual_mpa: None,
-            ucs_mpa: finite(r.ucs_mpa),
-            youngs_modulus_gpa: finite(r.youngs_modulus_gpa),
+            ucs_mpa: finite(r.strength_mpa).filter(|_| compressed),
+            youngs_modulus_gpa: finite(r.youngs_modulus_gpa).filter(|_| compressed),
+            tensile_strength_mpa: finite(r.strength_mpa).filter(|_| !compressed),
             max_dilation_mm: None,
             peak_at_mm: None,
             ended_at: r.curve.last().map_or(0.0, |c| c.0),
@@ -266,6 +277,7 @@ impl Simulation {
             },
             ucs_mpa: None,
             youngs_modulus_gpa: None,
+            tensile_strength_mpa: None,
             max_dilation_mm: finite(max_dil),
             peak_at_mm: peak.0.is_finite().then_some(peak.1),
             ended_at: result.curve.last().map_or(0.0, |c| mm(c.shear_disp)),
@@ -329,6 +341,7 @@ mod tests {
             residual_mpa: None,
             ucs_mpa: None,
             youngs_modulus_gpa: None,
+            tensile_strength_mpa: None,
             max_dilation_mm: None,
             peak_at_mm: None,
             ended_at: 1.0,

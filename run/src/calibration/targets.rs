@@ -49,8 +49,11 @@ use super::parameters::{field_value, set_field, FreeParameter, Stage};
 )]
 #[serde(rename_all = "snake_case")]
 pub enum TestKind {
-    /// Unconfined compression of the unjointed bonded block ([`crate::compression_test`]).
+    /// Unconfined compression of the unjointed bonded block ([`crate::uniaxial_test`]).
     Uniaxial,
+    /// Direct tension of the unjointed bonded block, pulled by its bonded platens
+    /// ([`crate::uniaxial_test`]).
+    Tension,
     /// Direct shear of the intact specimen (`specimen.intact`: the same box, bonded across
     /// the profile) under constant normal stress.
     IntactShear,
@@ -62,6 +65,7 @@ impl TestKind {
     pub fn name(self) -> &'static str {
         match self {
             TestKind::Uniaxial => "uniaxial",
+            TestKind::Tension => "tension",
             TestKind::IntactShear => "intact_shear",
             TestKind::JointShear => "joint_shear",
         }
@@ -69,6 +73,11 @@ impl TestKind {
     /// Whether the test depends on the bonded material only (the intact stage).
     pub fn is_intact(self) -> bool {
         !matches!(self, TestKind::JointShear)
+    }
+    /// Whether the test shears (under a normal stress) rather than loads the block
+    /// unconfined.
+    pub fn is_shear(self) -> bool {
+        matches!(self, TestKind::IntactShear | TestKind::JointShear)
     }
 }
 
@@ -78,6 +87,8 @@ impl TestKind {
 pub enum Quantity {
     /// Uniaxial compressive strength (MPa).
     UcsMpa,
+    /// Direct tensile strength (MPa): the peak tensile stress of the unconfined block.
+    TensileStrengthMpa,
     /// Young's modulus (GPa): the secant slope of the stress-strain curve between 10 % and
     /// 50 % of the peak (the ISRM "average modulus" of the linear part).
     YoungsModulusGpa,
@@ -92,6 +103,7 @@ impl Quantity {
     pub fn name(self) -> &'static str {
         match self {
             Quantity::UcsMpa => "ucs_mpa",
+            Quantity::TensileStrengthMpa => "tensile_strength_mpa",
             Quantity::YoungsModulusGpa => "youngs_modulus_gpa",
             Quantity::PeakMpa => "peak_mpa",
             Quantity::ResidualMpa => "residual_mpa",
@@ -100,7 +112,8 @@ impl Quantity {
     fn measured_by(self, test: TestKind) -> bool {
         match self {
             Quantity::UcsMpa | Quantity::YoungsModulusGpa => test == TestKind::Uniaxial,
-            Quantity::PeakMpa | Quantity::ResidualMpa => test != TestKind::Uniaxial,
+            Quantity::TensileStrengthMpa => test == TestKind::Tension,
+            Quantity::PeakMpa | Quantity::ResidualMpa => test.is_shear(),
         }
     }
 }
@@ -249,7 +262,9 @@ impl Target {
     /// A short label: `joint_shear 30 deg / 2 MPa peak_mpa`.
     pub fn label(&self) -> String {
         match self.test {
-            TestKind::Uniaxial => format!("uniaxial {}", self.quantity.name()),
+            TestKind::Uniaxial | TestKind::Tension => {
+                format!("{} {}", self.test.name(), self.quantity.name())
+            }
             TestKind::IntactShear => format!(
                 "intact_shear {} MPa {}",
                 self.normal_stress_mpa,
@@ -486,7 +501,7 @@ pub fn parse(text: &str, base: &RunParams) -> Result<Targets, String> {
                 format!("must be positive (or 0: reported, not fitted), got {w}"),
             ));
         }
-        let needs_stress = r.test != TestKind::Uniaxial;
+        let needs_stress = r.test.is_shear();
         let normal_stress_mpa = match (&r.normal_stress_mpa, needs_stress) {
             (Some(s), true) => {
                 let v = *s.get_ref();
@@ -577,11 +592,11 @@ pub fn parse(text: &str, base: &RunParams) -> Result<Targets, String> {
             }
         };
         let stop_past_peak = match (&r.stop_past_peak, r.test) {
-            (Some(b), TestKind::Uniaxial) => {
+            (Some(b), TestKind::Uniaxial | TestKind::Tension) => {
                 return Err(at(
                     b.span().start,
                     "stop_past_peak",
-                    "a uniaxial test always ends at failure".into(),
+                    "an unconfined test always ends at failure".into(),
                 ))
             }
             (Some(b), _) if *b.get_ref() && q == Quantity::ResidualMpa => {
@@ -592,7 +607,7 @@ pub fn parse(text: &str, base: &RunParams) -> Result<Targets, String> {
                 ))
             }
             (Some(b), _) => *b.get_ref(),
-            (None, TestKind::Uniaxial) => true,
+            (None, TestKind::Uniaxial | TestKind::Tension) => true,
             (None, _) if q == Quantity::ResidualMpa => false,
             (None, TestKind::IntactShear) => true,
             (None, TestKind::JointShear) => mode.as_deref() == Some(FailureMode::Gnawing.name()),
@@ -759,6 +774,32 @@ mode = "climbing-gnawing"
         assert!(e.contains("field `value`"), "{e}");
         let e = err(&GOOD.replace("quantity = \"ucs_mpa\"", "quantity = \"peak_mpa\""));
         assert!(e.contains("line 18, field `quantity`"), "{e}");
+        // A tension target measures the tensile strength, and only it; it has no normal
+        // stress.
+        let e = err(&GOOD.replace("test = \"uniaxial\"", "test = \"tension\""));
+        assert!(
+            e.contains("line 18, field `quantity`")
+                && e.contains("tension test does not measure ucs_mpa"),
+            "{e}"
+        );
+        let e = err(&GOOD.replace(
+            "quantity = \"ucs_mpa\"",
+            "quantity = \"tensile_strength_mpa\"",
+        ));
+        assert!(
+            e.contains("uniaxial test does not measure tensile_strength_mpa"),
+            "{e}"
+        );
+        let tension = GOOD.replace(
+            "test = \"uniaxial\"\nquantity = \"ucs_mpa\"\nvalue = 60.34\n",
+            "test = \"tension\"\nquantity = \"tensile_strength_mpa\"\nvalue = 4.3\n",
+        );
+        let t = parse(&tension, &RunParams::default()).unwrap();
+        assert!(t.targets.iter().any(|t| t.test == TestKind::Tension
+            && t.quantity == Quantity::TensileStrengthMpa
+            && t.normal_stress_mpa == 0.0));
+        let e = err(&tension.replace("value = 4.3\n", "value = 4.3\nnormal_stress_mpa = 1.0\n"));
+        assert!(e.contains("unconfined test has no normal stress"), "{e}");
         let e = err(&GOOD.replace("climbing-gnawing", "creeping"));
         assert!(e.contains("field `mode`") && e.contains("creeping"), "{e}");
         let e = err(&GOOD.replace("packings = 2", "packings = 2\nseeds = 4"));

@@ -1,8 +1,10 @@
-//! Unconfined compression of the intact bonded block: its uniaxial compressive strength
-//! and Young's modulus, the two values a bonded-particle material is first calibrated to
-//! (Potyondy & Cundall 2004; the paper's sandstone: UCS 60.34 MPa, E 13.63 GPa, section
-//! 2). The core's [`UniaxialCompression`] protocol on an unjointed specimen
-//! (`specimen.jointed = false`), run to failure (a 30 % drop after the peak,
+//! Unconfined loading of the intact bonded block: in compression its uniaxial compressive
+//! strength and Young's modulus, the two values a bonded-particle material is first
+//! calibrated to (Potyondy & Cundall 2004; the paper's sandstone: UCS 60.34 MPa, E 13.63
+//! GPa, section 2); in direct tension its tensile strength, whose ratio to the UCS a
+//! sandstone holds at about 10-14 and a parallel-bond material falls well short of. The
+//! core's [`Uniaxial`] protocol on an unjointed specimen (`specimen.jointed = false`), run to
+//! failure (a 30 % drop after the peak,
 //! [`rockjoint_core::protocol::uniaxial::POST_PEAK_DROP`]) or to a maximum strain.
 //!
 //! Young's modulus is the ISRM "average modulus": the least-squares slope of stress
@@ -18,7 +20,8 @@ use crate::specimen::build_specimen;
 use rockjoint_core::exec::Serial;
 use rockjoint_core::params::RunParams;
 use rockjoint_core::protocol::observe::stress_pa;
-use rockjoint_core::protocol::uniaxial::{Event, UniaxialCompression};
+pub use rockjoint_core::protocol::uniaxial::Sense;
+use rockjoint_core::protocol::uniaxial::{Event, Uniaxial};
 use rockjoint_core::units::convert::length_m;
 
 /// Axial strain between two recorded points, as a fraction of the block's height: 100
@@ -29,12 +32,13 @@ const RAMP_STEPS: u32 = 2000;
 /// Band of the peak stress the modulus is fitted over (ISRM average modulus).
 const MODULUS_BAND: (f64, f64) = (0.1, 0.5);
 
-/// What a compression test produced.
+/// What a uniaxial test produced (stress and strain positive in the loading's sense).
 #[derive(Clone, Debug)]
-pub struct CompressionResult {
+pub struct UniaxialResult {
     /// `(axial strain, axial stress in MPa)` rows.
     pub curve: Vec<(f64, f64)>,
-    pub ucs_mpa: f64,
+    /// The peak stress: the UCS in compression, the tensile strength in tension.
+    pub strength_mpa: f64,
     /// NaN when fewer than three points fall in the fitted band.
     pub youngs_modulus_gpa: f64,
     pub strain_at_peak: f64,
@@ -45,21 +49,23 @@ pub struct CompressionResult {
     pub error: Option<TestFailure>,
 }
 
-/// Compresses the unjointed block of `p` (its `jointed` is set to false) at
+/// Loads the unjointed block of `p` (its `jointed` is set to false) in `sense` at
 /// `platen_velocity_m_s` until it fails or reaches `max_strain`, on one thread.
-pub fn run_compression(
+pub fn run_uniaxial(
     p: &RunParams,
+    sense: Sense,
     platen_velocity_m_s: f64,
     max_strain: f64,
     cache: Option<&PackingCache>,
-) -> Result<CompressionResult, RunError> {
+) -> Result<UniaxialResult, RunError> {
     let mut p = *p;
     p.specimen.jointed = false;
     p.specimen.intact = false;
     let pool = Rayon::new(1)?;
     let mut spec = build_specimen(&p, &pool, cache)?;
     let h = p.specimen.height_m;
-    let mut proto = UniaxialCompression::new(
+    let mut proto = Uniaxial::new(
+        sense,
         platen_velocity_m_s,
         RECORD_STRAIN * h,
         max_strain * h,
@@ -83,10 +89,10 @@ pub fn run_compression(
             }
         }
     }
-    let (ucs_mpa, strain_at_peak, youngs_modulus_gpa) = strength_and_modulus(&curve);
-    Ok(CompressionResult {
+    let (strength_mpa, strain_at_peak, youngs_modulus_gpa) = strength_and_modulus(&curve);
+    Ok(UniaxialResult {
         curve,
-        ucs_mpa,
+        strength_mpa,
         youngs_modulus_gpa,
         strain_at_peak,
         cracks_tensile: last.0,
