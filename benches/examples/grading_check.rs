@@ -1,6 +1,7 @@
 //! Checks a graded specimen against a uniform one at its band's disc size: the intact
 //! block's Young's modulus and UCS (unconfined compression, as `rockjoint calibrate`
-//! runs it) on each packing, and their means.
+//! runs it) on each packing, and their means. (The tensile strength and its ratio to the
+//! UCS: the `tensile_ratio` example.)
 //!
 //! `cargo run --release -p rockjoint-benches --example grading_check -- [PACKINGS] [BAND]
 //!  [CONFIG]` (defaults: 5 packings, band `medium`, the calibrated defaults at coarse
