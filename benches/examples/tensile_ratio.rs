@@ -24,7 +24,9 @@ fn main() {
         None | Some("coarse") => Resolution::Coarse.radius_factor(),
         Some("medium") => Resolution::Medium.radius_factor(),
         Some("paper") => Resolution::Paper.radius_factor(),
-        Some(f) => f.parse().expect("RESOLUTION: coarse, medium, paper or a factor"),
+        Some(f) => f
+            .parse()
+            .expect("RESOLUTION: coarse, medium, paper or a factor"),
     };
     let mut configs: Vec<(String, RunParams)> = args
         .map(|name| {
@@ -56,12 +58,19 @@ fn main() {
     let results: Vec<(usize, Sense, f64)> = jobs
         .par_iter()
         .map(|(k, seed, sense, p)| {
-            let r = run_uniaxial(p, *sense, PLATEN_VELOCITY_M_S, MAX_STRAIN, None).expect("run");
-            eprintln!(
-                "{} seed {seed}: {sense:?} {:.2} MPa ({} tensile / {} shear cracks)",
-                configs[*k].0, r.strength_mpa, r.cracks_tensile, r.cracks_shear
-            );
-            (*k, *sense, r.strength_mpa)
+            match run_uniaxial(p, *sense, PLATEN_VELOCITY_M_S, MAX_STRAIN, None) {
+                Ok(r) => {
+                    eprintln!(
+                        "{} seed {seed}: {sense:?} {:.2} MPa ({} tensile / {} shear cracks)",
+                        configs[*k].0, r.strength_mpa, r.cracks_tensile, r.cracks_shear
+                    );
+                    (*k, *sense, r.strength_mpa)
+                }
+                Err(e) => {
+                    eprintln!("{} seed {seed}: {sense:?} failed: {e}", configs[*k].0);
+                    (*k, *sense, f64::NAN)
+                }
+            }
         })
         .collect();
     println!("{packings} packings, radius factor {factor:.4}");
