@@ -40,7 +40,8 @@ const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// work, `material.joint_installed_only` and `material.damping_absolute`; 11: the discs'
 /// wear damage and `effects.joint_wear`; 12: the bonds' strengths when a cycle began, for
 /// the cycle jump with `bond_fatigue`, and the linear contacts' rolling moment with
-/// `effects.rolling_resistance`; 13: a graded specimen's band, `specimen.band_*`).
+/// `effects.rolling_resistance`; 13: a graded specimen's band, `specimen.band_*`, and
+/// `loading.graded_density_scaling`).
 pub const FORMAT_VERSION: u32 = 13;
 const HEADER_BYTES: usize = 8 + 4 + 8;
 /// Versions count up from 1 by one per format change: a larger value is no version.

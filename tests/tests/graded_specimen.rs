@@ -128,3 +128,39 @@ fn a_graded_specimen_has_the_same_bits_on_any_thread_count_and_its_golden_hash()
     assert_eq!(world.state_hash(), one);
     assert_eq!(format!("{one:016x}"), GOLDEN_GRADED);
 }
+
+#[test]
+fn graded_density_scaling_gives_the_coarse_timestep_and_weighs_no_disc_below_a_coarse_one() {
+    let mut p = params();
+    p.specimen.angle_deg = 15.0;
+    let plain = specimen(&p, 2);
+    p.loading.graded_density_scaling = true;
+    let mut scaled = specimen(&p, 2);
+    let mut uniform = p;
+    uniform.specimen.band_radius_factor = 0.0;
+    let uniform = specimen(&uniform, 2);
+    let (dt_plain, dt_scaled, dt_uniform) = (
+        plain.assembly.timestep_s,
+        scaled.assembly.timestep_s,
+        uniform.assembly.timestep_s,
+    );
+    // Without scaling the band's smallest disc sets the step (the radius factors' ratio,
+    // 2, less the shrink of the stress installation); with it, the coarse discs do.
+    assert!(dt_scaled > 1.8 * dt_plain, "{dt_scaled} vs {dt_plain}");
+    assert!(
+        (dt_scaled / dt_uniform - 1.0).abs() < 0.05,
+        "{dt_scaled} vs uniform coarse {dt_uniform}"
+    );
+    // No disc is lighter than a disc of the coarse smallest radius: the largest dt^2/m is
+    // that disc's.
+    let r_ref = p.material.radius_min_m * p.specimen.radius_factor;
+    let (im, _) = rockjoint_core::dynamics::timestep::coefficients(&p, r_ref, dt_scaled);
+    let expected =
+        rockjoint_core::units::convert::scaled(im, rockjoint_core::units::INV_MASS_SHIFT).unwrap();
+    let n = scaled.world.state.particles as usize;
+    let s = scaled.world.store.slices();
+    let largest = s.particles[..n].iter().map(|q| q.inv_mass).max().unwrap();
+    assert_eq!(largest, expected);
+    // The packing is the same; only the masses (and so the bits after assembly) differ.
+    assert_eq!(plain.packing, scaled.packing);
+}

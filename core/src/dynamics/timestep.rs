@@ -37,8 +37,22 @@ pub fn stable_timestep(p: &RunParams, r_min_m: f64) -> f64 {
 
 /// `(dt^2/m, dt^2/I)` of a disc in SI units.
 pub fn coefficients(p: &RunParams, radius_m: f64, dt: f64) -> (f64, f64) {
+    scaled_coefficients(p, radius_m, radius_m, dt)
+}
+
+/// [`coefficients`] of a disc of radius `radius_m` weighed as one of `mass_radius_m`
+/// (density scaling per disc: `m = rho pi R_m^2 t`, `I = m R^2 / 2`). Both its critical
+/// timesteps are then those of a disc of `mass_radius_m`, translational and rotational
+/// (each stiffness of [`stable_timestep`] is independent of the radius, each rotational one
+/// proportional to `R^2`).
+pub fn scaled_coefficients(
+    p: &RunParams,
+    radius_m: f64,
+    mass_radius_m: f64,
+    dt: f64,
+) -> (f64, f64) {
     let rho = p.material.density_kg_m3 * p.loading.density_scale;
-    let mass = rho * core::f64::consts::PI * radius_m * radius_m * p.specimen.thickness_m;
+    let mass = rho * core::f64::consts::PI * mass_radius_m * mass_radius_m * p.specimen.thickness_m;
     let inertia = 0.5 * mass * radius_m * radius_m;
     (dt * dt / mass, dt * dt / inertia)
 }

@@ -274,6 +274,13 @@ pub struct LoadingParams {
     pub density_scale: f64,
     /// Fraction of the critical timestep `sqrt(m/k)` used (PFC uses 0.8).
     pub timestep_safety: f64,
+    /// In a graded specimen, weigh each disc smaller than the coarse discs' smallest radius
+    /// `R_c` as a disc of radius `R_c` (its mass times `(R_c / R)^2`), so that the timestep
+    /// is the coarse specimen's rather than the band's (in 2D the stable timestep is
+    /// proportional to the radius: [`crate::dynamics::timestep`]). PFC's density scaling
+    /// for quasi-static tests; it makes the band's discs heavier, so its effect on a test
+    /// is to be measured against the uniform band-size specimen (docs/calibration.md).
+    pub graded_density_scaling: bool,
     /// Steps over which the shear velocity ramps up from zero (avoids a shock).
     pub ramp_steps: u32,
     /// Upper bound on the consolidation steps before shearing starts.
@@ -344,6 +351,7 @@ impl Default for LoadingParams {
             record_interval_m: 0.02e-3,
             density_scale: 1.0,
             timestep_safety: 0.8,
+            graded_density_scaling: false,
             ramp_steps: 2000,
             max_consolidation_steps: 40_000,
             reversal: Reversal::Smooth,

@@ -237,13 +237,21 @@ pub fn assemble<S: Store>(world: &mut World<S>, p: &ValidParams) -> Result<Assem
     let profile = JointProfile::new(&p.specimen)?;
     let (r_min, r_max) = radius_range(&world.store.slices().particles[..n]);
     let geometry = frame_geometry(p, &profile, r_max)?;
-    let dt = timestep::stable_timestep(p, convert::length_m(r_min));
+    // The radius the timestep is set by: the smallest, or with graded density scaling the
+    // coarse discs' nominal smallest (smaller discs are weighed as discs of it).
+    let mass_radius_m = if p.loading.graded_density_scaling && p.specimen.band_radius_factor > 0.0 {
+        (p.material.radius_min_m * p.specimen.radius_factor).max(convert::length_m(r_min))
+    } else {
+        convert::length_m(r_min)
+    };
+    let dt = timestep::stable_timestep(p, mass_radius_m);
     let roles = assign_roles(
         &mut world.store.slices().particles[..n],
         p,
         &profile,
         &geometry,
         dt,
+        mass_radius_m,
         4 * r_max,
     )?;
 
@@ -323,6 +331,7 @@ fn assign_roles(
     profile: &JointProfile,
     geometry: &FrameGeometry,
     dt: f64,
+    mass_radius_m: f64,
     row: i64,
 ) -> Result<Roles, Error> {
     let sp = &p.specimen;
@@ -345,7 +354,7 @@ fn assign_roles(
         q.angle = 0;
         q.origin = q.pos;
         let r = convert::length_m(q.radius);
-        let (im, ii) = timestep::coefficients(p, r, dt);
+        let (im, ii) = timestep::scaled_coefficients(p, r, r.max(mass_radius_m), dt);
         let bad = Error::Overflow {
             quantity: Quantity::Coefficient,
             step: 0,
