@@ -167,3 +167,41 @@ fn an_unjointed_specimen_has_no_joint() {
         "{bonds} bonds"
     );
 }
+
+/// `interaction_range` bonds near neighbours that do not touch: more bonds on the same
+/// packing (the packing's genesis does not read it), none with a gap beyond the range.
+#[test]
+fn the_interaction_range_bonds_near_neighbours_on_the_same_packing() {
+    use rockjoint_core::store::Store;
+    let mut p = RunParams::default();
+    p.specimen.jointed = false;
+    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    let exec = Rayon::new(1).expect("pool");
+    let build = |p: &RunParams| {
+        rockjoint_run::specimen::build_specimen(p, &exec, Some(&cache(TMP))).expect("specimen")
+    };
+    let mut touching = build(&p);
+    p.effects.interaction_range.enabled = true;
+    let mut ranged = build(&p);
+    assert_eq!(touching.packing, ranged.packing);
+    let (a, b) = (touching.world.intact_bonds(), ranged.world.intact_bonds());
+    assert!(
+        b as f64 > 1.15 * a as f64,
+        "{a} bonds touching, {b} within the range"
+    );
+    let g = p.effects.interaction_range.gap_ratio;
+    let n = ranged.world.state.contacts as usize;
+    let s = ranged.world.store.slices();
+    for c in s.contacts[..n].iter().filter(|c| c.is_bonded()) {
+        let (qa, qb) = (&s.particles[c.a as usize], &s.particles[c.b as usize]);
+        let d = ((length_m(qb.pos[0] - qa.pos[0])).powi(2)
+            + (length_m(qb.pos[1] - qa.pos[1])).powi(2))
+        .sqrt();
+        let (ra, rb) = (length_m(qa.radius), length_m(qb.radius));
+        assert!(
+            d - ra - rb <= g * ra.min(rb) * 1.0001,
+            "a bond across a gap of {} m",
+            d - ra - rb
+        );
+    }
+}

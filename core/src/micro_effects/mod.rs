@@ -13,6 +13,7 @@
 //! while at rest), so the golden state hashes do not depend on which effects exist.
 
 pub mod bond_fatigue;
+pub mod interaction_range;
 pub mod joint_dilation;
 pub mod joint_wear;
 pub mod rolling_resistance;
@@ -70,6 +71,7 @@ pub static CATALOGUE: &[&dyn MicroEffect] = &[
     &strength_scatter::StrengthScatter,
     &joint_wear::JointWear,
     &rolling_resistance::RollingResistance,
+    &interaction_range::InteractionRange,
 ];
 
 /// The catalogue entry named `name`.

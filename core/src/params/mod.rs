@@ -414,6 +414,44 @@ pub struct EffectsParams {
     pub joint_wear: JointWearParams,
     /// `rolling_resistance` ([`crate::contact::rolling_resistance`]).
     pub rolling_resistance: RollingResistanceParams,
+    /// `interaction_range` ([`crate::micro_effects::interaction_range`]).
+    pub interaction_range: InteractionRangeParams,
+}
+
+/// Bonds between near neighbours that do not touch at assembly
+/// ([`crate::micro_effects::interaction_range`]; the paper's model bonds touching discs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InteractionRangeParams {
+    pub enabled: bool,
+    /// Every same-side pair whose gap is at most this fraction of the smaller radius gets
+    /// a bond (in place of `material.bond_gap_ratio`), in (0, 0.5].
+    pub gap_ratio: f64,
+}
+
+impl Default for InteractionRangeParams {
+    fn default() -> Self {
+        InteractionRangeParams {
+            enabled: false,
+            // Scholtes & Donze 2013's interaction range of about 1.15 for equal discs
+            // (bond when d <= gamma (R_A + R_B): gap <= 2 (gamma - 1) R).
+            gap_ratio: 0.3,
+        }
+    }
+}
+
+impl RunParams {
+    /// The gap (a fraction of the smaller radius) within which same-side discs are bonded
+    /// at assembly: `effects.interaction_range`'s when it is on, else
+    /// `material.bond_gap_ratio`.
+    pub fn bond_gap_ratio(&self) -> f64 {
+        let r = &self.effects.interaction_range;
+        if r.enabled {
+            r.gap_ratio
+        } else {
+            self.material.bond_gap_ratio
+        }
+    }
 }
 
 /// Rolling resistance of the unbonded grain contacts (`contact::rolling_resistance`; the

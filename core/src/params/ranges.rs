@@ -70,6 +70,12 @@ impl EffectsParams {
             "effects.rolling_resistance.coefficient",
             "must be in (0, 1]",
         )?;
+        let g = self.interaction_range.gap_ratio;
+        check(
+            g.is_finite() && g > 0.0 && g <= 0.5,
+            "effects.interaction_range.gap_ratio",
+            "must be in (0, 0.5]",
+        )?;
         Ok(())
     }
 }

@@ -71,7 +71,7 @@ pub fn run_constants(p: &RunParams, max_radius: i64, min_radius: i64) -> Result<
         })
     };
     let coef = |k: f64| libm::round(k * 2.0 * m.bond_radius_multiplier * t) as i64;
-    let tol = (m.bond_gap_ratio * convert::length_m(max_radius) * 1.5)
+    let tol = (p.bond_gap_ratio() * convert::length_m(max_radius) * 1.5)
         .max(0.1 * convert::length_m(min_radius));
     Ok(Constants {
         linear: LinearParams {
@@ -418,7 +418,7 @@ fn reset_state(st: &mut WorldState, p: &RunParams, roles: &Roles, dt: f64) -> Re
 fn install_bonds(sl: Slices<'_>, nc: usize, p: &RunParams) -> Result<(u32, u32), Error> {
     let sp = &p.specimen;
     let mut rng = Rng::new(sp.seed).fork(0xB0D5);
-    let gap_ratio = p.material.bond_gap_ratio;
+    let gap_ratio = p.bond_gap_ratio();
     let (mut bonds, mut joints) = (0u32, 0u32);
     for c in sl.contacts[..nc].iter_mut() {
         let (pa, pb) = (&sl.particles[c.a as usize], &sl.particles[c.b as usize]);
