@@ -853,4 +853,36 @@ mode = "climbing-gnawing"
             .iter()
             .any(|t| t.quantity == Quantity::YoungsModulusGpa && t.value == 13.63));
     }
+
+    #[test]
+    fn the_bundled_graded_targets_read_over_their_start() {
+        let mut base =
+            crate::config::parse(include_str!("../../../data/targets/graded-start.toml")).unwrap();
+        // As `calibrate --resolution coarse` runs it: coarse discs, a medium band.
+        base.specimen.radius_factor = rockjoint_core::params::Resolution::Coarse.radius_factor();
+        assert_eq!(
+            base.specimen.band_radius_factor,
+            rockjoint_core::params::Resolution::Medium.radius_factor()
+        );
+        assert!(base.effects.interaction_range.enabled && base.effects.rolling_resistance.enabled);
+        let t = parse(include_str!("../../../data/targets/graded.toml"), &base).unwrap();
+        let tension: Vec<_> = t
+            .targets
+            .iter()
+            .filter(|t| t.test == TestKind::Tension)
+            .collect();
+        assert_eq!(tension.len(), 1);
+        assert!((60.34 / tension[0].value - 14.0).abs() < 0.01);
+        assert!(t
+            .parameters
+            .iter()
+            .any(|p| p.name == "effects.interaction_range.gap_ratio"));
+        assert_eq!(
+            t.targets
+                .iter()
+                .filter(|t| t.test == TestKind::JointShear)
+                .count(),
+            3
+        );
+    }
 }
