@@ -25,14 +25,23 @@ fn params() -> RunParams {
     p
 }
 
+const TMP: &str = env!("CARGO_TARGET_TMPDIR");
+
+/// The specimen of `p`, its packing generated afresh.
 fn specimen(p: &RunParams, threads: usize) -> Specimen {
     build_specimen(p, &Rayon::new(threads).expect("pool"), None).expect("specimen")
+}
+
+/// The specimen of `p`, its packing from the tests' cache when there.
+fn cached(p: &RunParams) -> Specimen {
+    let cache = rockjoint_tests::cache(TMP);
+    build_specimen(p, &Rayon::new(2).expect("pool"), Some(&cache)).expect("specimen")
 }
 
 #[test]
 fn a_graded_specimen_is_fine_in_its_band_coarse_beyond_and_bonded_across() {
     let p = params();
-    let mut spec = specimen(&p, 2);
+    let mut spec = cached(&p);
     let grading = Grading::new(&p).unwrap();
     let strips = grading.strips();
     let band = strips[strips.len() / 2];
@@ -93,7 +102,7 @@ fn a_graded_specimen_is_fine_in_its_band_coarse_beyond_and_bonded_across() {
     // stress installation opens it a little, as in a uniform packing).
     let mut uniform = p;
     uniform.specimen.band_radius_factor = 0.0;
-    let uniform = specimen(&uniform, 2);
+    let uniform = cached(&uniform);
     assert!(
         (spec.packing.porosity - uniform.packing.porosity).abs() < 0.01,
         "graded {} vs uniform {}",
@@ -133,12 +142,12 @@ fn a_graded_specimen_has_the_same_bits_on_any_thread_count_and_its_golden_hash()
 fn graded_density_scaling_gives_the_coarse_timestep_and_weighs_no_disc_below_a_coarse_one() {
     let mut p = params();
     p.specimen.angle_deg = 15.0;
-    let plain = specimen(&p, 2);
+    let plain = cached(&p);
     p.loading.graded_density_scaling = true;
-    let mut scaled = specimen(&p, 2);
+    let mut scaled = cached(&p);
     let mut uniform = p;
     uniform.specimen.band_radius_factor = 0.0;
-    let uniform = specimen(&uniform, 2);
+    let uniform = cached(&uniform);
     let (dt_plain, dt_scaled, dt_uniform) = (
         plain.assembly.timestep_s,
         scaled.assembly.timestep_s,
