@@ -58,7 +58,7 @@ pub struct StrainPoint {
     pub cracks_shear: u64,
 }
 
-/// What [`UniaxialCompression::advance`] stopped for.
+/// What [`Uniaxial::advance`] stopped for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Event {
     Point(StrainPoint),
