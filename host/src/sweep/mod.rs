@@ -545,4 +545,32 @@ mod tests {
         keys.dedup();
         assert_eq!(keys.len(), 45, "each run its own direct test");
     }
+
+    #[test]
+    fn the_density_scaling_plan_runs_the_graded_cases_with_the_band_weighed_as_coarse() {
+        use rockjoint_core::params::Resolution;
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/plans/graded-scaling.toml");
+        let plan = Plan::read(&path).unwrap();
+        assert_eq!(plan.conditions.len(), 3 * 5);
+        assert!(
+            !RunParams::default().loading.graded_density_scaling,
+            "off by default"
+        );
+        let base = rockjoint_run::config::load(plan.config.as_ref().unwrap()).unwrap();
+        let mut cases: Vec<(u64, u64, u64)> = Vec::new();
+        for c in &plan.conditions {
+            let p = params(&base, c).unwrap();
+            assert!(p.loading.graded_density_scaling, "{c:?}");
+            assert_eq!(p.specimen.radius_factor, Resolution::Coarse.radius_factor());
+            assert_eq!(
+                p.specimen.band_radius_factor,
+                Resolution::Medium.radius_factor()
+            );
+            assert_eq!(c.cycles, 0);
+            cases.push((c.angle_deg as u64, c.normal_stress_mpa as u64, c.seed));
+        }
+        cases.sort();
+        cases.dedup();
+        assert_eq!(cases.len(), 15, "three cases on five packings each");
+    }
 }

@@ -865,6 +865,7 @@ mode = "climbing-gnawing"
             rockjoint_core::params::Resolution::Medium.radius_factor()
         );
         assert!(base.effects.interaction_range.enabled && base.effects.rolling_resistance.enabled);
+        assert!(base.loading.graded_density_scaling);
         let t = parse(include_str!("../../../data/targets/graded.toml"), &base).unwrap();
         let tension: Vec<_> = t
             .targets
