@@ -348,6 +348,58 @@ fn print_report(r: &Report) {
             println!("{}", line("validation", v));
         }
     }
+    if let Some(m) = &r.mode_thresholds {
+        print_mode_thresholds(m);
+    }
+}
+
+/// The failure-mode thresholds the validation packings place, and how they hold on the
+/// packings they were not placed on.
+fn print_mode_thresholds(m: &calibration::mode_thresholds::Check) {
+    println!(
+        "Failure-mode thresholds of the climbing index (max dilation / h_p), placed on \
+         validation seeds {:?}, checked on {:?}:",
+        m.derived_on_seeds, m.checked_on_seeds
+    );
+    let Some(d) = &m.derived else {
+        println!(
+            "  none: {}",
+            m.error.as_deref().unwrap_or("no run with a climbing index")
+        );
+        return;
+    };
+    for (name, b) in [
+        ("gnawing below", &d.gnawing),
+        ("climbing from", &d.climbing),
+    ] {
+        let value = if name.starts_with("gnawing") {
+            d.thresholds.gnawing_max_index
+        } else {
+            d.thresholds.climbing_min_index
+        };
+        match b {
+            Some(b) => println!(
+                "  {name} {value:.3}: between {} {:.3} (sd {:.3}, {} runs) and {} {:.3} \
+                 (sd {:.3}, {} runs), {:.1} sd from each",
+                b.lower_mode,
+                b.lower_mean,
+                b.lower_sd,
+                b.lower_runs,
+                b.upper_mode,
+                b.upper_mean,
+                b.upper_sd,
+                b.upper_runs,
+                b.separation
+            ),
+            None => println!("  {name} {value:.3}: kept (no runs on both sides)"),
+        }
+    }
+    println!(
+        "  on the {} runs of the checking seeds: {} misclassified (the thresholds in use: {})",
+        m.checked_runs,
+        m.misclassified.unwrap_or(0),
+        m.misclassified_by_current
+    );
 }
 
 /// Each target's calibrated mean over its laboratory value, with the packings' standard

@@ -42,6 +42,7 @@ angle_deg = 30.0
 normal_stress_mpa = 2.0
 quantity = "peak_mpa"
 value = 3.0
+mode = "climbing-gnawing"
 "#;
 
 fn dir(name: &str) -> PathBuf {
@@ -194,6 +195,19 @@ fn an_interrupted_calibration_resumes_to_the_same_result() {
             .ends_with(",mean: uniaxial ucs_mpa,mean: joint_shear 30 deg / 2 MPa peak_mpa"),
         "{trace_csv}"
     );
+    // The validation packing's climbing index places the mode thresholds: one mode, so no
+    // boundary moves (both kept), and one packing leaves none to check them on.
+    let index = &report["targets"][1]["validation"]["climbing_indices"];
+    assert!(index[0].as_f64().is_some_and(|c| c.is_finite()), "{index}");
+    let m = &report["mode_thresholds"];
+    assert_eq!(m["derived_on_seeds"], serde_json::json!([3]), "{m}");
+    assert_eq!(m["checked_on_seeds"], serde_json::json!([]), "{m}");
+    assert!(
+        m["derived"]["gnawing"].is_null() && m["derived"]["climbing"].is_null(),
+        "{m}"
+    );
+    assert_eq!(m["derived"]["thresholds"]["climbing_min_index"], 0.5, "{m}");
+    assert!(stdout.contains("climbing from 0.500: kept"), "{stdout}");
     let csv = std::fs::read_to_string(whole.join("targets.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
     for svg in ["targets.svg", "trace.svg"] {

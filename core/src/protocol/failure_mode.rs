@@ -26,6 +26,35 @@ pub const CLIMBING_MIN_INDEX: f64 = 0.5;
 /// Climbing index below which the primary asperities were gnawed through.
 pub const GNAWING_MAX_INDEX: f64 = 0.2;
 
+/// The two thresholds of the climbing index; [`ModeThresholds::DEFAULT`] is the rule
+/// above. `rockjoint calibrate` re-derives them from its validation packings
+/// (`rockjoint_run::calibration::mode_thresholds`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ModeThresholds {
+    /// Smallest climbing index of the climbing mode.
+    pub climbing_min_index: f64,
+    /// Climbing index below which the primary asperities were gnawed through.
+    pub gnawing_max_index: f64,
+}
+
+impl ModeThresholds {
+    /// [`CLIMBING_MIN_INDEX`] and [`GNAWING_MAX_INDEX`].
+    pub const DEFAULT: ModeThresholds = ModeThresholds {
+        climbing_min_index: CLIMBING_MIN_INDEX,
+        gnawing_max_index: GNAWING_MAX_INDEX,
+    };
+
+    /// The mode of a climbing index `c` (`None`: a planar joint, sliding).
+    pub fn mode_of_index(&self, c: Option<f64>) -> FailureMode {
+        match c {
+            None => FailureMode::Sliding,
+            Some(c) if c >= self.climbing_min_index => FailureMode::Climbing,
+            Some(c) if c < self.gnawing_max_index => FailureMode::Gnawing,
+            Some(_) => FailureMode::ClimbingGnawing,
+        }
+    }
+}
+
 /// The modes of the paper, plus sliding for a planar joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FailureMode {
@@ -44,6 +73,19 @@ impl FailureMode {
             FailureMode::ClimbingGnawing => "climbing-gnawing",
             FailureMode::Gnawing => "gnawing",
         }
+    }
+
+    /// Every mode, in order of falling climbing index (sliding first: no asperity).
+    pub const ALL: [FailureMode; 4] = [
+        FailureMode::Sliding,
+        FailureMode::Climbing,
+        FailureMode::ClimbingGnawing,
+        FailureMode::Gnawing,
+    ];
+
+    /// A mode from its [`FailureMode::name`].
+    pub fn from_name(name: &str) -> Option<FailureMode> {
+        FailureMode::ALL.into_iter().find(|m| m.name() == name)
     }
 
     /// The paper's roman numeral (`I`, `II`, `III`) to a mode.
@@ -70,12 +112,7 @@ pub fn climbing_index(max_dilation_m: f64, angle_deg: f64, wavelength_m: f64) ->
 
 /// Classifies a test by its largest dilation (m) and the joint geometry.
 pub fn classify(max_dilation_m: f64, angle_deg: f64, wavelength_m: f64) -> FailureMode {
-    match climbing_index(max_dilation_m, angle_deg, wavelength_m) {
-        None => FailureMode::Sliding,
-        Some(c) if c >= CLIMBING_MIN_INDEX => FailureMode::Climbing,
-        Some(c) if c < GNAWING_MAX_INDEX => FailureMode::Gnawing,
-        Some(_) => FailureMode::ClimbingGnawing,
-    }
+    ModeThresholds::DEFAULT.mode_of_index(climbing_index(max_dilation_m, angle_deg, wavelength_m))
 }
 
 #[cfg(test)]
@@ -106,5 +143,20 @@ mod tests {
         );
         assert_eq!(FailureMode::ClimbingGnawing.name(), "climbing-gnawing");
         assert_eq!(FailureMode::from_paper("IV"), None);
+        for m in FailureMode::ALL {
+            assert_eq!(FailureMode::from_name(m.name()), Some(m));
+        }
+        assert_eq!(FailureMode::from_name("creeping"), None);
+        // Other thresholds move the same index across modes.
+        let wide = ModeThresholds {
+            climbing_min_index: 0.7,
+            gnawing_max_index: 0.1,
+        };
+        assert_eq!(wide.mode_of_index(Some(0.6)), FailureMode::ClimbingGnawing);
+        assert_eq!(wide.mode_of_index(Some(0.15)), FailureMode::ClimbingGnawing);
+        assert_eq!(
+            ModeThresholds::DEFAULT.mode_of_index(Some(0.15)),
+            FailureMode::Gnawing
+        );
     }
 }

@@ -28,8 +28,10 @@
 //!    on from where it stopped, to the same result.
 //! 4. **Validation**: the calibrated set runs every target on `validation_packings` other
 //!    packings (joints to full length, for their modes); the report ([`report`]) sets fit
-//!    and validation side by side, target by target.
+//!    and validation side by side, target by target, with the failure-mode thresholds
+//!    the validation packings place ([`mode_thresholds`]).
 
+pub mod mode_thresholds;
 pub mod objective;
 pub mod parameters;
 pub mod report;
@@ -45,6 +47,7 @@ use parameters::{FreeParameter, Stage};
 use rayon::prelude::*;
 use report::{ParameterOut, Report, StageOut, TargetOut, TraceRow};
 use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::failure_mode::ModeThresholds;
 use simulation::{Outcome, Simulation};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -223,6 +226,9 @@ pub fn calibrate(setup: &Setup, progress: &dyn Progress) -> Result<Report, RunEr
         parameters,
         stages: stage_outs,
         targets: targets_out,
+        mode_thresholds: val
+            .as_ref()
+            .and_then(|v| mode_thresholds::check(&all, v, &val_seeds, ModeThresholds::DEFAULT)),
         trace,
         calibrated,
     })

@@ -17,6 +17,7 @@
 use super::simulation::{mode_of, Outcome, PeakStop, Simulation};
 use super::targets::{Quantity, SearchSettings, Target, TestKind};
 use rockjoint_core::params::RunParams;
+use rockjoint_core::protocol::failure_mode;
 
 /// `J` of a parameter set whose simulations failed or measured nothing.
 pub const FAILED_OBJECTIVE: f64 = 1e3;
@@ -121,6 +122,9 @@ pub struct Stats {
     pub locking: usize,
     /// The failure mode of the mean of the maximum dilations (joint shear).
     pub mode: Option<String>,
+    /// Each packing's climbing index (`failure_mode::climbing_index`; joint shear run to
+    /// full length, NaN for a missing one); empty otherwise.
+    pub climbing_indices: Vec<f64>,
     /// The per-packing values, in seed order (NaN for a missing one).
     pub values: Vec<f64>,
 }
@@ -146,12 +150,27 @@ pub fn stats(t: &Target, outcomes: &[&Outcome], p: &RunParams) -> Stats {
     // The mode is of the whole test's dilation: not of runs cut past their peak.
     let whole = outcomes.iter().all(|o| o.status == "complete");
     let dilations: Vec<f64> = outcomes.iter().filter_map(|o| o.max_dilation_mm).collect();
-    let mode = (whole && t.test == TestKind::JointShear && !dilations.is_empty()).then(|| {
+    let mut q = *p;
+    q.specimen.angle_deg = t.angle_deg;
+    let joint_whole = whole && t.test == TestKind::JointShear;
+    let mode = (joint_whole && !dilations.is_empty()).then(|| {
         let mean_dil = dilations.iter().sum::<f64>() / dilations.len() as f64;
-        let mut q = *p;
-        q.specimen.angle_deg = t.angle_deg;
         mode_of(mean_dil, &q).to_string()
     });
+    let climbing_indices = if joint_whole {
+        outcomes
+            .iter()
+            .map(|o| {
+                o.max_dilation_mm
+                    .and_then(|d| {
+                        failure_mode::climbing_index(d * 1e-3, t.angle_deg, q.specimen.wavelength_m)
+                    })
+                    .unwrap_or(f64::NAN)
+            })
+            .collect()
+    } else {
+        vec![]
+    };
     Stats {
         packings: values.len(),
         missing: values.len() - ok.len(),
@@ -167,6 +186,7 @@ pub fn stats(t: &Target, outcomes: &[&Outcome], p: &RunParams) -> Stats {
             0
         },
         mode,
+        climbing_indices,
         values,
     }
 }
@@ -259,11 +279,15 @@ mod tests {
         // Primary height of 30 deg over 40 mm: 20 tan 30 = 11.5 mm; 8 mm is ~0.7 of it.
         let climbing = stats(&t, &[&outcome(2.0, 7.0), &outcome(2.0, 9.0)], &p);
         assert_eq!(climbing.mode.as_deref(), Some("climbing"));
+        let h_p_mm = 20.0 * 30f64.to_radians().tan();
+        assert_eq!(climbing.climbing_indices.len(), 2);
+        assert!((climbing.climbing_indices[1] - 9.0 / h_p_mm).abs() < 1e-12);
         let gnawing = stats(&t, &[&outcome(2.0, 0.1), &outcome(2.0, 0.3)], &p);
         assert_eq!(gnawing.mode.as_deref(), Some("gnawing"));
         let mut cut = outcome(2.0, 0.1);
         cut.status = "past its peak".into();
         assert_eq!(stats(&t, &[&cut], &p).mode, None, "a cut run has no mode");
+        assert!(stats(&t, &[&cut], &p).climbing_indices.is_empty());
     }
 
     #[test]

@@ -80,6 +80,9 @@ pub struct Report {
     pub parameters: Vec<ParameterOut>,
     pub stages: Vec<StageOut>,
     pub targets: Vec<TargetOut>,
+    /// The failure-mode thresholds the validation packings place (none without validation
+    /// packings or a joint target naming a mode).
+    pub mode_thresholds: Option<super::mode_thresholds::Check>,
     pub trace: Vec<TraceRow>,
     /// The calibrated parameter set (base plus the fitted values).
     pub calibrated: RunParams,

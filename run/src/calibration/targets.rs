@@ -573,13 +573,7 @@ pub fn parse(text: &str, base: &RunParams) -> Result<Targets, String> {
             }
             Some(m) => {
                 let name = m.get_ref().trim();
-                let known = [
-                    FailureMode::Sliding,
-                    FailureMode::Climbing,
-                    FailureMode::ClimbingGnawing,
-                    FailureMode::Gnawing,
-                ];
-                if !known.iter().any(|k| k.name() == name) {
+                if FailureMode::from_name(name).is_none() {
                     return Err(at(
                         m.span().start,
                         "mode",
