@@ -411,11 +411,11 @@ impl StageProblem<'_> {
             .zip(&self.plan.free)
             .map(|(p, &i)| p.unit_of(self.values[i]))
             .collect();
-        let (max_iterations, tolerance) = s.for_stage(self.plan.name);
+        let limits = s.for_stage(self.plan.name);
         let settings = search::SearchSettings {
-            initial_step: s.initial_step,
-            tolerance,
-            max_iterations,
+            initial_step: limits.initial_step,
+            tolerance: limits.tolerance,
+            max_iterations: limits.max_iterations,
         };
         let found =
             search::minimise(&x0, settings, &|u| self.evaluate(u))?.map_err(RunError::Model)?;

@@ -143,7 +143,7 @@ pub struct SearchSettings {
     pub platen_velocity_m_s: f64,
     /// Axial strain at which a uniaxial test stops if it has not failed.
     pub uniaxial_max_strain: f64,
-    /// `[search.intact]`: the intact stage's own iteration limit and tolerance.
+    /// `[search.intact]`: the intact stage's own iteration limit, tolerance and step.
     pub intact: StageSearch,
     /// `[search.joint]`: the joint stage's (its objective is the noisier one).
     pub joint: StageSearch,
@@ -156,21 +156,34 @@ pub struct SearchSettings {
 pub struct StageSearch {
     pub max_iterations: Option<u64>,
     pub tolerance: Option<f64>,
+    /// The initial simplex (a fraction of each range): small to refine about a start
+    /// already near the optimum.
+    pub initial_step: Option<f64>,
+}
+
+/// A stage's search settings, its own or `[search]`'s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StageLimits {
+    pub max_iterations: u64,
+    pub tolerance: f64,
+    pub initial_step: f64,
 }
 
 impl SearchSettings {
-    /// `(max_iterations, tolerance)` of the stage `name` ("intact", "joint", or "all"
-    /// when unstaged, which takes `[search]`'s).
-    pub fn for_stage(&self, name: &str) -> (u64, f64) {
+    /// The settings of the stage `name` ("intact", "joint", or "all" when unstaged, which
+    /// takes `[search]`'s).
+    pub fn for_stage(&self, name: &str) -> StageLimits {
+        let none = StageSearch::default();
         let own = match name {
             "intact" => &self.intact,
             "joint" => &self.joint,
-            _ => return (self.max_iterations, self.tolerance),
+            _ => &none,
         };
-        (
-            own.max_iterations.unwrap_or(self.max_iterations),
-            own.tolerance.unwrap_or(self.tolerance),
-        )
+        StageLimits {
+            max_iterations: own.max_iterations.unwrap_or(self.max_iterations),
+            tolerance: own.tolerance.unwrap_or(self.tolerance),
+            initial_step: own.initial_step.unwrap_or(self.initial_step),
+        }
     }
 }
 
@@ -355,6 +368,18 @@ pub fn parse(text: &str, base: &RunParams) -> Result<Targets, String> {
             s.joint.tolerance.is_none_or(positive),
             "search.joint.tolerance",
             "must be positive",
+        ),
+        (
+            s.intact
+                .initial_step
+                .is_none_or(|v| positive(v) && v <= 1.0),
+            "search.intact.initial_step",
+            "must be in (0, 1] (a fraction of each range)",
+        ),
+        (
+            s.joint.initial_step.is_none_or(|v| positive(v) && v <= 1.0),
+            "search.joint.initial_step",
+            "must be in (0, 1] (a fraction of each range)",
         ),
     ] {
         if !ok {
@@ -725,13 +750,19 @@ mode = "climbing-gnawing"
     fn a_stage_takes_its_own_iterations_and_tolerance() {
         let text = GOOD.replace(
             "packings = 2\n",
-            "packings = 2\nmax_iterations = 20\n\n[search.joint]\ntolerance = 1e-3\nmax_iterations = 8\n",
+            "packings = 2\nmax_iterations = 20\n\n[search.joint]\ntolerance = 1e-3\nmax_iterations = 8\ninitial_step = 0.1\n",
         );
         let t = parse(&text, &RunParams::default()).unwrap();
-        assert_eq!(t.search.for_stage("joint"), (8, 1e-3));
+        let limits = |n, t, s| StageLimits {
+            max_iterations: n,
+            tolerance: t,
+            initial_step: s,
+        };
+        assert_eq!(t.search.for_stage("joint"), limits(8, 1e-3, 0.1));
+        let d = SearchSettings::default();
         assert_eq!(
             t.search.for_stage("intact"),
-            (20, SearchSettings::default().tolerance),
+            limits(20, d.tolerance, d.initial_step),
             "[search]'s, where the stage sets none"
         );
         assert_eq!(t.search.for_stage("all"), t.search.for_stage("intact"));
@@ -739,6 +770,8 @@ mode = "climbing-gnawing"
         assert!(e.contains("field `search.joint.tolerance`"), "{e}");
         let e = err(&text.replace("max_iterations = 8", "max_iterations = 0"));
         assert!(e.contains("field `search.joint.max_iterations`"), "{e}");
+        let e = err(&text.replace("initial_step = 0.1", "initial_step = 1.5"));
+        assert!(e.contains("field `search.joint.initial_step`"), "{e}");
         let e = err(&text.replace("[search.joint]", "[search.jiont]"));
         assert!(e.contains("jiont"), "{e}");
     }
