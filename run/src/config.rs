@@ -18,9 +18,14 @@ use std::path::Path;
 
 /// Reads a TOML configuration file.
 pub fn load(path: &Path) -> Result<RunParams, InputError> {
+    load_over(path, &RunParams::default())
+}
+
+/// Reads a TOML configuration file over `base`: what the file leaves out is `base`'s.
+pub fn load_over(path: &Path, base: &RunParams) -> Result<RunParams, InputError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("{}: cannot read: {e}", path.display())))?;
-    parse(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))
+    parse_over(&text, base).map_err(|e| InputError(format!("{}: {e}", path.display())))
 }
 
 /// Whether the configuration file sets `[table] key` itself (rather than leaving it to the
@@ -36,6 +41,32 @@ pub fn sets(path: &Path, table: &str, key: &str) -> bool {
 /// Parses TOML text (errors name line and column).
 pub fn parse(text: &str) -> Result<RunParams, String> {
     parse_as::<RunParams>(text)
+}
+
+/// Parses TOML text over `base`: each key the text sets replaces `base`'s, the rest stay
+/// (errors name line and column, as [`parse`]'s).
+pub fn parse_over(text: &str, base: &RunParams) -> Result<RunParams, String> {
+    // Parsed alone first: unknown keys and bad values are reported against the text.
+    let over_defaults = parse(text)?;
+    if *base == RunParams::default() {
+        return Ok(over_defaults);
+    }
+    let given: toml::Table = parse_as(text)?;
+    let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
+    merge(&mut merged, given);
+    merged.try_into().map_err(|e: toml::de::Error| e.to_string())
+}
+
+/// `over`'s keys into `into`, tables key by key.
+fn merge(into: &mut toml::Table, over: toml::Table) {
+    for (key, value) in over {
+        match (into.get_mut(&key), value) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            (_, v) => {
+                into.insert(key, v);
+            }
+        }
+    }
 }
 
 /// Parses TOML text into any type (errors name line and column).
@@ -198,6 +229,33 @@ mod tests {
             (d.specimen, d.loading, d.effects),
             "nothing but the material differs from the defaults"
         );
+    }
+
+    #[test]
+    fn a_configuration_over_another_base_keeps_what_it_does_not_set() {
+        let mut base = RunParams::default();
+        base.material.joint_friction = 0.4;
+        base.specimen.band_radius_factor = 1.5;
+        base.effects.rolling_resistance.enabled = true;
+        let text = "[material]\nbond_modulus_pa = 9.0e9\n[effects.rolling_resistance]\ncoefficient = 0.2\n";
+        let p = parse_over(text, &base).unwrap();
+        assert_eq!(p.material.bond_modulus_pa, 9.0e9, "the text's");
+        assert_eq!(p.material.joint_friction, 0.4, "the base's, in a table the text sets");
+        assert_eq!(p.specimen.band_radius_factor, 1.5, "the base's, in a table it does not");
+        assert!(p.effects.rolling_resistance.enabled);
+        assert_eq!(p.effects.rolling_resistance.coefficient, 0.2);
+        // Nothing else moved: the text over the defaults differs from the base only where
+        // the base differs from the defaults.
+        let mut expected = parse(text).unwrap();
+        expected.material.joint_friction = 0.4;
+        expected.specimen.band_radius_factor = 1.5;
+        expected.effects.rolling_resistance.enabled = true;
+        assert_eq!(p, expected);
+        // Errors are the text's, with its line.
+        let e = parse_over("[material]\n\njoint_fricton = 0.3\n", &base).unwrap_err();
+        assert!(e.contains("line 3") && e.contains("joint_fricton"), "{e}");
+        // Over the defaults it is `parse`.
+        assert_eq!(parse_over(text, &RunParams::default()), parse(text));
     }
 
     #[test]
