@@ -54,7 +54,9 @@ pub fn parse_over(text: &str, base: &RunParams) -> Result<RunParams, String> {
     let given: toml::Table = parse_as(text)?;
     let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
     merge(&mut merged, given);
-    merged.try_into().map_err(|e: toml::de::Error| e.to_string())
+    merged
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())
 }
 
 /// `over`'s keys into `into`, tables key by key.
@@ -240,8 +242,14 @@ mod tests {
         let text = "[material]\nbond_modulus_pa = 9.0e9\n[effects.rolling_resistance]\ncoefficient = 0.2\n";
         let p = parse_over(text, &base).unwrap();
         assert_eq!(p.material.bond_modulus_pa, 9.0e9, "the text's");
-        assert_eq!(p.material.joint_friction, 0.4, "the base's, in a table the text sets");
-        assert_eq!(p.specimen.band_radius_factor, 1.5, "the base's, in a table it does not");
+        assert_eq!(
+            p.material.joint_friction, 0.4,
+            "the base's, in a table the text sets"
+        );
+        assert_eq!(
+            p.specimen.band_radius_factor, 1.5,
+            "the base's, in a table it does not"
+        );
         assert!(p.effects.rolling_resistance.enabled);
         assert_eq!(p.effects.rolling_resistance.coefficient, 0.2);
         // Nothing else moved: the text over the defaults differs from the base only where
