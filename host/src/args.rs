@@ -277,6 +277,11 @@ pub fn parse_resolution(s: &str) -> Result<(f64, String), InputError> {
     options::parse_resolution(s).map_err(option_error)
 }
 
+/// The parameter set `--resolution` starts from, and its name.
+pub fn resolution_base(s: &str) -> Result<(RunParams, String), InputError> {
+    options::resolution_base(s).map_err(option_error)
+}
+
 impl SpecimenArgs {
     /// The run parameters: defaults, then `--config`, then the flags
     /// ([`SpecimenOptions::params`]).

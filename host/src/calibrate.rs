@@ -9,7 +9,7 @@
 //! directory holding another calibration's inputs is refused (`--force` replaces its
 //! report; the cached simulations stay, and are reused where they match).
 
-use crate::args::parse_resolution;
+use crate::args::resolution_base;
 use crate::io::output::{write_atomic, OutputDir};
 use crate::io::plot::{self, Panel, RatioSet, Series};
 use crate::InputError;
@@ -68,35 +68,38 @@ const INPUTS_FILE: &str = "inputs.json";
 const SIMULATIONS_DIR: &str = "simulations";
 
 fn base_params(a: &CalibrateArgs) -> Result<(RunParams, String, Option<String>), InputError> {
+    // The resolution's own set, the configuration over it, the resolution's discs over
+    // both; without --resolution, coarse unless the configuration sizes the discs.
+    let config_sizes = a
+        .config
+        .as_ref()
+        .is_some_and(|c| rockjoint_run::config::sets(c, "specimen", "radius_factor"));
+    let resolution = a
+        .resolution
+        .clone()
+        .or_else(|| (!config_sizes).then(|| Resolution::Coarse.name().to_string()));
+    let (base, name) = match &resolution {
+        Some(r) => resolution_base(r)?,
+        None => (RunParams::default(), String::new()),
+    };
     let (mut p, config_text) = match &a.config {
         Some(path) => (
-            rockjoint_run::config::load(path)?,
+            rockjoint_run::config::load_over(path, &base)?,
             Some(
                 std::fs::read_to_string(path)
                     .map_err(|e| InputError(format!("{}: cannot read: {e}", path.display())))?,
             ),
         ),
-        None => (RunParams::default(), None),
+        None => (base, None),
     };
-    let resolution = match &a.resolution {
-        Some(r) => {
-            let (f, name) = parse_resolution(r)?;
-            p.specimen.radius_factor = f;
+    let name = match resolution {
+        Some(_) => {
+            p.specimen.radius_factor = base.specimen.radius_factor;
             name
         }
-        None if a
-            .config
-            .as_ref()
-            .is_some_and(|c| rockjoint_run::config::sets(c, "specimen", "radius_factor")) =>
-        {
-            format!("factor {}", p.specimen.radius_factor)
-        }
-        None => {
-            p.specimen.radius_factor = Resolution::Coarse.radius_factor();
-            "coarse".into()
-        }
+        None => format!("factor {}", p.specimen.radius_factor),
     };
-    Ok((p, resolution, config_text))
+    Ok((p, name, config_text))
 }
 
 /// Checks `--out`: new, empty, the same calibration (resumed), or `--force`.

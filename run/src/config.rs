@@ -268,8 +268,9 @@ mod tests {
 
     #[test]
     fn the_bundled_coarse_calibration_is_the_default_material() {
-        // `rockjoint calibrate`'s own output: the defaults must be the validated set.
+        // `rockjoint calibrate`'s own output: the coarse set must be the validated one.
         let p = parse(include_str!("../../data/calibrated-coarse.toml")).unwrap();
+        assert_eq!(p, RunParams::calibrated_coarse());
         assert_eq!(
             p.material,
             rockjoint_core::params::MaterialParams::default()

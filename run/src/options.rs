@@ -67,15 +67,16 @@ pub struct SpecimenOptions {
     pub threads: Option<usize>,
 }
 
+/// The named resolution `s` spells, if it is one.
+fn named_resolution(s: &str) -> Option<Resolution> {
+    [Resolution::Coarse, Resolution::Medium, Resolution::Paper]
+        .into_iter()
+        .find(|r| r.name() == s)
+}
+
 /// Parses a resolution name or radius factor: the factor and the name `summary.json` gives.
 pub fn parse_resolution(s: &str) -> Result<(f64, String), OptionError> {
-    let named = match s {
-        "coarse" => Some(Resolution::Coarse),
-        "medium" => Some(Resolution::Medium),
-        "paper" => Some(Resolution::Paper),
-        _ => None,
-    };
-    if let Some(r) = named {
+    if let Some(r) = named_resolution(s) {
         return Ok((r.radius_factor(), r.name().to_string()));
     }
     match s.parse::<f64>() {
@@ -85,6 +86,17 @@ pub fn parse_resolution(s: &str) -> Result<(f64, String), OptionError> {
             format!("expected coarse, medium, paper or a radius factor in [0.5, 20], got `{s}`"),
         )),
     }
+}
+
+/// The parameter set a resolution starts from, and its name: a named one's own
+/// ([`RunParams::at`]: coarse has its calibrated set), a radius factor the defaults on
+/// uniform discs of that factor.
+pub fn resolution_base(s: &str) -> Result<(RunParams, String), OptionError> {
+    let (factor, name) = parse_resolution(s)?;
+    let mut p = named_resolution(s).map_or_else(RunParams::default, RunParams::at);
+    p.specimen.radius_factor = factor;
+    p.specimen.band_radius_factor = 0.0;
+    Ok((p, name))
 }
 
 /// Checks a shear displacement limit (mm) and sets it.
@@ -102,15 +114,21 @@ pub fn set_max_disp(p: &mut RunParams, max_disp_mm: Option<f64>) -> Result<(), O
 }
 
 impl SpecimenOptions {
-    /// The run parameters and the resolution's name: defaults, then the configuration,
+    /// The run parameters and the resolution's name: the set the resolution starts from
+    /// ([`resolution_base`]; without one, the defaults), then the configuration over it,
     /// then the options.
     pub fn params(&self) -> Result<(RunParams, String), OptionError> {
+        let base = match &self.resolution {
+            Some(r) => resolution_base(r)?.0,
+            None => RunParams::default(),
+        };
         match &self.config {
             Some(path) => {
-                let p = config::load(path).map_err(|e| OptionError::new(Field::Config, e.0))?;
+                let p = config::load_over(path, &base)
+                    .map_err(|e| OptionError::new(Field::Config, e.0))?;
                 self.over(p, true)
             }
-            None => self.over(RunParams::default(), false),
+            None => self.over(base, false),
         }
     }
 
@@ -284,6 +302,44 @@ mod tests {
         assert_eq!(
             q.specimen.angle_deg,
             RunParams::default().specimen.angle_deg
+        );
+    }
+
+    #[test]
+    fn a_named_resolution_starts_from_its_own_set_under_the_configuration() {
+        let coarse = |config: Option<PathBuf>| {
+            SpecimenOptions {
+                resolution: Some("coarse".into()),
+                config,
+                ..Default::default()
+            }
+            .params()
+            .unwrap()
+            .0
+        };
+        assert_eq!(coarse(None), RunParams::calibrated_coarse());
+        // A configuration's keys win over the set, the option's resolution over both.
+        let dir = std::env::temp_dir().join(format!("rj-options-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("friction.toml");
+        std::fs::write(
+            &path,
+            "[material]\njoint_friction = 0.41\n[specimen]\nradius_factor = 3.0\n",
+        )
+        .unwrap();
+        let p = coarse(Some(path.clone()));
+        let mut expected = RunParams::calibrated_coarse();
+        expected.material.joint_friction = 0.41;
+        assert_eq!(p, expected);
+        std::fs::remove_dir_all(&dir).unwrap();
+        // A radius factor: the defaults, uniform discs of that factor.
+        let (p, name) = resolution_base("3.5").unwrap();
+        assert_eq!(name, "factor 3.5");
+        assert_eq!(p.specimen.radius_factor, 3.5);
+        assert_eq!(p.material, RunParams::default().material);
+        assert_eq!(
+            resolution_base("fine").unwrap_err().field,
+            Field::Resolution
         );
     }
 }

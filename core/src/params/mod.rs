@@ -582,6 +582,30 @@ impl RunParams {
         self.validate()?;
         Ok(ValidParams(self))
     }
+
+    /// The set `rockjoint calibrate` fitted at coarse resolution, on uniform coarse discs
+    /// (`data/calibrated-coarse.toml`).
+    pub fn calibrated_coarse() -> RunParams {
+        let mut p = RunParams::default();
+        p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+        p.specimen.band_radius_factor = 0.0;
+        p
+    }
+
+    /// The set a named resolution starts from: coarse its own calibrated set
+    /// ([`RunParams::calibrated_coarse`]), the others the defaults on uniform discs of
+    /// their size.
+    pub fn at(resolution: Resolution) -> RunParams {
+        match resolution {
+            Resolution::Coarse => RunParams::calibrated_coarse(),
+            r => {
+                let mut p = RunParams::default();
+                p.specimen.radius_factor = r.radius_factor();
+                p.specimen.band_radius_factor = 0.0;
+                p
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -591,6 +615,12 @@ mod tests {
     #[test]
     fn defaults_are_valid_and_resolutions_give_paper_counts() {
         RunParams::default().validate().unwrap();
+        for r in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+            let p = RunParams::at(r);
+            p.validate().unwrap();
+            assert_eq!(p.specimen.radius_factor, r.radius_factor(), "{r:?}");
+            assert_eq!(p.specimen.band_radius_factor, 0.0, "{r:?}: uniform");
+        }
         let f = Resolution::Paper.radius_factor();
         assert!((f - 1.176).abs() < 0.001, "{f}");
         assert!((Resolution::Coarse.radius_factor() / f - 4.0).abs() < 1e-9);
