@@ -64,8 +64,17 @@ impl Options {
                         "config: give a file (str) or a dict of parameters, not both",
                     ));
                 }
-                let base: RunParams =
-                    serde_json::from_str(json).map_err(|e| error(format!("config: {e}")))?;
+                // Over the resolution's set, as a file is.
+                let set = match &self.specimen.resolution {
+                    Some(r) => {
+                        rockjoint_run::options::resolution_base(r)
+                            .map_err(option_error)?
+                            .0
+                    }
+                    None => RunParams::default(),
+                };
+                let base = rockjoint_run::config::parse_json_over(json, &set)
+                    .map_err(|e| error(format!("config: {e}")))?;
                 self.specimen.over(base, true)
             }
             None => self.specimen.params(),

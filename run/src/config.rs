@@ -59,6 +59,22 @@ pub fn parse_over(text: &str, base: &RunParams) -> Result<RunParams, String> {
         .map_err(|e: toml::de::Error| e.to_string())
 }
 
+/// A configuration given as JSON (the TOML file's sections as objects: Python's dicts) over
+/// `base`, as [`parse_over`] reads TOML.
+pub fn parse_json_over(json: &str, base: &RunParams) -> Result<RunParams, String> {
+    // Parsed alone first: unknown keys and bad values are reported against the text.
+    let over_defaults: RunParams = serde_json::from_str(json).map_err(|e| e.to_string())?;
+    if *base == RunParams::default() {
+        return Ok(over_defaults);
+    }
+    let given: toml::Table = serde_json::from_str(json).map_err(|e| e.to_string())?;
+    let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
+    merge(&mut merged, given);
+    merged
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())
+}
+
 /// `over`'s keys into `into`, tables key by key.
 fn merge(into: &mut toml::Table, over: toml::Table) {
     for (key, value) in over {
@@ -264,6 +280,12 @@ mod tests {
         assert!(e.contains("line 3") && e.contains("joint_fricton"), "{e}");
         // Over the defaults it is `parse`.
         assert_eq!(parse_over(text, &RunParams::default()), parse(text));
+        // The same as JSON.
+        let json = r#"{"material": {"bond_modulus_pa": 9.0e9},
+                       "effects": {"rolling_resistance": {"coefficient": 0.2}}}"#;
+        assert_eq!(parse_json_over(json, &base).unwrap(), expected);
+        let e = parse_json_over(r#"{"material": {"joint_fricton": 0.3}}"#, &base).unwrap_err();
+        assert!(e.contains("joint_fricton"), "{e}");
     }
 
     #[test]

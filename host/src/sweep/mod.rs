@@ -21,7 +21,7 @@
 mod directory;
 mod merge;
 
-use crate::args::parse_resolution;
+use crate::args::{parse_resolution, resolution_base};
 use crate::io::output::write_atomic;
 use crate::io::plan::{Condition, Plan};
 use crate::specimen::{build_specimen, warm_packings};
@@ -116,12 +116,40 @@ fn parse_shard(s: &str) -> Result<[usize; 2], InputError> {
     Ok([k, n])
 }
 
-fn params(base: &RunParams, c: &Condition) -> Result<RunParams, InputError> {
-    let mut p = *base;
+/// What every condition starts from: the plan's configuration, read once.
+#[derive(Clone, Debug, Default)]
+struct Base {
+    /// The file and its text.
+    config: Option<(PathBuf, String)>,
+}
+
+impl Base {
+    fn of(plan: &Plan) -> Result<Base, InputError> {
+        let config = match &plan.config {
+            Some(path) => Some((
+                path.clone(),
+                std::fs::read_to_string(path)
+                    .map_err(|e| InputError(format!("{}: cannot read: {e}", path.display())))?,
+            )),
+            None => None,
+        };
+        Ok(Base { config })
+    }
+}
+
+/// A condition's parameters: its resolution's set, the plan's configuration over it, then
+/// the condition's own values (its resolution's discs over the configuration's).
+fn params(base: &Base, c: &Condition) -> Result<RunParams, InputError> {
+    let (set, _) = resolution_base(&c.resolution)?;
+    let mut p = match &base.config {
+        Some((path, text)) => rockjoint_run::config::parse_over(text, &set)
+            .map_err(|e| InputError(format!("{}: {e}", path.display())))?,
+        None => set,
+    };
     p.specimen.angle_deg = c.angle_deg;
     p.loading.normal_stress_pa = c.normal_stress_mpa * 1e6;
     p.specimen.seed = c.seed;
-    p.specimen.radius_factor = parse_resolution(&c.resolution)?.0;
+    p.specimen.radius_factor = set.specimen.radius_factor;
     match c.band.as_deref() {
         Some("none") => p.specimen.band_radius_factor = 0.0,
         Some(b) => p.specimen.band_radius_factor = parse_resolution(b)?.0,
@@ -158,10 +186,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         .map_err(|e| InputError(format!("{}: cannot read: {e}", plan_path.display())))?;
     let plan = Plan::parse(plan_path, &plan_text)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    let base = match &plan.config {
-        Some(c) => rockjoint_run::config::load(c)?,
-        None => RunParams::default(),
-    };
+    let base = Base::of(&plan)?;
     // Check every condition before any work.
     for c in &plan.conditions {
         params(&base, c)?;
@@ -314,7 +339,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 }
 
 /// The direct test of a condition's specimen.
-fn direct_run(base: &RunParams, c: &Condition, cache: &PackingCache) -> anyhow::Result<RunRecord> {
+fn direct_run(base: &Base, c: &Condition, cache: &PackingCache) -> anyhow::Result<RunRecord> {
     let p = params(base, c)?;
     let pool1 = Rayon::new(1)?;
     let mut spec = build_specimen(&p, &pool1, Some(cache))?;
@@ -407,7 +432,7 @@ fn chains_of<'a>(conditions: impl Iterator<Item = &'a Condition>) -> Vec<Vec<&'a
 /// monotonic shear branching off at each. `on_record` receives every member's record, from
 /// a worker of `scope`.
 fn chain_run<'s, F>(
-    base: &RunParams,
+    base: &Base,
     members: &'s [&'s Condition],
     direct: &RunRecord,
     cache: &PackingCache,
@@ -503,7 +528,7 @@ mod tests {
             // A shard takes a chain whole: the units are the chains and the directs.
             let units = unit_indices(&plan.conditions);
             assert_eq!(units.iter().max(), Some(&(n_chains + specimens - 1)));
-            let base = rockjoint_run::config::load(plan.config.as_ref().unwrap()).unwrap();
+            let base = Base::of(&plan).unwrap();
             for c in &plan.conditions {
                 assert_eq!(c.effects, ["bond_fatigue"]);
                 let p = params(&base, c).unwrap();
@@ -523,12 +548,44 @@ mod tests {
     }
 
     #[test]
+    fn a_condition_starts_from_its_resolutions_set_under_the_plans_configuration() {
+        use rockjoint_core::params::Resolution;
+        let dir = std::env::temp_dir().join(format!("rj-sweep-base-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("friction.toml"),
+            "[material]\njoint_friction = 0.41\n[specimen]\nradius_factor = 3.0\n",
+        )
+        .unwrap();
+        let text = "[defaults]\nconfig = \"friction.toml\"\n\n[[run]]\nangle_deg = 30.0\n\
+                    normal_stress_mpa = 2.0\nresolution = \"coarse\"\n\n[[run]]\n\
+                    angle_deg = 30.0\nnormal_stress_mpa = 2.0\nresolution = \"medium\"\n";
+        let plan = Plan::parse(&dir.join("plan.toml"), text).unwrap();
+        let base = Base::of(&plan).unwrap();
+        let at = |i: usize| params(&base, &plan.conditions[i]).unwrap();
+        let mut coarse = RunParams::calibrated_coarse();
+        coarse.material.joint_friction = 0.41;
+        let p = at(0);
+        assert_eq!(p.material, coarse.material);
+        assert_eq!(p.specimen.radius_factor, Resolution::Coarse.radius_factor());
+        assert_eq!(p.specimen.band_radius_factor, 0.0);
+        let mut medium = RunParams::at(Resolution::Medium);
+        medium.material.joint_friction = 0.41;
+        assert_eq!(at(1).material, medium.material);
+        assert_eq!(
+            at(1).specimen.radius_factor,
+            Resolution::Medium.radius_factor()
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn the_grading_plan_runs_each_case_and_packing_uniform_coarse_graded_and_uniform_medium() {
         use rockjoint_core::params::Resolution;
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/plans/grading-direct.toml");
         let plan = Plan::read(&path).unwrap();
         assert_eq!(plan.conditions.len(), 3 * 5 * 3);
-        let base = RunParams::default();
+        let base = Base::of(&plan).unwrap();
         let mut keys: Vec<String> = plan.conditions.iter().map(direct_key).collect();
         for (c, kind) in plan.conditions.iter().zip((0..3).cycle()) {
             let p = params(&base, c).unwrap();
@@ -556,7 +613,7 @@ mod tests {
             !RunParams::default().loading.graded_density_scaling,
             "off by default"
         );
-        let base = rockjoint_run::config::load(plan.config.as_ref().unwrap()).unwrap();
+        let base = Base::of(&plan).unwrap();
         let mut cases: Vec<(u64, u64, u64)> = Vec::new();
         for c in &plan.conditions {
             let p = params(&base, c).unwrap();
