@@ -48,28 +48,32 @@ pub fn parse(text: &str) -> Result<RunParams, String> {
 pub fn parse_over(text: &str, base: &RunParams) -> Result<RunParams, String> {
     // Parsed alone first: unknown keys and bad values are reported against the text.
     let over_defaults = parse(text)?;
-    if *base == RunParams::default() {
-        return Ok(over_defaults);
-    }
-    let given: toml::Table = parse_as(text)?;
-    let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
-    merge(&mut merged, given);
-    merged
-        .try_into()
-        .map_err(|e: toml::de::Error| e.to_string())
+    over(over_defaults, || parse_as(text), base)
 }
 
 /// A configuration given as JSON (the TOML file's sections as objects: Python's dicts) over
 /// `base`, as [`parse_over`] reads TOML.
 pub fn parse_json_over(json: &str, base: &RunParams) -> Result<RunParams, String> {
-    // Parsed alone first: unknown keys and bad values are reported against the text.
     let over_defaults: RunParams = serde_json::from_str(json).map_err(|e| e.to_string())?;
+    over(
+        over_defaults,
+        || serde_json::from_str(json).map_err(|e| e.to_string()),
+        base,
+    )
+}
+
+/// The keys a configuration gives (`given`, read only when needed) over `base`; the same
+/// configuration read over the defaults is `over_defaults`.
+fn over(
+    over_defaults: RunParams,
+    given: impl FnOnce() -> Result<toml::Table, String>,
+    base: &RunParams,
+) -> Result<RunParams, String> {
     if *base == RunParams::default() {
         return Ok(over_defaults);
     }
-    let given: toml::Table = serde_json::from_str(json).map_err(|e| e.to_string())?;
     let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
-    merge(&mut merged, given);
+    merge(&mut merged, given()?);
     merged
         .try_into()
         .map_err(|e: toml::de::Error| e.to_string())

@@ -93,9 +93,15 @@ pub fn parse_resolution(s: &str) -> Result<(f64, String), OptionError> {
 /// uniform discs of that factor.
 pub fn resolution_base(s: &str) -> Result<(RunParams, String), OptionError> {
     let (factor, name) = parse_resolution(s)?;
-    let mut p = named_resolution(s).map_or_else(RunParams::default, RunParams::at);
-    p.specimen.radius_factor = factor;
-    p.specimen.band_radius_factor = 0.0;
+    let p = match named_resolution(s) {
+        Some(r) => RunParams::at(r),
+        None => {
+            let mut p = RunParams::default();
+            p.specimen.radius_factor = factor;
+            p.specimen.band_radius_factor = 0.0;
+            p
+        }
+    };
     Ok((p, name))
 }
 

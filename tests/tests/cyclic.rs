@@ -22,9 +22,8 @@ const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 fn params(max_disp_mm: f64) -> RunParams {
     let mut p = RunParams {
         material: MaterialParams::paper(),
-        ..RunParams::default()
+        ..RunParams::at(Resolution::Coarse)
     };
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.angle_deg = 15.0;
     p.loading.normal_stress_pa = 1.0e6;
     p.loading.max_disp_m = max_disp_mm * 1e-3;
@@ -397,8 +396,7 @@ proptest::proptest! {
 /// wavelengths (80 x 60 mm: the jump's logic needs no bigger specimen), sheared 0.5 mm
 /// after cycling.
 fn jump_specimen() -> RunParams {
-    let mut p = RunParams::default();
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.width_m = 0.08;
     p.specimen.height_m = 0.06;
     p.specimen.angle_deg = 30.0;

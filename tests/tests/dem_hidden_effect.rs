@@ -62,9 +62,8 @@ fn args(measurements: &Path, config: &Path, effects: Option<&str>) -> ModelArgs 
 fn measurements() -> PathBuf {
     let mut p = RunParams {
         material: rockjoint_core::reference::material(),
-        ..RunParams::default()
+        ..RunParams::at(Resolution::Coarse)
     };
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.width_m = WIDTH_M;
     p.specimen.height_m = HEIGHT_M;
     p.loading.max_disp_m = MAX_DISP_MM * 1e-3;

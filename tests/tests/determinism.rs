@@ -28,8 +28,8 @@ const PAPER_SET: u64 = 0xcf61_8d06_82d2_cda4;
 const HAND_CALIBRATED_SET: u64 = 0xa6f2_2a71_ec38_8821;
 
 fn params() -> RunParams {
-    let mut p = RunParams::default();
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    // The coarse calibrated set, uniform discs: the golden hash names it.
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.angle_deg = 30.0;
     p.loading.normal_stress_pa = 2.0e6;
     p.loading.max_disp_m = 0.15e-3;

@@ -18,8 +18,8 @@ const GOLDEN_GRADED: &str = "c54986266df4930f";
 
 /// Coarse discs with a medium band, at the steepest of Table 2's joints.
 fn params() -> RunParams {
-    let mut p = RunParams::default();
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    // The coarse calibrated set with a band: the golden hash names it.
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.band_radius_factor = Resolution::Medium.radius_factor();
     p.specimen.angle_deg = 45.0;
     p

@@ -21,9 +21,8 @@ const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 fn params(intact: bool, normal_stress_mpa: f64) -> RunParams {
     let mut p = RunParams {
         material: MaterialParams::paper(),
-        ..RunParams::default()
+        ..RunParams::at(Resolution::Coarse)
     };
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     p.specimen.angle_deg = 0.0;
     p.specimen.intact = intact;
     p.loading.normal_stress_pa = normal_stress_mpa * 1e6;

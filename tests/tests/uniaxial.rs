@@ -151,9 +151,8 @@ fn in_direct_tension_the_block_breaks_by_tensile_cracks_at_a_fraction_of_its_ucs
 /// across the "intact" specimen: E read 8 GPa instead of 30.)
 #[test]
 fn an_unjointed_specimen_has_no_joint() {
-    let mut p = RunParams::default();
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.jointed = false;
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     let exec = Rayon::new(1).expect("pool");
     let mut spec =
         rockjoint_run::specimen::build_specimen(&p, &exec, Some(&cache(TMP))).expect("specimen");
@@ -173,9 +172,8 @@ fn an_unjointed_specimen_has_no_joint() {
 #[test]
 fn the_interaction_range_bonds_near_neighbours_on_the_same_packing() {
     use rockjoint_core::store::Store;
-    let mut p = RunParams::default();
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.jointed = false;
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
     let exec = Rayon::new(1).expect("pool");
     let build = |p: &RunParams| {
         rockjoint_run::specimen::build_specimen(p, &exec, Some(&cache(TMP))).expect("specimen")

@@ -122,9 +122,8 @@ fn the_paper_shear_rate_is_quasi_static_for_table_3_material() {
     let peak = |seed: u64, velocity: f64| {
         let mut p = rockjoint_core::RunParams {
             material: rockjoint_core::reference::material(),
-            ..rockjoint_core::RunParams::default()
+            ..rockjoint_core::RunParams::at(rockjoint_core::params::Resolution::Coarse)
         };
-        p.specimen.radius_factor = rockjoint_core::params::Resolution::Coarse.radius_factor();
         p.specimen.seed = seed;
         // 30 deg / 2 MPa peaks within the first millimetre (15 deg / 1 MPa, which climbs
         // its primary asperity, only after several: its 1.2 mm value is a pre-peak one).
