@@ -206,9 +206,19 @@ pub fn calibrated_toml(
         }
         node.insert(leaf.to_string(), toml::Value::Float(v));
     }
+    // And every other key where the calibrated set differs from the defaults (the set a
+    // resolution starts from may not be the defaults): the file is the whole set.
+    let calibrated = toml::Table::try_from(r.calibrated).map_err(encode)?;
+    let defaults = toml::Table::try_from(RunParams::default()).map_err(encode)?;
+    add_differences(&mut table, &calibrated, &defaults);
     let body = toml::to_string(&table).map_err(encode)?;
     // The file must give back exactly the calibrated set.
     let check = crate::config::parse(&body).map_err(RunError::Encode)?;
+    if check != r.calibrated {
+        return Err(encode(
+            "the calibrated set does not read back from calibrated.toml",
+        ));
+    }
     for p in &r.parameters {
         let (a, b) = (
             field_value(&check, &p.name).map_err(RunError::Encode)?,
@@ -223,4 +233,69 @@ pub fn calibrated_toml(
     }
     let comments: String = header.lines().map(|l| format!("# {l}\n")).collect();
     Ok(format!("{comments}{body}"))
+}
+
+/// Into `into`, each key of `set` whose value differs from `defaults`' (tables key by key;
+/// keys `into` has already keep their value).
+fn add_differences(into: &mut toml::Table, set: &toml::Table, defaults: &toml::Table) {
+    for (key, value) in set {
+        match (value, defaults.get(key)) {
+            (toml::Value::Table(sub), Some(toml::Value::Table(sub_default))) => {
+                let mut node = match into.remove(key) {
+                    Some(toml::Value::Table(t)) => t,
+                    _ => toml::Table::new(),
+                };
+                add_differences(&mut node, sub, sub_default);
+                if !node.is_empty() {
+                    into.insert(key.clone(), toml::Value::Table(node));
+                }
+            }
+            (v, d) if d != Some(v) => {
+                into.entry(key.clone()).or_insert_with(|| v.clone());
+            }
+            _ => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn calibrated_toml_gives_back_the_whole_set_over_the_defaults() {
+        // A set that differs from the defaults beyond its fitted parameter: a resolution's
+        // own set (a band, an effect) under a base config.
+        let mut calibrated = RunParams::default();
+        calibrated.material.joint_friction = 0.3125;
+        calibrated.specimen.band_radius_factor = 2.0;
+        calibrated.effects.rolling_resistance.enabled = true;
+        calibrated.loading.graded_density_scaling = true;
+        let r = Report {
+            fit_seeds: vec![1],
+            validation_seeds: vec![],
+            fit_objective: 0.0,
+            validation_objective: None,
+            parameters: vec![ParameterOut {
+                name: "material.joint_friction".into(),
+                min: 0.1,
+                max: 0.5,
+                start: 0.25,
+                value: 0.3125,
+                stage: "joint".into(),
+            }],
+            stages: vec![],
+            targets: vec![],
+            mode_thresholds: None,
+            trace: vec![],
+            calibrated,
+        };
+        let base = "[loading]\ngraded_density_scaling = true\n";
+        let text = calibrated_toml(Some(base), &r, &[vec![]], "a header").unwrap();
+        assert!(text.starts_with("# a header\n"), "{text}");
+        assert_eq!(crate::config::parse(&text).unwrap(), calibrated, "{text}");
+        assert!(text.contains("band_radius_factor = 2.0"), "{text}");
+        // Keys at their defaults are not written.
+        assert!(!text.contains("bond_modulus_pa"), "{text}");
+    }
 }
