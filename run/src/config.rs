@@ -38,42 +38,33 @@ pub fn sets(path: &Path, table: &str, key: &str) -> bool {
         .is_some()
 }
 
-/// Parses TOML text (errors name line and column).
+/// Parses TOML text over the defaults (errors name line and column): [`parse_over`].
 pub fn parse(text: &str) -> Result<RunParams, String> {
-    parse_as::<RunParams>(text)
+    parse_over(text, &RunParams::default())
 }
 
-/// Parses TOML text over `base`: each key the text sets replaces `base`'s, the rest stay
-/// (errors name line and column, as [`parse`]'s).
+/// Parses TOML text over `base`: each key the text sets replaces `base`'s, key by key
+/// within a table, the rest stay (errors name line and column). Key by key, not by serde's
+/// defaults: a table the text gives in part (`[effects.rolling_resistance] coefficient`)
+/// keeps the base's other keys (`enabled`), where serde would take that table type's own
+/// defaults.
 pub fn parse_over(text: &str, base: &RunParams) -> Result<RunParams, String> {
-    // Parsed alone first: unknown keys and bad values are reported against the text.
-    let over_defaults = parse(text)?;
-    over(over_defaults, || parse_as(text), base)
+    // Read alone first: unknown keys and bad values are reported against the text.
+    parse_as::<RunParams>(text)?;
+    over(parse_as(text)?, base)
 }
 
 /// A configuration given as JSON (the TOML file's sections as objects: Python's dicts) over
 /// `base`, as [`parse_over`] reads TOML.
 pub fn parse_json_over(json: &str, base: &RunParams) -> Result<RunParams, String> {
-    let over_defaults: RunParams = serde_json::from_str(json).map_err(|e| e.to_string())?;
-    over(
-        over_defaults,
-        || serde_json::from_str(json).map_err(|e| e.to_string()),
-        base,
-    )
+    serde_json::from_str::<RunParams>(json).map_err(|e| e.to_string())?;
+    over(serde_json::from_str(json).map_err(|e| e.to_string())?, base)
 }
 
-/// The keys a configuration gives (`given`, read only when needed) over `base`; the same
-/// configuration read over the defaults is `over_defaults`.
-fn over(
-    over_defaults: RunParams,
-    given: impl FnOnce() -> Result<toml::Table, String>,
-    base: &RunParams,
-) -> Result<RunParams, String> {
-    if *base == RunParams::default() {
-        return Ok(over_defaults);
-    }
+/// The keys a configuration gives over `base`'s.
+fn over(given: toml::Table, base: &RunParams) -> Result<RunParams, String> {
     let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
-    merge(&mut merged, given()?);
+    merge(&mut merged, given);
     merged
         .try_into()
         .map_err(|e: toml::de::Error| e.to_string())
@@ -282,8 +273,9 @@ mod tests {
         // Errors are the text's, with its line.
         let e = parse_over("[material]\n\njoint_fricton = 0.3\n", &base).unwrap_err();
         assert!(e.contains("line 3") && e.contains("joint_fricton"), "{e}");
-        // Over the defaults it is `parse`.
-        assert_eq!(parse_over(text, &RunParams::default()), parse(text));
+        // Over the defaults, where each table's own defaults are the defaults' tables, the
+        // merge reads as serde alone does.
+        assert_eq!(parse(text), parse_as::<RunParams>(text));
         // The same as JSON.
         let json = r#"{"material": {"bond_modulus_pa": 9.0e9},
                        "effects": {"rolling_resistance": {"coefficient": 0.2}}}"#;
