@@ -371,15 +371,14 @@ fn print_mode_thresholds(m: &calibration::mode_thresholds::Check) {
         );
         return;
     };
-    for (name, b) in [
-        ("gnawing below", &d.gnawing),
-        ("climbing from", &d.climbing),
+    for (name, value, b) in [
+        ("gnawing below", d.thresholds.gnawing_max_index, &d.gnawing),
+        (
+            "climbing from",
+            d.thresholds.climbing_min_index,
+            &d.climbing,
+        ),
     ] {
-        let value = if name.starts_with("gnawing") {
-            d.thresholds.gnawing_max_index
-        } else {
-            d.thresholds.climbing_min_index
-        };
         match b {
             Some(b) => println!(
                 "  {name} {value:.3}: between {} {:.3} (sd {:.3}, {} runs) and {} {:.3} \
