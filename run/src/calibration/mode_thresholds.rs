@@ -20,7 +20,7 @@
 //! packings and count what the thresholds misclassify on others ([`misclassified`]): on the
 //! packings they were placed on, the count says only how well the groups separate.
 
-use super::objective::Stats;
+use super::objective::{mean_sd, Stats};
 use super::targets::{Target, TestKind};
 use rockjoint_core::protocol::failure_mode::{FailureMode, ModeThresholds};
 
@@ -75,18 +75,6 @@ pub enum ThresholdError {
          the climbing-gnawing band would be empty"
     )]
     Crossed { gnawing_max: f64, climbing_min: f64 },
-}
-
-/// Mean and sample standard deviation (0 for fewer than two values).
-fn mean_sd(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    let sd = if v.len() < 2 {
-        0.0
-    } else {
-        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    };
-    (mean, sd)
 }
 
 fn boundary(

@@ -129,6 +129,21 @@ pub struct Stats {
     pub values: Vec<f64>,
 }
 
+/// Mean (NaN for no value) and sample standard deviation (n - 1; 0 for fewer than two).
+pub fn mean_sd(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (f64::NAN, 0.0);
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let sd = if v.len() < 2 {
+        0.0
+    } else {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    };
+    (mean, sd)
+}
+
 /// Statistics of `t` over the outcomes of its simulations on each packing.
 pub fn stats(t: &Target, outcomes: &[&Outcome], p: &RunParams) -> Stats {
     let values: Vec<f64> = outcomes
@@ -136,17 +151,7 @@ pub fn stats(t: &Target, outcomes: &[&Outcome], p: &RunParams) -> Stats {
         .map(|o| measured(t, o).unwrap_or(f64::NAN))
         .collect();
     let ok: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    let n = ok.len() as f64;
-    let mean = if ok.is_empty() {
-        f64::NAN
-    } else {
-        ok.iter().sum::<f64>() / n
-    };
-    let sd = if ok.len() < 2 {
-        0.0
-    } else {
-        (ok.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    };
+    let (mean, sd) = mean_sd(&ok);
     // The mode is of the whole test's dilation: not of runs cut past their peak.
     let whole = outcomes.iter().all(|o| o.status == "complete");
     let dilations: Vec<f64> = outcomes.iter().filter_map(|o| o.max_dilation_mm).collect();
