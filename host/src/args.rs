@@ -18,7 +18,8 @@ pub struct SpecimenArgs {
     /// Constant normal stress in MPa (> 0).
     #[arg(long = "normal-stress", allow_negative_numbers = true)]
     pub normal_stress: Option<f64>,
-    /// coarse (~1/16 of the paper's 20,316 particles), medium (~1/4), paper, or a radius factor.
+    /// coarse (~1/16 of the paper's 20,316 particles), graded (coarse with a medium band about
+    /// the joint), medium (~1/4), paper, or a radius factor.
     #[arg(long)]
     pub resolution: Option<String>,
     /// A graded specimen: finer discs in a band about the joint (its teeth and a margin),

@@ -32,7 +32,7 @@ pub struct CalibrateArgs {
     /// the same inputs.
     #[arg(long)]
     pub out: PathBuf,
-    /// coarse (default), medium, paper, or a radius factor.
+    /// coarse (default), graded, medium, paper, or a radius factor.
     #[arg(long)]
     pub resolution: Option<String>,
     /// Packings whose mean is fitted (overrides the file's `search.packings`).

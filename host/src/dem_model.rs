@@ -16,7 +16,7 @@ pub const DEFAULT_RESOLUTION: &str = "coarse";
 /// Options of the DEM model (only with `--model dem`).
 #[derive(Args, Debug, Clone, Default)]
 pub struct DemArgs {
-    /// With --model dem: coarse (default), medium, paper or a radius factor.
+    /// With --model dem: coarse (default), graded, medium, paper or a radius factor.
     #[arg(long)]
     pub resolution: Option<String>,
     /// With --model dem: seed of the packing and the bond-strength scatter.

@@ -300,6 +300,17 @@ mod tests {
     }
 
     #[test]
+    fn the_graded_resolution_is_where_its_calibration_starts() {
+        // `calibrate --resolution coarse --config data/targets/graded-start.toml`.
+        let p = parse_over(
+            include_str!("../../data/targets/graded-start.toml"),
+            &RunParams::calibrated_coarse(),
+        )
+        .unwrap();
+        assert_eq!(p, RunParams::graded());
+    }
+
+    #[test]
     fn the_bundled_calibration_start_is_the_hand_calibrated_paper_set() {
         let p = parse(include_str!("../../data/targets/paper-start.toml")).unwrap();
         assert_eq!(p.material, rockjoint_core::reference::material());

@@ -69,9 +69,7 @@ pub struct SpecimenOptions {
 
 /// The named resolution `s` spells, if it is one.
 fn named_resolution(s: &str) -> Option<Resolution> {
-    [Resolution::Coarse, Resolution::Medium, Resolution::Paper]
-        .into_iter()
-        .find(|r| r.name() == s)
+    Resolution::from_name(s)
 }
 
 /// Parses a resolution name or radius factor: the factor and the name `summary.json` gives.
@@ -83,7 +81,9 @@ pub fn parse_resolution(s: &str) -> Result<(f64, String), OptionError> {
         Ok(f) if f.is_finite() && (0.5..=20.0).contains(&f) => Ok((f, format!("factor {f}"))),
         _ => Err(OptionError::new(
             Field::Resolution,
-            format!("expected coarse, medium, paper or a radius factor in [0.5, 20], got `{s}`"),
+            format!(
+                "expected coarse, graded, medium, paper or a radius factor in [0.5, 20], got `{s}`"
+            ),
         )),
     }
 }
@@ -175,6 +175,14 @@ impl SpecimenOptions {
         if let Some(b) = &self.band {
             p.specimen.band_radius_factor = if b == "none" {
                 0.0
+            } else if named_resolution(b).is_some_and(Resolution::is_graded) {
+                return Err(OptionError::new(
+                    Field::Band,
+                    format!(
+                        "the band's discs are uniform: coarse, medium, paper, a radius factor \
+                         or none, got `{b}`"
+                    ),
+                ));
             } else {
                 let (f, _) = parse_resolution(b)
                     .map_err(|e| OptionError::new(Field::Band, format!("{} or none", e.reason)))?;
@@ -338,6 +346,22 @@ mod tests {
         expected.material.joint_friction = 0.41;
         assert_eq!(p, expected);
         std::fs::remove_dir_all(&dir).unwrap();
+        // The graded resolution: its own set, under a configuration too; not a band.
+        let graded = SpecimenOptions {
+            resolution: Some("graded".into()),
+            ..Default::default()
+        };
+        let (p, name) = graded.params().unwrap();
+        assert_eq!(p, RunParams::graded());
+        assert_eq!(name, "graded, band factor 2.3522");
+        let e = SpecimenOptions {
+            band: Some("graded".into()),
+            ..Default::default()
+        }
+        .params()
+        .unwrap_err();
+        assert_eq!(e.field, Field::Band);
+        assert!(e.reason.contains("`graded`"), "{}", e.reason);
         // A radius factor: the defaults, uniform discs of that factor.
         let (p, name) = resolution_base("3.5").unwrap();
         assert_eq!(name, "factor 3.5");

@@ -175,6 +175,15 @@ const CALIBRATED_JOINT_FRICTION: f64 = 0.24806396484375;
 /// Joint-plane window in contact radii (the paper's model: 0).
 const CALIBRATED_JOINT_PLANE_WINDOW: f64 = 3.8876953125;
 
+/// The graded set's interaction range: the largest bonded gap over the smaller radius, the
+/// top of the range (0.5); with rolling resistance it gives UCS / sigma_t of 10
+/// (docs/calibration.md, "The tensile strength").
+const GRADED_INTERACTION_GAP_RATIO: f64 = 0.5;
+/// The graded set's rolling friction coefficient: the top of the 0.05-0.5 the DEM
+/// calibrations of sands and crushed rock use (Ai et al. 2011); it raises the UCS 15 %
+/// and leaves the tensile strength (docs/calibration.md, "The tensile strength").
+const GRADED_ROLLING_RESISTANCE: f64 = 0.5;
+
 /// The specimen: size, packing and joint geometry (paper sections 2 and 4.3).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -362,7 +371,8 @@ impl Default for LoadingParams {
 
 /// Named resolutions. Radius factors are chosen so that the particle count at porosity
 /// 0.14 is the paper's 20,316 (`Paper`), a quarter of it (`Medium`) or a sixteenth
-/// (`Coarse`).
+/// (`Coarse`). `Graded` is a graded specimen ([`crate::specimen::grading`]): coarse discs
+/// away from the joint, medium ones in a band about its teeth.
 ///
 /// Why not factor 1.0 for the paper: with radii uniform in [0.35, 0.51] mm, a 160 x 120 mm
 /// specimen at 2D porosity 0.14 holds 28,101 discs, not the 20,316 the paper states; the
@@ -371,6 +381,7 @@ impl Default for LoadingParams {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Resolution {
     Coarse,
+    Graded,
     Medium,
     Paper,
 }
@@ -381,20 +392,51 @@ pub const PAPER_PARTICLE_COUNT: f64 = 20_316.0;
 const COUNT_AT_FACTOR_ONE: f64 = 28_101.0;
 
 impl Resolution {
+    /// Every named resolution, coarsest first.
+    pub const ALL: [Resolution; 4] = [
+        Resolution::Coarse,
+        Resolution::Graded,
+        Resolution::Medium,
+        Resolution::Paper,
+    ];
+
+    /// The radius factor of the specimen's discs (of a graded one's away from the joint).
     pub fn radius_factor(self) -> f64 {
         let divisor = match self {
-            Resolution::Coarse => 16.0,
+            Resolution::Coarse | Resolution::Graded => 16.0,
             Resolution::Medium => 4.0,
             Resolution::Paper => 1.0,
         };
         libm::sqrt(COUNT_AT_FACTOR_ONE / (PAPER_PARTICLE_COUNT / divisor))
     }
+
+    /// The radius factor of the band of finer discs about the joint
+    /// (`specimen.band_radius_factor`): medium discs for `Graded`, 0 (uniform) for the
+    /// others.
+    pub fn band_radius_factor(self) -> f64 {
+        match self {
+            Resolution::Graded => Resolution::Medium.radius_factor(),
+            _ => 0.0,
+        }
+    }
+
+    /// Whether the specimen is graded (a band of finer discs about the joint).
+    pub fn is_graded(self) -> bool {
+        self.band_radius_factor() > 0.0
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Resolution::Coarse => "coarse",
+            Resolution::Graded => "graded",
             Resolution::Medium => "medium",
             Resolution::Paper => "paper",
         }
+    }
+
+    /// The resolution of this name (`coarse`, `graded`, `medium`, `paper`).
+    pub fn from_name(name: &str) -> Option<Resolution> {
+        Resolution::ALL.into_iter().find(|r| r.name() == name)
     }
 }
 
@@ -592,12 +634,36 @@ impl RunParams {
         p
     }
 
+    /// The graded specimen ([`Resolution::Graded`]) with what its calibration
+    /// (`data/targets/graded.toml`) starts from (`data/targets/graded-start.toml`): the
+    /// band's discs weighed as coarse ones (`loading.graded_density_scaling`: the coarse
+    /// timestep), near neighbours bonded (gap 0.5 of the smaller radius) and rolling
+    /// resistance 0.5 on the grain contacts, the tensile remedy (docs/calibration.md, "The
+    /// tensile strength"); the material the coarse set's until the graded calibration's
+    /// constants replace it.
+    pub fn graded() -> RunParams {
+        let mut p = RunParams::default();
+        p.specimen.radius_factor = Resolution::Graded.radius_factor();
+        p.specimen.band_radius_factor = Resolution::Graded.band_radius_factor();
+        p.loading.graded_density_scaling = true;
+        p.effects.interaction_range = InteractionRangeParams {
+            enabled: true,
+            gap_ratio: GRADED_INTERACTION_GAP_RATIO,
+        };
+        p.effects.rolling_resistance = RollingResistanceParams {
+            enabled: true,
+            coefficient: GRADED_ROLLING_RESISTANCE,
+        };
+        p
+    }
+
     /// The set a named resolution starts from: coarse its own calibrated set
-    /// ([`RunParams::calibrated_coarse`]), the others the defaults on uniform discs of
-    /// their size.
+    /// ([`RunParams::calibrated_coarse`]), graded [`RunParams::graded`], the others the
+    /// defaults on uniform discs of their size.
     pub fn at(resolution: Resolution) -> RunParams {
         match resolution {
             Resolution::Coarse => RunParams::calibrated_coarse(),
+            Resolution::Graded => RunParams::graded(),
             r => {
                 let mut p = RunParams::default();
                 p.specimen.radius_factor = r.radius_factor();
@@ -615,12 +681,28 @@ mod tests {
     #[test]
     fn defaults_are_valid_and_resolutions_give_paper_counts() {
         RunParams::default().validate().unwrap();
-        for r in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+        for r in Resolution::ALL {
             let p = RunParams::at(r);
             p.validate().unwrap();
             assert_eq!(p.specimen.radius_factor, r.radius_factor(), "{r:?}");
-            assert_eq!(p.specimen.band_radius_factor, 0.0, "{r:?}: uniform");
+            assert_eq!(
+                p.specimen.band_radius_factor,
+                r.band_radius_factor(),
+                "{r:?}"
+            );
+            assert_eq!(r.is_graded(), r == Resolution::Graded, "{r:?}");
+            assert_eq!(Resolution::from_name(r.name()), Some(r));
         }
+        // The graded specimen: coarse discs, a medium band, the coarse timestep.
+        let g = RunParams::at(Resolution::Graded);
+        assert_eq!(g.specimen.radius_factor, Resolution::Coarse.radius_factor());
+        assert_eq!(
+            g.specimen.band_radius_factor,
+            Resolution::Medium.radius_factor()
+        );
+        assert!(g.loading.graded_density_scaling);
+        assert!(g.effects.interaction_range.enabled && g.effects.rolling_resistance.enabled);
+        assert_eq!(Resolution::from_name("fine"), None);
         let f = Resolution::Paper.radius_factor();
         assert!((f - 1.176).abs() < 0.001, "{f}");
         assert!((Resolution::Coarse.radius_factor() / f - 4.0).abs() < 1e-9);
