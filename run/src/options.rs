@@ -48,7 +48,7 @@ pub struct SpecimenOptions {
     pub angle_deg: Option<f64>,
     /// Constant normal stress (MPa), in (0, 100].
     pub normal_stress_mpa: Option<f64>,
-    /// `coarse`, `medium`, `paper` or a radius factor in [0.5, 20].
+    /// `coarse`, `graded`, `medium`, `paper` or a radius factor in [0.5, 20].
     pub resolution: Option<String>,
     /// A graded specimen's fine band about the joint ([`rockjoint_core::specimen::grading`]):
     /// its disc size as a resolution (`medium`, `paper`, a radius factor no larger than the
