@@ -18,8 +18,7 @@ fn cycle(c: &mut Criterion) {
     let mut group = c.benchmark_group("cycle");
     group.sample_size(10);
     for resolution in [Resolution::Coarse, Resolution::Medium] {
-        let mut p = RunParams::default();
-        p.specimen.radius_factor = resolution.radius_factor();
+        let mut p = RunParams::at(resolution);
         p.specimen.angle_deg = 15.0;
         p.loading.normal_stress_pa = 1.0e6;
         let cache = PackingCache::new(

@@ -4,7 +4,7 @@
 //!  valgrind --tool=callgrind target/release/examples/steps 300`
 //! (add `--collect-atstart=no --toggle-collect='steps::measured*'` to count the measured
 //! steps without the set-up).
-//! Optional arguments after the step count: resolution (`coarse`, `medium`, `paper`) and
+//! Optional arguments after the step count: resolution (`coarse`, `graded`, `medium`, `paper`) and
 //! thread count, for profiling with `perf record`. It prints the wall time of the measured
 //! steps (ns per particle-step), the contact and bond counts and the state hash.
 
@@ -18,10 +18,9 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(300);
     let resolution = match std::env::args().nth(2).as_deref() {
-        None | Some("coarse") => Resolution::Coarse,
-        Some("medium") => Resolution::Medium,
-        Some("paper") => Resolution::Paper,
-        Some(other) => panic!("unknown resolution {other}"),
+        None => Resolution::Coarse,
+        Some(name) => Resolution::from_name(name)
+            .unwrap_or_else(|| panic!("unknown resolution {name}: coarse, graded, medium, paper")),
     };
     let threads: usize = std::env::args()
         .nth(3)

@@ -9,8 +9,7 @@ use rockjoint_run::specimen::{build_specimen, Specimen};
 /// 500, so the bench measures a loaded, sliding joint. Packings are cached under
 /// `target/bench-cache`.
 pub fn loaded_specimen(resolution: Resolution, exec: &Rayon) -> (Specimen, RunParams) {
-    let mut p = RunParams::default();
-    p.specimen.radius_factor = resolution.radius_factor();
+    let mut p = RunParams::at(resolution);
     p.specimen.angle_deg = 30.0;
     p.loading.normal_stress_pa = 2.0e6;
     let cache = PackingCache::new(

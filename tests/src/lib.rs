@@ -14,8 +14,7 @@ use std::path::PathBuf;
 /// Coarse-resolution parameters with unbreakable bonds on a single-order sawtooth
 /// (`angle_deg = 0` is planar): the verification setting of Patton's law.
 pub fn verification_params(angle_deg: f64, normal_stress_mpa: f64, max_disp_mm: f64) -> RunParams {
-    let mut p = RunParams::default();
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.angle_deg = angle_deg;
     p.specimen.secondary_teeth = 0;
     p.material.bonds_unbreakable = true;

@@ -1,5 +1,5 @@
 //! Crack trends of the pre-peak cyclic tests against the paper (sections 5.1-5.2), at the
-//! default (coarse, calibrated) resolution on 30 deg joints, the paper's case for both.
+//! coarse resolution's calibrated set on 30 deg joints, the paper's case for both.
 //!
 //! Cracks are counted at the end of the cyclic stage (consolidation, the first loading to
 //! A x peak and N cycles; no monotonic shear), as the paper's Figs. 14-17 show them.
@@ -31,8 +31,7 @@ const TMP: &str = env!("CARGO_TARGET_TMPDIR");
 const SEEDS: [u64; 2] = [1, 2];
 
 fn params(normal_stress_mpa: f64, seed: u64) -> RunParams {
-    let mut p = RunParams::default();
-    p.specimen.radius_factor = Resolution::Coarse.radius_factor();
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.angle_deg = 30.0;
     p.specimen.seed = seed;
     p.loading.normal_stress_pa = normal_stress_mpa * 1e6;

@@ -18,7 +18,8 @@ fn compress(radius_factor: f64, max_strain: f64, seed: u64) -> Vec<(f64, f64, u6
 
 /// [`compress`] in either sense (strain and stress positive in the loading's sense).
 fn load(sense: Sense, radius_factor: f64, max_strain: f64, seed: u64) -> Vec<(f64, f64, u64, u64)> {
-    let mut p = RunParams::default();
+    // The coarse set's material on discs of this size.
+    let mut p = RunParams::at(Resolution::Coarse);
     p.specimen.jointed = false;
     p.specimen.radius_factor = radius_factor;
     p.specimen.seed = seed;

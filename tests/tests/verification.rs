@@ -133,7 +133,7 @@ fn the_paper_shear_rate_is_quasi_static_for_table_3_material() {
         p.loading.shear_velocity_m_s = velocity;
         direct_shear(&p, TMP).peak_mpa
     };
-    let default = rockjoint_core::RunParams::default()
+    let default = rockjoint_core::RunParams::at(rockjoint_core::params::Resolution::Coarse)
         .loading
         .shear_velocity_m_s;
     let rates = [default, default / 2.0];
