@@ -346,7 +346,7 @@ mod tests {
         expected.material.joint_friction = 0.41;
         assert_eq!(p, expected);
         std::fs::remove_dir_all(&dir).unwrap();
-        // The graded resolution: its own set, under a configuration too; not a band.
+        // The graded resolution: its own set; not a band.
         let graded = SpecimenOptions {
             resolution: Some("graded".into()),
             ..Default::default()
