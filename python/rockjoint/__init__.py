@@ -191,8 +191,8 @@ def shear(
     Options left as None take the configuration's value (``config``: a TOML file, or a dict
     with its sections, e.g. ``{"material": {"particle_friction": 0.5}}``), else the
     calibrated defaults: 30 deg, 2 MPa, medium resolution, 10 mm. ``resolution``:
-    ``coarse``, ``graded``, ``medium``, ``paper`` or a radius factor. ``effects``: DEM micro-effects
-    (``bond_fatigue``, ``joint_dilation``). ``cache``: keep generated packings (True: the
+    ``coarse``, ``graded``, ``medium``, ``paper`` or a radius factor. ``effects``: DEM
+    micro-effects (``bond_fatigue``, ``joint_dilation``). ``cache``: keep generated packings (True: the
     CLI's cache, a path: there, False: none). ``progress``: True for a bar on stderr, or a
     callable ``(stage, done, total)``. The GIL is released while it runs.
     """
