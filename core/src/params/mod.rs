@@ -639,8 +639,7 @@ impl RunParams {
     /// band's discs weighed as coarse ones (`loading.graded_density_scaling`: the coarse
     /// timestep), near neighbours bonded (gap 0.5 of the smaller radius) and rolling
     /// resistance 0.5 on the grain contacts, the tensile remedy (docs/calibration.md, "The
-    /// tensile strength"); the material the coarse set's until the graded calibration's
-    /// constants replace it.
+    /// tensile strength"), on the coarse set's material (not fitted to this specimen).
     pub fn graded() -> RunParams {
         let mut p = RunParams::default();
         p.specimen.radius_factor = Resolution::Graded.radius_factor();
