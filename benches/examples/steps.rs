@@ -4,8 +4,8 @@
 //!  valgrind --tool=callgrind target/release/examples/steps 300`
 //! (add `--collect-atstart=no --toggle-collect='steps::measured*'` to count the measured
 //! steps without the set-up).
-//! Optional arguments after the step count: resolution (`coarse`, `graded`, `medium`, `paper`) and
-//! thread count, for profiling with `perf record`. It prints the wall time of the measured
+//! Optional arguments after the step count: resolution (`coarse`, `graded`, `medium`,
+//! `paper`) and thread count, for profiling with `perf record`. It prints the wall time of the measured
 //! steps (ns per particle-step), the contact and bond counts and the state hash.
 
 use rockjoint_benches::loaded_specimen;
