@@ -61,8 +61,13 @@ fn main() {
             match run_uniaxial(p, *sense, PLATEN_VELOCITY_M_S, MAX_STRAIN, None) {
                 Ok(r) => {
                     eprintln!(
-                        "{} seed {seed}: {sense:?} {:.2} MPa ({} tensile / {} shear cracks)",
-                        configs[*k].0, r.strength_mpa, r.cracks_tensile, r.cracks_shear
+                        "{} seed {seed}: {sense:?} {:.2} MPa, E {:.2} GPa ({} tensile / {} \
+                         shear cracks)",
+                        configs[*k].0,
+                        r.strength_mpa,
+                        r.youngs_modulus_gpa,
+                        r.cracks_tensile,
+                        r.cracks_shear
                     );
                     (*k, *sense, r.strength_mpa)
                 }
